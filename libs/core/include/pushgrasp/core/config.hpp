@@ -1,0 +1,98 @@
+#pragma once
+// YAML configuration: a validating reader every library uses for its own section, and the
+// sections core owns (table, objects, the top-level file that names the others).
+//
+// Every error is a std::invalid_argument whose message names file, key and value, e.g.
+//   "config/table.yaml: table.size_m: expected a positive number, got '-0.3'".
+
+#include "pushgrasp/core/object.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::core {
+
+/// A node of a YAML file plus where it came from, with typed, validated accessors.
+class ConfigReader {
+ public:
+  /// Loads and parses a file. Throws std::invalid_argument for a missing file or bad YAML.
+  static ConfigReader load(const std::filesystem::path& file);
+  /// Parses text (for tests); `name` stands in for the file name in messages.
+  static ConfigReader parse(const std::string& text, const std::string& name);
+
+  bool has(const std::string& key) const;
+  ConfigReader child(const std::string& key) const;  // must be a map
+  std::vector<ConfigReader> list(const std::string& key) const;  // must be a sequence of maps
+  double number(const std::string& key) const;
+  double number(const std::string& key, double min, double max) const;  // inclusive range
+  double positive(const std::string& key) const;                         // > 0
+  int integer(const std::string& key, int min, int max) const;
+  bool boolean(const std::string& key) const;
+  std::string string(const std::string& key) const;
+  std::vector<double> numbers(const std::string& key, std::size_t count) const;  // fixed length
+  /// A path relative to the file's folder, made absolute.
+  std::filesystem::path path(const std::string& key) const;
+  /// Throws the standard message for `key` with the offending value (for custom checks).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+  const std::filesystem::path& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }  // dotted key path of this node
+
+ private:
+  ConfigReader(YAML::Node node, std::filesystem::path file, std::string prefix);
+  YAML::Node get(const std::string& key) const;
+  YAML::Node node_;
+  std::filesystem::path file_;
+  std::string prefix_;
+};
+
+/// The table and its grid (section II-A, V-B). World frame W: a table corner, x and y along
+/// the edges, z up, table top at z = 0.
+struct TableConfig {
+  double size_x_m = 0.30;       // table top extent along W x
+  double size_y_m = 0.30;       // along W y
+  double thickness_m = 0.03;    // table top slab (for collision and physics)
+  double max_height_m = 0.18;   // gripper height covered by the reach maps
+  double cell_size_m = 0.03;    // grid cell (x, y, z)
+  double push_length_m = 0.03;  // push length = local grid cell size
+  double D_m = kDefaultD;       // object discretization constant
+  int nx() const;  // cells along x
+  int ny() const;
+  int nz() const;  // max_height / cell size
+};
+
+/// One example object per class (config/objects.yaml).
+struct ObjectSpec {
+  std::string name;
+  ObjectClass cls = ObjectClass::SSL;
+  ObjectDims dims;        // canonical (sorted) dims, m
+  double mass_kg = 0.1;
+  double friction = 0.5;  // object-table Coulomb coefficient
+};
+
+/// config/pushgrasp.yaml: names the other files and the data locations.
+struct Config {
+  std::filesystem::path file;         // the top-level file itself
+  std::filesystem::path robot_file;   // config/robot.yaml (libs/kinematics reads it)
+  std::filesystem::path planner_file; // config/planner.yaml (libs/planning reads it)
+  std::filesystem::path learner_file; // config/learner.yaml (libs/physics + apps/learn read it)
+  std::filesystem::path data_dir;     // generated maps, models, logs, reports
+  std::filesystem::path map_file;     // default reach map (.pgmap)
+  std::filesystem::path model_dir;    // default models (<class>.pgmodel)
+  TableConfig table;
+  std::vector<ObjectSpec> objects;    // one per class, in class order
+  const ObjectSpec& object(ObjectClass c) const;  // throws if missing
+};
+
+/// The default top-level config: $PUSHGRASP_CONFIG if set, else <source>/config/pushgrasp.yaml.
+std::filesystem::path defaultConfigPath();
+/// Loads and validates the top-level config with its table and objects sections.
+Config loadConfig(const std::filesystem::path& file);
+TableConfig loadTableConfig(const ConfigReader& r);
+std::vector<ObjectSpec> loadObjects(const ConfigReader& r, double D);
+
+}  // namespace pushgrasp::core

@@ -1,0 +1,70 @@
+#pragma once
+// The result of planning (section IV): actions with their expected states, the RRT for
+// drawing, and the statistics of the paper's table IV.
+
+#include "pushgrasp/core/grid.hpp"
+#include "pushgrasp/core/transforms.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::planning {
+
+/// OMPL-like status of a planning call.
+enum class PlanStatus {
+  Solved = 0,        // final state within the goal threshold
+  Approximate = 1,   // a path that ends closer to the goal, not within the threshold
+  Failed = 2,        // no path (reason says why: targets exhausted, time limit, ...)
+  InvalidStart = 3,  // start off the table, inside an obstacle, or not a valid orientation
+  InvalidGoal = 4,   // goal off the table, inside an obstacle, ...
+};
+/// "solved", "approximate", "failed", "invalid" (both invalid kinds print "invalid").
+std::string statusName(PlanStatus s);
+
+enum class PlanMode { Push = 0, Grasp = 1, Mixed = 2 };
+
+enum class ActionKind { Push = 0, Grasp = 1, Place = 2 };
+
+/// One action of a plan.
+struct PlanAction {
+  ActionKind kind = ActionKind::Push;
+  int part = 0;               // object part acted on (push: tip there; grasp: thumb there)
+  int gripper_roll = 0;       // 0..3, index into core::admissibleGripperOrientations
+  int gripper_ori = 0;        // 0..23, table III row
+  int gripper_world_ori = 0;  // 0..71, eq. (4)
+  Eigen::Vector3d gripper_position_W = Eigen::Vector3d::Zero();  // m, part point in W
+  Eigen::Vector3d push_direction_W = Eigen::Vector3d::Zero();    // unit, push: into the facet
+  core::ObjectPose before;    // object pose before the action
+  core::ObjectPose expected;  // expected object pose after it
+  double probability = 0;     // model probability of `expected` (grasp: success probability)
+};
+
+/// An RRT node, for drawing and statistics.
+struct TreeNode {
+  core::ObjectPose pose;
+  int parent = -1;  // index into Plan::tree, -1 for the root
+};
+
+struct Plan {
+  std::int64_t request_id = 0;
+  std::uint64_t seed = 0;
+  PlanStatus status = PlanStatus::Failed;
+  std::string reason;  // for failed/invalid: why
+  PlanMode mode = PlanMode::Push;
+  core::ObjectPose start, goal, final_pose;
+  double distance = 0;  // final to goal, pose distance (m)
+  std::vector<PlanAction> actions;
+  std::vector<TreeNode> tree;
+  std::vector<int> path_nodes;  // indices into tree, root first
+  int targets = 0;              // targets generated (table IV)
+  double cost = 0;              // sum of (1 - p) over actions
+  double success_probability = 0;  // product of the actions' probabilities
+  double time_ms = 0;
+  double push_only_cost = -1;   // mixed mode: cost of each alternative (-1: not found)
+  double grasp_path_cost = -1;
+};
+
+}  // namespace pushgrasp::planning

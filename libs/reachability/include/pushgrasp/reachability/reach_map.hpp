@@ -1,0 +1,59 @@
+#pragma once
+// Pushability and graspability maps (section II-A, III-A1): a push bit and a grasp bit per
+// (table cell, gripper world orientation 0..71).
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::reachability {
+
+/// Where a map came from (printed by `pushgrasp-reach info`, stored in the file).
+struct MapProvenance {
+  std::string robot;        // e.g. "iCubLisboa01", or "ubiquitous"
+  std::string urdf_hash;    // core::hashHex of the URDF text
+  std::string config_hash;  // hash of the robot + table config
+  std::int64_t created_utime = 0;  // microseconds since the epoch
+  int shard_k = 0, shard_n = 1;    // a shard covers cells with cell % n == k
+};
+
+/// A reach map over the table grid. Cells: ix in [0,nx), iy in [0,ny), iz in [0,nz) of size
+/// cell_size_m, with cell (0,0,0) spanning [origin, origin + cell_size) in the world frame W.
+struct ReachMap {
+  int nx = 0, ny = 0, nz = 0;
+  int orientations = 72;
+  double cell_size_m = 0.03;
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();  // m, lower corner of cell (0,0,0)
+  std::vector<std::uint8_t> push;   // size cells() * orientations, 0/1
+  std::vector<std::uint8_t> grasp;  // same layout
+  std::vector<std::uint8_t> done;   // per cell: 1 where this map (or shard) computed the cell
+  MapProvenance provenance;
+
+  /// An empty (all false) map.
+  static ReachMap empty(int nx, int ny, int nz, double cell_size_m, const Eigen::Vector3d& origin_W);
+  /// The map of an ubiquitous manipulator: every entry true (paper fig. 10(b)).
+  static ReachMap ubiquitous(int nx, int ny, int nz, double cell_size_m,
+                             const Eigen::Vector3d& origin_W);
+
+  int cells() const { return nx * ny * nz; }
+  /// Linear cell index, ix fastest: ix + nx * (iy + ny * iz).
+  int cellIndex(int ix, int iy, int iz) const { return ix + nx * (iy + ny * iz); }
+  /// Entry index of (cell, orientation).
+  std::size_t entry(int cell, int ori) const {
+    return static_cast<std::size_t>(cell) * orientations + ori;
+  }
+  /// Cell of a world point, or -1 when the point is off the grid (off the table or too high).
+  int cellOf(const Eigen::Vector3d& p_W) const;
+  /// Centre of a cell in W.
+  Eigen::Vector3d cellCenter(int cell) const;
+  /// Push / grasp bit at a world point and gripper world orientation; false off the grid.
+  bool pushable(const Eigen::Vector3d& p_W, int world_ori) const;
+  bool graspable(const Eigen::Vector3d& p_W, int world_ori) const;
+  /// Number of pushable (graspable) orientations at a cell.
+  int pushCount(int cell) const;
+  int graspCount(int cell) const;
+};
+
+}  // namespace pushgrasp::reachability

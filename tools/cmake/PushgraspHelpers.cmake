@@ -1,0 +1,83 @@
+# Helpers shared by every CMakeLists.txt of the project.
+
+set(PUSHGRASP_WARNINGS -Wall -Wextra -Werror)
+
+# pushgrasp_add_library(name SOURCES a.cpp ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...])
+# -> target pushgrasp_<name>, alias pushgrasp::<name>, headers in libs/<name>/include.
+function(pushgrasp_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(pushgrasp_${name} STATIC ${ARG_SOURCES})
+  add_library(pushgrasp::${name} ALIAS pushgrasp_${name})
+  target_include_directories(pushgrasp_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(pushgrasp_${name} PRIVATE ${PUSHGRASP_WARNINGS})
+  target_link_libraries(pushgrasp_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  set_target_properties(pushgrasp_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# pushgrasp_add_app(name SOURCES main.cpp ... LIBS ...) -> executable bin/pushgrasp-<name>
+function(pushgrasp_add_app name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(pushgrasp-${name} ${ARG_SOURCES})
+  target_compile_options(pushgrasp-${name} PRIVATE ${PUSHGRASP_WARNINGS})
+  target_link_libraries(pushgrasp-${name} PRIVATE ${ARG_LIBS})
+endfunction()
+
+# the Catch2 (v2) main, compiled once
+if(NOT TARGET pushgrasp_catch_main)
+  file(WRITE ${CMAKE_BINARY_DIR}/catch_main.cpp "#define CATCH_CONFIG_MAIN\n#include <catch2/catch.hpp>\n")
+  add_library(pushgrasp_catch_main STATIC ${CMAKE_BINARY_DIR}/catch_main.cpp)
+  target_link_libraries(pushgrasp_catch_main PUBLIC Catch2::Catch2)
+endif()
+
+# pushgrasp_add_test(name SOURCES a_test.cpp ... LIBS ... [LABELS ...])
+# A Catch2 test executable whose TEST_CASEs become ctest tests. Tests find the source tree,
+# the build tree, the apps and the project's Python through compile definitions.
+function(pushgrasp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${PUSHGRASP_WARNINGS})
+  target_link_libraries(${name} PRIVATE pushgrasp_catch_main ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    PUSHGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PUSHGRASP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    PUSHGRASP_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    PUSHGRASP_PYTHON="${PUSHGRASP_VENV}/bin/python")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+
+# pushgrasp_lcm_types(target file.lcm ...)
+# Generates C++ headers (INTERFACE target <target>, alias pushgrasp::lcmtypes), Python modules in
+# ${CMAKE_BINARY_DIR}/python and, when a JDK is present, ${CMAKE_BINARY_DIR}/java/pushgrasp_lcmtypes.jar.
+function(pushgrasp_lcm_types target)
+  set(cpp_dir ${CMAKE_BINARY_DIR}/lcmtypes/cpp)
+  set(py_dir ${CMAKE_BINARY_DIR}/python)
+  set(java_dir ${CMAKE_BINARY_DIR}/lcmtypes/java)
+  set(stamp ${CMAKE_BINARY_DIR}/lcmtypes/generated.stamp)
+  add_custom_command(OUTPUT ${stamp}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${cpp_dir} ${java_dir} ${py_dir}/pushgrasp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir} ${py_dir} ${java_dir}
+    COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${cpp_dir} --python --ppath ${py_dir}
+            --java --jpath ${java_dir} ${ARGN}
+    COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
+    DEPENDS ${ARGN} COMMENT "lcm-gen: ${target}" VERBATIM)
+  add_custom_target(${target}_gen DEPENDS ${stamp})
+  add_library(${target} INTERFACE)
+  add_library(pushgrasp::lcmtypes ALIAS ${target})
+  add_dependencies(${target} ${target}_gen)
+  target_include_directories(${target} SYSTEM INTERFACE ${cpp_dir})
+  target_link_libraries(${target} INTERFACE PkgConfig::LCM)
+  if(Java_JAVAC_EXECUTABLE AND EXISTS /usr/share/java/lcm.jar)
+    set(jar ${CMAKE_BINARY_DIR}/java/pushgrasp_lcmtypes.jar)
+    add_custom_command(OUTPUT ${jar}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/java/classes
+      COMMAND sh -c "${Java_JAVAC_EXECUTABLE} -nowarn -d ${CMAKE_BINARY_DIR}/java/classes -cp /usr/share/java/lcm.jar $(find ${java_dir} -name '*.java')"
+      COMMAND ${Java_JAR_EXECUTABLE} cf ${jar} -C ${CMAKE_BINARY_DIR}/java/classes .
+      DEPENDS ${stamp} COMMENT "javac: ${target}.jar" VERBATIM)
+    add_custom_target(${target}_jar ALL DEPENDS ${jar})
+  endif()
+endfunction()
