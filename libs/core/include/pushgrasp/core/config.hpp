@@ -90,9 +90,16 @@ struct Config {
 
 /// The default top-level config: $PUSHGRASP_CONFIG if set, else <source>/config/pushgrasp.yaml.
 std::filesystem::path defaultConfigPath();
-/// Loads and validates the top-level config with its table and objects sections.
+/// Loads and validates the top-level config with its table and objects sections. Paths are
+/// relative to the file's folder; map_file and model_dir relative to data_dir. The robot,
+/// planner, learner, table and objects files must exist. Throws std::invalid_argument.
 Config loadConfig(const std::filesystem::path& file);
+/// The `table:` map of `r` (r is the document holding the key, e.g. config/table.yaml);
+/// every field required and positive. Throws std::invalid_argument.
 TableConfig loadTableConfig(const ConfigReader& r);
+/// The `objects:` list of `r` (the document holding the key, e.g. config/objects.yaml), sorted
+/// in class order; each class must agree with its dims under table I with constant D, at most
+/// one object per class. Throws std::invalid_argument.
 std::vector<ObjectSpec> loadObjects(const ConfigReader& r, double D);
 
 }  // namespace pushgrasp::core

@@ -31,7 +31,8 @@ struct ObjectDims {
 /// std::invalid_argument for a non-finite or non-positive side.
 ObjectDims canonicalDims(double a, double b, double c);
 
-/// How many parts a side of length d splits into: 1 (d <= D), 2 (d <= 2D) or 3.
+/// How many parts a side of length d splits into: 1 (d <= D), 2 (d <= 2D) or 3. The
+/// comparisons allow 1 nm of roundoff (6 * 0.01 m counts as 2D for D = 0.03 m).
 int splitCount(double d, double D = kDefaultD);
 
 /// Table I: class from canonical dims.
@@ -56,7 +57,8 @@ std::vector<Part> objectParts(const ObjectDims& dims, double D = kDefaultD);
 double restingHeight(const ObjectDims& dims, int ori);
 
 /// Planar footprint half extents (x, y in W) of the box in orientation `ori` are not axis
-/// aligned in general; this returns the four footprint corners in W for centre (x, y).
+/// aligned in general; this returns the four footprint corners in W for centre (x, y),
+/// counter-clockwise seen from above (a rectangle turned by the orientation's yaw).
 std::vector<Eigen::Vector2d> footprint(const ObjectDims& dims, int ori, double x, double y);
 
 }  // namespace pushgrasp::core

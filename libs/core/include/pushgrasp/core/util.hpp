@@ -35,8 +35,9 @@ struct Shard {
 };
 Shard parseShard(std::string_view text);
 
-/// A progress bar on stderr with rate and ETA; quiet when stderr is not a terminal unless
-/// forced (then it prints a line every ~10%). Thread-safe `advance`.
+/// Progress on stderr with percentage, rate/s and ETA: a single-line \r bar when stderr is a
+/// terminal, otherwise one line per 10% and a final line. `enabled = false` makes it silent.
+/// Thread-safe `advance`; the destructor calls finish().
 class Progress {
  public:
   Progress(std::string label, std::int64_t total, bool enabled = true);
