@@ -1,0 +1,93 @@
+#pragma once
+// The LCM bus as services use it: typed publish/subscribe where an undecodable or meaningless
+// message is logged and counted, never fatal; heartbeats; clean stop on SIGINT/SIGTERM.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <list>
+#include <memory>
+#include <string>
+
+namespace pushgrasp::messaging {
+
+/// Checks an LCM URL: udpm must stay on this host (ttl=0; added when the URL names no ttl, any
+/// other ttl is refused); memq:// and file:// pass. Returns the URL to use. Throws
+/// std::invalid_argument otherwise.
+std::string checkLcmUrl(const std::string& url);
+/// $PUSHGRASP_LCM_URL if set, else the project default (udpm, port 7667, ttl=0).
+std::string defaultLcmUrl();
+
+class Bus {
+ public:
+  /// Opens LCM on `url` (checked by checkLcmUrl). Throws std::invalid_argument when LCM
+  /// cannot start there.
+  explicit Bus(const std::string& url);
+
+  template <class Msg>
+  void publish(const std::string& channel, const Msg& msg) {
+    lcm_.publish(channel, &msg);
+  }
+  void publishRaw(const std::string& channel, const void* data, int size) {
+    lcm_.publish(channel, data, static_cast<unsigned int>(size));
+  }
+
+  /// Calls `handler` with each decoded message on `channel`. A message that does not decode,
+  /// or whose handler throws, is logged as a warning and counted in rejected().
+  template <class Msg>
+  void subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
+    subscribeRaw(channel, [handler, channel](const void* data, int size) {
+      Msg msg;
+      if (msg.decode(data, 0, size) != size) throw std::invalid_argument("cannot decode a " + std::string(Msg::getTypeName()) + " message (" + std::to_string(size) + " bytes) on " + channel);
+      handler(msg);
+    });
+  }
+  /// Raw subscription; exceptions from the handler count as rejections.
+  void subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler);
+
+  /// Handles messages for up to timeout_ms (0: only what is queued). Returns false on an LCM error.
+  bool handle(int timeout_ms);
+
+  std::int64_t handled() const { return handled_; }
+  std::int64_t rejected() const { return rejected_; }
+  const std::string& url() const { return url_; }
+  lcm::LCM& raw() { return lcm_; }
+
+ private:
+  struct Sub {
+    Bus* bus;
+    std::string channel;
+    std::function<void(const void*, int)> fn;
+  };
+  static void dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Sub* sub);
+  std::string url_;
+  lcm::LCM lcm_;
+  std::list<Sub> subs_;
+  std::int64_t handled_ = 0, rejected_ = 0;
+};
+
+/// Publishes heartbeat_t on PUSHGRASP_HEARTBEAT at most once per period.
+class Heartbeat {
+ public:
+  Heartbeat(Bus& bus, std::string process, std::chrono::milliseconds period = std::chrono::milliseconds(1000));
+  /// Publishes now if the period has passed (or `force`).
+  void tick(const std::string& state, bool force = false);
+
+ private:
+  Bus& bus_;
+  std::string process_;
+  std::chrono::milliseconds period_;
+  std::chrono::steady_clock::time_point last_{};
+  std::int64_t seq_ = 0;
+};
+
+/// SIGINT/SIGTERM set a flag that serve loops poll (the second signal exits at once).
+void installStopHandlers();
+bool stopRequested();
+/// For tests: clear the flag.
+void resetStop();
+
+}  // namespace pushgrasp::messaging

@@ -1,0 +1,49 @@
+#pragma once
+// Library types <-> LCM types. Conversions from messages validate what they read and throw
+// std::invalid_argument naming the field and value (a message from the bus is untrusted input).
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/grid.hpp"
+#include "pushgrasp/learning/models.hpp"
+#include "pushgrasp/planning/plan.hpp"
+#include "pushgrasp/reachability/reach_map.hpp"
+
+#include "pushgrasp/object_pose_t.hpp"
+#include "pushgrasp/object_spec_t.hpp"
+#include "pushgrasp/plan_t.hpp"
+#include "pushgrasp/reach_map_t.hpp"
+#include "pushgrasp/transition_model_t.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace pushgrasp::messaging {
+
+/// Microseconds since the epoch, now.
+std::int64_t nowUtime();
+
+pushgrasp::object_pose_t toMsg(const core::ObjectPose& p);
+/// Throws for a non-finite position or an orientation outside 0..71.
+core::ObjectPose fromMsg(const pushgrasp::object_pose_t& m);
+
+pushgrasp::object_spec_t toMsg(const core::ObjectSpec& s);
+/// Throws for non-finite or non-positive dims, mass or friction. The class follows from dims.
+core::ObjectSpec fromMsg(const pushgrasp::object_spec_t& m);
+
+pushgrasp::reach_map_t toMsg(const reachability::ReachMap& map);
+/// Throws for inconsistent sizes (grid dims, bit array lengths) or absurd dims.
+reachability::ReachMap fromMsg(const pushgrasp::reach_map_t& m);
+
+/// Either model may be absent.
+pushgrasp::transition_model_t toMsg(const learning::PushModel* push, const learning::GraspModel* grasp);
+struct Models {
+  std::optional<learning::PushModel> push;
+  std::optional<learning::GraspModel> grasp;
+};
+/// Throws for unknown class, dims that do not match the class, indices out of range, negative counts.
+Models fromMsg(const pushgrasp::transition_model_t& m);
+
+pushgrasp::plan_t toMsg(const planning::Plan& plan);
+planning::Plan fromMsg(const pushgrasp::plan_t& m);
+
+}  // namespace pushgrasp::messaging

@@ -1,0 +1,412 @@
+#include "pushgrasp/messaging/convert.hpp"
+
+#include "pushgrasp/core/orientation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pushgrasp::messaging {
+namespace {
+
+[[noreturn]] void bad(const std::string& type, const std::string& field, const std::string& what) {
+  throw std::invalid_argument(type + "." + field + ": " + what);
+}
+
+void requireFinite(const std::string& type, const std::string& field, double v) {
+  if (!std::isfinite(v)) bad(type, field, "not a finite number");
+}
+
+void requireRange(const std::string& type, const std::string& field, long long v, long long lo,
+                  long long hi) {
+  if (v < lo || v > hi)
+    bad(type, field, std::to_string(v) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+// bits <-> bytes, little bit order within a byte
+std::vector<std::uint8_t> packBits(const std::vector<std::uint8_t>& bits) {
+  std::vector<std::uint8_t> bytes((bits.size() + 7) / 8, 0);
+  for (std::size_t i = 0; i < bits.size(); ++i)
+    if (bits[i]) bytes[i / 8] |= static_cast<std::uint8_t>(1u << (i % 8));
+  return bytes;
+}
+
+std::vector<std::uint8_t> unpackBits(const std::vector<std::uint8_t>& bytes, std::size_t n) {
+  std::vector<std::uint8_t> bits(n, 0);
+  for (std::size_t i = 0; i < n; ++i) bits[i] = (bytes[i / 8] >> (i % 8)) & 1u;
+  return bits;
+}
+
+constexpr int kMaxGrid = 1000;       // cells per axis
+constexpr long long kMaxCells = 1000000;
+
+std::string modeName(planning::PlanMode m) {
+  switch (m) {
+    case planning::PlanMode::Push: return "push";
+    case planning::PlanMode::Grasp: return "grasp";
+    case planning::PlanMode::Mixed: return "mixed";
+  }
+  return "push";
+}
+
+planning::PlanMode modeFromName(const std::string& s) {
+  if (s == "push") return planning::PlanMode::Push;
+  if (s == "grasp") return planning::PlanMode::Grasp;
+  if (s == "mixed") return planning::PlanMode::Mixed;
+  bad("plan_t", "mode", "unknown mode '" + s + "' (push, grasp or mixed)");
+}
+
+planning::PlanStatus statusFromName(const std::string& s, const std::string& reason) {
+  if (s == "solved") return planning::PlanStatus::Solved;
+  if (s == "approximate") return planning::PlanStatus::Approximate;
+  if (s == "failed") return planning::PlanStatus::Failed;
+  if (s == "invalid")
+    return reason.rfind("start", 0) == 0 ? planning::PlanStatus::InvalidStart
+                                          : planning::PlanStatus::InvalidGoal;
+  bad("plan_t", "status", "unknown status '" + s + "'");
+}
+
+}  // namespace
+
+std::int64_t nowUtime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// --- poses and objects -----------------------------------------------------------------------
+
+pushgrasp::object_pose_t toMsg(const core::ObjectPose& p) {
+  pushgrasp::object_pose_t m{};
+  m.utime = 0;
+  m.x = p.x;
+  m.y = p.y;
+  m.ori = static_cast<int16_t>(p.ori);
+  return m;
+}
+
+core::ObjectPose fromMsg(const pushgrasp::object_pose_t& m) {
+  requireFinite("object_pose_t", "x", m.x);
+  requireFinite("object_pose_t", "y", m.y);
+  requireRange("object_pose_t", "ori", m.ori, 0, core::kNumOrientations - 1);
+  return {m.x, m.y, m.ori};
+}
+
+pushgrasp::object_spec_t toMsg(const core::ObjectSpec& s) {
+  pushgrasp::object_spec_t m{};
+  m.name = s.name;
+  m.class_name = core::className(s.cls);
+  m.dims[0] = s.dims.x;
+  m.dims[1] = s.dims.y;
+  m.dims[2] = s.dims.z;
+  m.mass = s.mass_kg;
+  m.friction = s.friction;
+  return m;
+}
+
+core::ObjectSpec fromMsg(const pushgrasp::object_spec_t& m) {
+  for (int i = 0; i < 3; ++i) {
+    requireFinite("object_spec_t", "dims", m.dims[i]);
+    if (m.dims[i] <= 0 || m.dims[i] > 2.0)
+      bad("object_spec_t", "dims", std::to_string(m.dims[i]) + " m is not a size in (0, 2] m");
+  }
+  requireFinite("object_spec_t", "mass", m.mass);
+  requireFinite("object_spec_t", "friction", m.friction);
+  if (m.mass <= 0) bad("object_spec_t", "mass", std::to_string(m.mass) + " kg is not positive");
+  if (m.friction < 0) bad("object_spec_t", "friction", std::to_string(m.friction) + " is negative");
+  core::ObjectSpec s;
+  s.name = m.name;
+  s.dims = core::canonicalDims(m.dims[0], m.dims[1], m.dims[2]);
+  s.cls = core::classify(s.dims);
+  if (!m.class_name.empty() && m.class_name != core::className(s.cls))
+    bad("object_spec_t", "class_name",
+        "'" + m.class_name + "' does not match dims (class " + core::className(s.cls) + ")");
+  s.mass_kg = m.mass;
+  s.friction = m.friction;
+  return s;
+}
+
+// --- reach maps ------------------------------------------------------------------------------
+
+pushgrasp::reach_map_t toMsg(const reachability::ReachMap& map) {
+  pushgrasp::reach_map_t m{};
+  m.utime = map.provenance.created_utime;
+  m.robot = map.provenance.robot;
+  m.urdf_hash = map.provenance.urdf_hash;
+  m.config_hash = map.provenance.config_hash;
+  m.shard_k = map.provenance.shard_k;
+  m.shard_n = map.provenance.shard_n;
+  m.nx = map.nx;
+  m.ny = map.ny;
+  m.nz = map.nz;
+  m.orientations = map.orientations;
+  m.cell_size = map.cell_size_m;
+  for (int i = 0; i < 3; ++i) m.origin[i] = map.origin_W[i];
+  m.push_bits = packBits(map.push);
+  m.grasp_bits = packBits(map.grasp);
+  m.num_bytes = static_cast<int32_t>(m.push_bits.size());
+  if (m.grasp_bits.size() != m.push_bits.size())
+    throw std::invalid_argument("reach map: push and grasp arrays differ in size");
+  std::vector<std::uint8_t> done = map.done;
+  if (done.empty()) done.assign(static_cast<std::size_t>(map.cells()), 1);
+  m.done_bits = packBits(done);
+  m.num_done_bytes = static_cast<int32_t>(m.done_bits.size());
+  return m;
+}
+
+reachability::ReachMap fromMsg(const pushgrasp::reach_map_t& m) {
+  const std::string t = "reach_map_t";
+  requireRange(t, "nx", m.nx, 1, kMaxGrid);
+  requireRange(t, "ny", m.ny, 1, kMaxGrid);
+  requireRange(t, "nz", m.nz, 1, kMaxGrid);
+  requireRange(t, "orientations", m.orientations, core::kNumOrientations, core::kNumOrientations);
+  const long long cells = static_cast<long long>(m.nx) * m.ny * m.nz;
+  if (cells > kMaxCells) bad(t, "nx*ny*nz", std::to_string(cells) + " cells is more than " + std::to_string(kMaxCells));
+  requireRange(t, "shard_n", m.shard_n, 1, 1 << 20);
+  requireRange(t, "shard_k", m.shard_k, 0, m.shard_n - 1);
+  requireFinite(t, "cell_size", m.cell_size);
+  if (m.cell_size <= 0) bad(t, "cell_size", "not positive");
+  for (double o : m.origin) requireFinite(t, "origin", o);
+  const std::size_t entries = static_cast<std::size_t>(cells) * m.orientations;
+  const std::size_t bytes = (entries + 7) / 8;
+  if (m.num_bytes < 0 || static_cast<std::size_t>(m.num_bytes) != bytes)
+    bad(t, "num_bytes", std::to_string(m.num_bytes) + " does not fit the grid (" + std::to_string(bytes) + ")");
+  if (m.num_done_bytes < 0 || static_cast<std::size_t>(m.num_done_bytes) != (static_cast<std::size_t>(cells) + 7) / 8)
+    bad(t, "num_done_bytes", std::to_string(m.num_done_bytes) + " does not fit the grid");
+  reachability::ReachMap map;
+  map.nx = m.nx;
+  map.ny = m.ny;
+  map.nz = m.nz;
+  map.orientations = m.orientations;
+  map.cell_size_m = m.cell_size;
+  map.origin_W = Eigen::Vector3d(m.origin[0], m.origin[1], m.origin[2]);
+  map.push = unpackBits(m.push_bits, entries);
+  map.grasp = unpackBits(m.grasp_bits, entries);
+  map.done = unpackBits(m.done_bits, static_cast<std::size_t>(cells));
+  map.provenance.robot = m.robot;
+  map.provenance.urdf_hash = m.urdf_hash;
+  map.provenance.config_hash = m.config_hash;
+  map.provenance.created_utime = m.utime;
+  map.provenance.shard_k = m.shard_k;
+  map.provenance.shard_n = m.shard_n;
+  return map;
+}
+
+// --- transition models -----------------------------------------------------------------------
+
+pushgrasp::transition_model_t toMsg(const learning::PushModel* push, const learning::GraspModel* grasp) {
+  if (!push && !grasp) throw std::invalid_argument("a model file needs a push or a grasp model");
+  pushgrasp::transition_model_t m{};
+  const core::ObjectDims dims = push ? push->dims() : grasp->dims();
+  const learning::ModelProvenance& prov = push ? push->provenance : grasp->provenance;
+  m.utime = prov.created_utime ? prov.created_utime : nowUtime();
+  m.class_name = core::className(core::classify(dims));
+  m.dims[0] = dims.x;
+  m.dims[1] = dims.y;
+  m.dims[2] = dims.z;
+  m.discretization = core::kDefaultD;
+  m.num_parts = push ? push->parts() : grasp->parts();
+  m.engine = prov.engine;
+  m.config_hash = prov.config_hash;
+  m.seed = static_cast<int64_t>(prov.seed);
+  m.shard_k = prov.shard_k;
+  m.shard_n = prov.shard_n;
+  m.has_push = push != nullptr;
+  if (push) {
+    m.push_prior = push->priorAlpha();
+    for (int c = 0; c < learning::kCanonical; ++c)
+      for (int p = 0; p < push->parts(); ++p)
+        for (int o = 0; o < learning::kOutcomes; ++o) {
+          const double n = push->count(c, p, o);
+          if (n == 0) continue;
+          m.push_row.push_back(c * push->parts() + p);
+          m.push_outcome.push_back(static_cast<int16_t>(o));
+          m.push_count.push_back(n);
+        }
+    m.num_push = static_cast<int32_t>(m.push_row.size());
+  }
+  m.has_grasp = grasp != nullptr;
+  if (grasp) {
+    if (push && grasp->parts() != push->parts())
+      throw std::invalid_argument("push and grasp models are of different objects");
+    m.grasp_prior_a = grasp->priorA();
+    m.grasp_prior_b = grasp->priorB();
+    for (int c = 0; c < learning::kCanonical; ++c)
+      for (int p = 0; p < grasp->parts(); ++p)
+        for (int r = 0; r < 4; ++r) {
+          m.grasp_success.push_back(grasp->successes(c, p, r));
+          m.grasp_total.push_back(grasp->trials(12 * c, p, r));
+        }
+    m.num_grasp = static_cast<int32_t>(m.grasp_success.size());
+  }
+  return m;
+}
+
+Models fromMsg(const pushgrasp::transition_model_t& m) {
+  const std::string t = "transition_model_t";
+  for (double d : m.dims) {
+    requireFinite(t, "dims", d);
+    if (d <= 0 || d > 2.0) bad(t, "dims", std::to_string(d) + " m is not a size in (0, 2] m");
+  }
+  const core::ObjectDims dims = core::canonicalDims(m.dims[0], m.dims[1], m.dims[2]);
+  const core::ObjectClass cls = core::classFromName(m.class_name);
+  if (cls != core::classify(dims))
+    bad(t, "class_name", "'" + m.class_name + "' does not match dims (class " + core::className(core::classify(dims)) + ")");
+  const int parts = static_cast<int>(core::objectParts(dims).size());
+  if (m.num_parts != parts) bad(t, "num_parts", std::to_string(m.num_parts) + " but class " + m.class_name + " has " + std::to_string(parts));
+  requireRange(t, "shard_n", m.shard_n, 1, 1 << 20);
+  requireRange(t, "shard_k", m.shard_k, 0, m.shard_n - 1);
+  learning::ModelProvenance prov;
+  prov.engine = m.engine;
+  prov.config_hash = m.config_hash;
+  prov.seed = static_cast<std::uint64_t>(m.seed);
+  prov.created_utime = m.utime;
+  prov.shard_k = m.shard_k;
+  prov.shard_n = m.shard_n;
+
+  Models out;
+  if (m.has_push) {
+    requireFinite(t, "push_prior", m.push_prior);
+    if (m.push_prior < 0) bad(t, "push_prior", "negative");
+    learning::PushModel push(dims, core::kDefaultD, m.push_prior);
+    for (int i = 0; i < m.num_push; ++i) {
+      const int row = m.push_row[i];
+      requireRange(t, "push_row", row, 0, learning::kCanonical * parts - 1);
+      requireRange(t, "push_outcome", m.push_outcome[i], 0, learning::kOutcomes - 1);
+      requireFinite(t, "push_count", m.push_count[i]);
+      if (m.push_count[i] < 0) bad(t, "push_count", "negative");
+      const int c = row / parts, p = row % parts;
+      const int o = m.push_outcome[i];
+      push.add(12 * c, p, o / core::kNumOrientations, o % core::kNumOrientations, m.push_count[i]);
+    }
+    push.provenance = prov;
+    out.push = std::move(push);
+  }
+  if (m.has_grasp) {
+    if (m.num_grasp != learning::kCanonical * parts * 4)
+      bad(t, "num_grasp", std::to_string(m.num_grasp) + " entries, expected " + std::to_string(learning::kCanonical * parts * 4));
+    requireFinite(t, "grasp_prior_a", m.grasp_prior_a);
+    requireFinite(t, "grasp_prior_b", m.grasp_prior_b);
+    if (m.grasp_prior_a < 0 || m.grasp_prior_b < 0) bad(t, "grasp_prior_a", "negative Beta prior");
+    learning::GraspModel grasp(dims, core::kDefaultD, m.grasp_prior_a, m.grasp_prior_b);
+    for (int i = 0; i < m.num_grasp; ++i) {
+      const double s = m.grasp_success[i], n = m.grasp_total[i];
+      requireFinite(t, "grasp_success", s);
+      requireFinite(t, "grasp_total", n);
+      if (s < 0 || n < s) bad(t, "grasp_total", "successes " + std::to_string(s) + " of " + std::to_string(n) + " trials");
+      const int c = i / (parts * 4), p = (i / 4) % parts, r = i % 4;
+      if (s > 0) grasp.add(12 * c, p, r, true, s);
+      if (n - s > 0) grasp.add(12 * c, p, r, false, n - s);
+    }
+    grasp.provenance = prov;
+    out.grasp = std::move(grasp);
+  }
+  if (!out.push && !out.grasp) bad(t, "has_push", "the model has neither a push nor a grasp section");
+  return out;
+}
+
+// --- plans -----------------------------------------------------------------------------------
+
+pushgrasp::plan_t toMsg(const planning::Plan& plan) {
+  pushgrasp::plan_t m{};
+  m.utime = nowUtime();
+  m.request_id = plan.request_id;
+  m.task_id = 0;
+  m.seed = static_cast<int64_t>(plan.seed);
+  m.status = planning::statusName(plan.status);
+  m.reason = plan.reason;
+  m.mode = modeName(plan.mode);
+  m.start = toMsg(plan.start);
+  m.goal = toMsg(plan.goal);
+  m.final_pose = toMsg(plan.final_pose);
+  m.distance = plan.distance;
+  for (const planning::PlanAction& a : plan.actions) {
+    pushgrasp::plan_action_t ma{};
+    ma.kind = static_cast<int8_t>(a.kind);
+    ma.part = static_cast<int16_t>(a.part);
+    ma.gripper_roll = static_cast<int8_t>(a.gripper_roll);
+    ma.gripper_ori = static_cast<int8_t>(a.gripper_ori);
+    ma.gripper_world_ori = static_cast<int16_t>(a.gripper_world_ori);
+    for (int i = 0; i < 3; ++i) {
+      ma.gripper_position[i] = a.gripper_position_W[i];
+      ma.push_direction[i] = a.push_direction_W[i];
+    }
+    ma.before = toMsg(a.before);
+    ma.expected = toMsg(a.expected);
+    ma.probability = a.probability;
+    m.actions.push_back(ma);
+  }
+  m.num_actions = static_cast<int32_t>(m.actions.size());
+  for (const planning::TreeNode& n : plan.tree) {
+    pushgrasp::tree_node_t mn{};
+    mn.pose = toMsg(n.pose);
+    mn.parent = n.parent;
+    m.tree.push_back(mn);
+  }
+  m.num_nodes = static_cast<int32_t>(m.tree.size());
+  m.path_nodes.assign(plan.path_nodes.begin(), plan.path_nodes.end());
+  m.num_path_nodes = static_cast<int32_t>(m.path_nodes.size());
+  m.targets = plan.targets;
+  m.cost = plan.cost;
+  m.success_probability = plan.success_probability;
+  m.time_ms = plan.time_ms;
+  m.push_only_cost = plan.push_only_cost;
+  m.grasp_path_cost = plan.grasp_path_cost;
+  return m;
+}
+
+planning::Plan fromMsg(const pushgrasp::plan_t& m) {
+  const std::string t = "plan_t";
+  planning::Plan plan;
+  plan.request_id = m.request_id;
+  plan.seed = static_cast<std::uint64_t>(m.seed);
+  plan.reason = m.reason;
+  plan.status = statusFromName(m.status, m.reason);
+  plan.mode = modeFromName(m.mode);
+  plan.start = fromMsg(m.start);
+  plan.goal = fromMsg(m.goal);
+  plan.final_pose = fromMsg(m.final_pose);
+  plan.distance = m.distance;
+  for (const pushgrasp::plan_action_t& ma : m.actions) {
+    planning::PlanAction a;
+    requireRange(t, "actions.kind", ma.kind, 0, 2);
+    requireRange(t, "actions.gripper_roll", ma.gripper_roll, 0, 3);
+    requireRange(t, "actions.gripper_ori", ma.gripper_ori, 0, core::kNumGripperOrientations - 1);
+    requireRange(t, "actions.gripper_world_ori", ma.gripper_world_ori, 0, core::kNumOrientations - 1);
+    requireRange(t, "actions.part", ma.part, 0, 1000);
+    a.kind = static_cast<planning::ActionKind>(ma.kind);
+    a.part = ma.part;
+    a.gripper_roll = ma.gripper_roll;
+    a.gripper_ori = ma.gripper_ori;
+    a.gripper_world_ori = ma.gripper_world_ori;
+    for (int i = 0; i < 3; ++i) {
+      requireFinite(t, "actions.gripper_position", ma.gripper_position[i]);
+      requireFinite(t, "actions.push_direction", ma.push_direction[i]);
+      a.gripper_position_W[i] = ma.gripper_position[i];
+      a.push_direction_W[i] = ma.push_direction[i];
+    }
+    a.before = fromMsg(ma.before);
+    a.expected = fromMsg(ma.expected);
+    a.probability = ma.probability;
+    plan.actions.push_back(a);
+  }
+  const int nodes = static_cast<int>(m.tree.size());
+  for (const pushgrasp::tree_node_t& mn : m.tree) {
+    requireRange(t, "tree.parent", mn.parent, -1, nodes - 1);
+    plan.tree.push_back({fromMsg(mn.pose), mn.parent});
+  }
+  for (int32_t i : m.path_nodes) {
+    requireRange(t, "path_nodes", i, 0, nodes - 1);
+    plan.path_nodes.push_back(i);
+  }
+  plan.targets = m.targets;
+  plan.cost = m.cost;
+  plan.success_probability = m.success_probability;
+  plan.time_ms = m.time_ms;
+  plan.push_only_cost = m.push_only_cost;
+  plan.grasp_path_cost = m.grasp_path_cost;
+  return plan;
+}
+
+}  // namespace pushgrasp::messaging

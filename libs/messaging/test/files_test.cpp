@@ -1,0 +1,181 @@
+#include "pushgrasp/messaging/files.hpp"
+
+#include "pushgrasp/messaging/channels.hpp"
+#include "pushgrasp/messaging/convert.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace pushgrasp;
+
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("pushgrasp-messaging-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+reachability::ReachMap smallMap() {
+  reachability::ReachMap map = reachability::ReachMap::empty(3, 2, 2, 0.03, Eigen::Vector3d(0, 0, 0));
+  for (std::size_t i = 0; i < map.push.size(); i += 7) map.push[i] = 1;
+  for (std::size_t i = 0; i < map.grasp.size(); i += 5) map.grasp[i] = 1;
+  map.provenance.robot = "test-arm";
+  map.provenance.urdf_hash = "0123";
+  return map;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST_CASE("a reach map survives a file round trip", "[messaging][files]") {
+  const fs::path dir = tempDir("map");
+  const reachability::ReachMap map = smallMap();
+  messaging::saveReachMap(dir / "m.pgmap", map);
+  const reachability::ReachMap back = messaging::loadReachMap(dir / "m.pgmap");
+  CHECK(back.nx == 3);
+  CHECK(back.ny == 2);
+  CHECK(back.nz == 2);
+  CHECK(back.push == map.push);
+  CHECK(back.grasp == map.grasp);
+  CHECK(back.provenance.robot == "test-arm");
+  // the write left no temporary file behind
+  int files = 0;
+  for (auto& e : fs::directory_iterator(dir)) { (void)e; ++files; }
+  CHECK(files == 1);
+  std::string channel;
+  messaging::readMessageFile(dir / "m.pgmap", &channel);
+  CHECK(channel == messaging::kChannelReachMap);
+}
+
+TEST_CASE("models survive a file round trip, push and grasp sections", "[messaging][files]") {
+  const fs::path dir = tempDir("model");
+  const core::ObjectDims dims = core::canonicalDims(0.03, 0.03, 0.10);
+  learning::PushModel push(dims, 0.03, 0.01);
+  push.add(36, 0, 1, 36, 3);
+  push.add(36, 0, 4, 36, 2);
+  push.add(12 + 5, 3, 7, 14, 1.5);  // yaw 5 steps: stored in the canonical row of 12
+  push.provenance.engine = "bullet";
+  push.provenance.seed = 42;
+  learning::GraspModel grasp(dims, 0.03, 1, 1);
+  grasp.add(0, 2, 1, true, 4);
+  grasp.add(0, 2, 1, false, 1);
+  messaging::saveModels(dir / "ssl.pgmodel", &push, &grasp);
+  const learning::PushModel p2 = messaging::loadPushModel(dir / "ssl.pgmodel");
+  const learning::GraspModel g2 = messaging::loadGraspModel(dir / "ssl.pgmodel");
+  CHECK(p2.parts() == 14);
+  CHECK(p2.trials(36, 0) == Approx(5));
+  CHECK(p2.trials(12, 3) == Approx(1.5));
+  CHECK(p2.probability(36, 0, 1, 36) == Approx(push.probability(36, 0, 1, 36)));
+  CHECK(p2.priorAlpha() == Approx(0.01));
+  CHECK(p2.provenance.engine == "bullet");
+  CHECK(p2.provenance.seed == 42);
+  CHECK(g2.trials(0, 2, 1) == Approx(5));
+  CHECK(g2.probability(0, 2, 1) == Approx(grasp.probability(0, 2, 1)));
+
+  messaging::savePushModel(dir / "push-only.pgmodel", push);
+  CHECK_THROWS_WITH(messaging::loadGraspModel(dir / "push-only.pgmodel"),
+                    Catch::Contains("holds no grasp model"));
+}
+
+TEST_CASE("a plan survives a file round trip", "[messaging][files]") {
+  const fs::path dir = tempDir("plan");
+  planning::Plan plan;
+  plan.request_id = 7;
+  plan.seed = 99;
+  plan.status = planning::PlanStatus::Solved;
+  plan.start = {0.20, 0.10, 38};
+  plan.goal = {0.10, 0.20, 60};
+  plan.final_pose = {0.11, 0.19, 60};
+  planning::PlanAction a;
+  a.part = 3;
+  a.gripper_roll = 2;
+  a.gripper_ori = 17;
+  a.gripper_world_ori = 40;
+  a.gripper_position_W = {0.2, 0.1, 0.015};
+  a.push_direction_W = {1, 0, 0};
+  a.before = plan.start;
+  a.expected = plan.final_pose;
+  a.probability = 0.25;
+  plan.actions = {a};
+  plan.tree = {{plan.start, -1}, {plan.final_pose, 0}};
+  plan.path_nodes = {0, 1};
+  plan.targets = 4;
+  plan.cost = 0.75;
+  plan.success_probability = 0.25;
+  messaging::savePlan(dir / "p.pgplan", plan);
+  const planning::Plan back = messaging::loadPlan(dir / "p.pgplan");
+  CHECK(back.request_id == 7);
+  CHECK(back.seed == 99);
+  CHECK(back.status == planning::PlanStatus::Solved);
+  REQUIRE(back.actions.size() == 1);
+  CHECK(back.actions[0].part == 3);
+  CHECK(back.actions[0].gripper_world_ori == 40);
+  CHECK(back.actions[0].expected == plan.final_pose);
+  CHECK(back.tree.size() == 2);
+  CHECK(back.tree[1].parent == 0);
+  CHECK(back.path_nodes == plan.path_nodes);
+}
+
+TEST_CASE("missing, truncated, corrupt and wrong-type files are refused by name", "[messaging][files]") {
+  const fs::path dir = tempDir("bad");
+  CHECK_THROWS_WITH(messaging::loadReachMap(dir / "nope.pgmap"), Catch::Contains("nope.pgmap: no such file"));
+
+  messaging::saveReachMap(dir / "good.pgmap", smallMap());
+  const std::string bytes = slurp(dir / "good.pgmap");
+  for (std::size_t cut : {std::size_t{3}, bytes.size() / 2, bytes.size() - 1}) {
+    std::ofstream(dir / "cut.pgmap", std::ios::binary) << bytes.substr(0, cut);
+    CHECK_THROWS_AS(messaging::loadReachMap(dir / "cut.pgmap"), std::invalid_argument);
+  }
+  // the payload starts after the event header (28 bytes) and the channel name: flip its fingerprint
+  std::string flipped = bytes;
+  flipped[28 + std::string(messaging::kChannelReachMap).size() + 3] ^= 0x7f;
+  std::ofstream(dir / "flip.pgmap", std::ios::binary) << flipped;
+  CHECK_THROWS_AS(messaging::loadReachMap(dir / "flip.pgmap"), std::invalid_argument);
+
+  std::ofstream(dir / "text.pgmap") << "this is not an LCM log\n";
+  CHECK_THROWS_AS(messaging::loadReachMap(dir / "text.pgmap"), std::invalid_argument);
+
+  // a reach map is not a plan
+  CHECK_THROWS_WITH(messaging::loadPlan(dir / "good.pgmap"), Catch::Contains("not a plan_t"));
+}
+
+TEST_CASE("messages with impossible contents are refused", "[messaging][convert]") {
+  pushgrasp::reach_map_t m = messaging::toMsg(smallMap());
+  m.num_bytes = 3;
+  m.push_bits.resize(3);
+  m.grasp_bits.resize(3);
+  CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("num_bytes"));
+
+  pushgrasp::object_pose_t p{};
+  p.x = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(messaging::fromMsg(p), Catch::Contains("object_pose_t.x"));
+  p.x = 0.1;
+  p.ori = 72;
+  CHECK_THROWS_WITH(messaging::fromMsg(p), Catch::Contains("object_pose_t.ori"));
+
+  pushgrasp::object_spec_t s{};
+  s.dims[0] = 0.03;
+  s.dims[1] = 0.10;
+  s.dims[2] = 0.03;
+  s.mass = 0.1;
+  s.friction = 0.5;
+  s.class_name = "SSL";
+  const core::ObjectSpec spec = messaging::fromMsg(s);
+  CHECK(spec.cls == core::ObjectClass::SSL);
+  CHECK(spec.dims.z == Approx(0.10));
+  s.class_name = "LLL";
+  CHECK_THROWS_WITH(messaging::fromMsg(s), Catch::Contains("does not match dims"));
+  s.class_name = "";
+  s.mass = -1;
+  CHECK_THROWS_WITH(messaging::fromMsg(s), Catch::Contains("mass"));
+}
