@@ -2,7 +2,7 @@
 executor:
   drift_tolerance_m: 0.03   # replan when the observed pose is farther than this from the plan's
                             # expected state (pose distance, ARCHITECTURE.md: 3 cm or 30 deg)
-  max_replans: 10           # then the task fails
+  max_replans: 30           # then the task fails
   max_actions: 80           # a task never takes more actions than this
   plan_timeout_s: 5         # wait this long for each plan request (UDP can drop) ...
   plan_retries: 3           # ... sending it this many times in all

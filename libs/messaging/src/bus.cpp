@@ -8,7 +8,6 @@
 
 #include <csignal>
 #include <cstdlib>
-#include <regex>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -18,13 +17,15 @@ std::string checkLcmUrl(const std::string& url) {
   if (url.rfind("memq://", 0) == 0 || url.rfind("file://", 0) == 0) return url;
   if (url.rfind("udpm://", 0) != 0)
     throw std::invalid_argument("LCM URL '" + url + "': use udpm://ADDR:PORT?ttl=0, memq:// or file://");
-  static const std::regex ttl_re("[?&]ttl=([^&]*)");
-  std::smatch m;
-  if (!std::regex_search(url, m, ttl_re))
-    return url + (url.find('?') == std::string::npos ? "?ttl=0" : "&ttl=0");
-  if (m[1].str() != "0")
-    throw std::invalid_argument("LCM URL '" + url + "': ttl=" + m[1].str() +
-                                " would leave this host; pushgrasp only uses ttl=0");
+  // find "ttl=" as an option after '?' or '&'
+  const std::size_t q = url.find('?');
+  std::size_t at = std::string::npos;
+  for (std::size_t i = q; i != std::string::npos && i < url.size(); i = url.find('&', i + 1))
+    if (url.compare(i + 1, 4, "ttl=") == 0) at = i + 5;
+  if (at == std::string::npos) return url + (q == std::string::npos ? "?ttl=0" : "&ttl=0");
+  const std::string ttl = url.substr(at, url.find('&', at) - at);
+  if (ttl != "0")
+    throw std::invalid_argument("LCM URL '" + url + "': ttl=" + ttl + " would leave this host; pushgrasp only uses ttl=0");
   return url;
 }
 

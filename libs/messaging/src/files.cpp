@@ -120,6 +120,11 @@ learning::GraspModel loadGraspModel(const fs::path& file) {
   return std::move(*m.grasp);
 }
 
+ModelSections modelSections(const fs::path& file) {
+  const pushgrasp::transition_model_t m = decodeFile<pushgrasp::transition_model_t>(file);
+  return {m.has_push != 0, m.has_grasp != 0};
+}
+
 void savePlan(const fs::path& file, const planning::Plan& plan) {
   writeMessageFile(file, kChannelPlan, encode(toMsg(plan)));
 }

@@ -23,6 +23,11 @@ void saveGraspModel(const std::filesystem::path& file, const learning::GraspMode
 /// Throws when the file has no push (grasp) section.
 learning::PushModel loadPushModel(const std::filesystem::path& file);
 learning::GraspModel loadGraspModel(const std::filesystem::path& file);
+/// Which sections a model file has (throws like the loaders for an unreadable file).
+struct ModelSections {
+  bool push = false, grasp = false;
+};
+ModelSections modelSections(const std::filesystem::path& file);
 
 void savePlan(const std::filesystem::path& file, const planning::Plan& plan);
 planning::Plan loadPlan(const std::filesystem::path& file);

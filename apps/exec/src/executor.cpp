@@ -1,0 +1,230 @@
+#include "executor.hpp"
+
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/messaging/convert.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace pushgrasp::exec {
+namespace {
+
+pushgrasp::exec_status_t statusMsg(const TaskSpec& task, const std::string& state, const std::string& message,
+                                   int done, int planned, int replans, const core::ObjectPose& pose,
+                                   double distance, double planned_probability) {
+  pushgrasp::exec_status_t s{};
+  s.utime = messaging::nowUtime();
+  s.task_id = task.task_id;
+  s.state = state;
+  s.message = message;
+  s.actions_done = done;
+  s.actions_planned = planned;
+  s.replans = replans;
+  s.pose = messaging::toMsg(pose);
+  s.distance = distance;
+  s.planned_probability = planned_probability;
+  return s;
+}
+
+pushgrasp::object_state_t stateMsg(const TaskSpec& task, int action_index, const Observation& o) {
+  pushgrasp::object_state_t m{};
+  m.utime = messaging::nowUtime();
+  m.task_id = task.task_id;
+  m.action_index = action_index;
+  for (int i = 0; i < 3; ++i) m.position[i] = o.position_W[i];
+  m.quaternion[0] = o.q_WO.w();
+  m.quaternion[1] = o.q_WO.x();
+  m.quaternion[2] = o.q_WO.y();
+  m.quaternion[3] = o.q_WO.z();
+  m.pose = messaging::toMsg(o.pose);
+  m.on_table = o.on_table;
+  return m;
+}
+
+std::string fmtPose(const core::ObjectPose& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f, %.3f, %d", p.x, p.y, p.ori);
+  return buf;
+}
+
+}  // namespace
+
+ExecSettings loadExecSettings(const std::filesystem::path& file) {
+  ExecSettings s;
+  const core::ConfigReader root = core::ConfigReader::load(file);
+  if (!root.has("executor")) return s;
+  const core::ConfigReader r = root.child("executor");
+  if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.positive("drift_tolerance_m");
+  if (r.has("max_replans")) s.max_replans = r.integer("max_replans", 0, 1000);
+  if (r.has("max_actions")) s.max_actions = r.integer("max_actions", 1, 10000);
+  if (r.has("plan_timeout_s")) s.plan_timeout_s = r.number("plan_timeout_s", 0.01, 3600);
+  if (r.has("plan_retries")) s.plan_retries = r.integer("plan_retries", 1, 100);
+  if (r.has("goal_threshold_m")) s.goal_threshold_m = r.positive("goal_threshold_m");
+  if (r.has("noise_position_m")) s.noise.position_m = r.number("noise_position_m", 0, 0.05);
+  if (r.has("noise_yaw_deg")) s.noise.yaw_rad = r.number("noise_yaw_deg", 0, 45) * M_PI / 180.0;
+  return s;
+}
+
+pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans) {
+  pushgrasp::plan_request_t r{};
+  r.utime = messaging::nowUtime();
+  r.request_id = task.task_id * 1000 + replans;
+  r.task_id = task.task_id;
+  r.seed = static_cast<int64_t>(task.seed + 7919u * static_cast<std::uint64_t>(replans));
+  r.object = messaging::toMsg(task.object);
+  r.start = messaging::toMsg(from);
+  r.goal = messaging::toMsg(task.goal);
+  r.mode = task.mode;
+  r.rule = task.rule;
+  r.time_limit = 0;
+  r.max_targets = 0;
+  r.num_obstacles = 0;
+  return r;
+}
+
+TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const physics::LearnerConfig& learner,
+                   const core::TableConfig& table, PlanSource& planner, const ExecEvents& events,
+                   ArmSolver* arm) {
+  TaskResult result;
+  const auto dist = [&](const core::ObjectPose& a, const core::ObjectPose& b) {
+    return core::poseDistance(a, b, settings.orientation_weight);
+  };
+  const auto report = [&](const std::string& state, const std::string& message, int planned,
+                          const core::ObjectPose& pose) {
+    if (events.status)
+      events.status(statusMsg(task, state, message, result.actions, planned, result.replans, pose,
+                              dist(pose, task.goal), result.planned_probability));
+  };
+
+  SimRobot robot(task.engine, table, task.object, learner, settings.noise, task.seed);
+  robot.place(task.start);
+  Observation seen = robot.observe();
+  if (events.state) events.state(stateMsg(task, 0, seen));
+  report("accepted", "object placed at the start", 0, seen.pose);
+
+  const auto finish = [&](bool reached, const std::string& message) {
+    result.reached = reached;
+    result.message = message;
+    result.final_pose = seen.pose;
+    result.distance = dist(seen.pose, task.goal);
+    report(reached ? "reached" : "failed", message, 0, seen.pose);
+    return result;
+  };
+
+  // plan (or replan) from what the robot sees now
+  planning::Plan plan;
+  const auto requestPlan = [&](const std::string& state) -> std::optional<std::string> {
+    report(state, state == "planning" ? "asking the planner" : "the object drifted: replanning", 0, seen.pose);
+    std::string why;
+    std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans), why);
+    if (!p) return why.empty() ? std::string("no plan") : why;
+    plan = std::move(*p);
+    result.plans.push_back(plan);
+    if (result.plans.size() == 1) result.planned_probability = plan.success_probability;
+    if (plan.actions.empty() && dist(seen.pose, task.goal) > settings.goal_threshold_m)
+      return "the planner found no plan (" + planning::statusName(plan.status) +
+             (plan.reason.empty() ? "" : ": " + plan.reason) + ")";
+    return std::nullopt;
+  };
+
+  if (dist(seen.pose, task.goal) <= settings.goal_threshold_m) return finish(true, "already at the goal");
+  if (auto err = requestPlan("planning")) return finish(false, *err);
+
+  std::size_t next = 0;
+  while (true) {
+    if (dist(seen.pose, task.goal) <= settings.goal_threshold_m)
+      return finish(true, "reached the goal after " + std::to_string(result.actions) + " actions");
+    if (result.actions >= settings.max_actions)
+      return finish(false, "gave up after " + std::to_string(result.actions) + " actions");
+    if (next >= plan.actions.size()) {
+      if (!task.replanning || result.replans >= settings.max_replans)
+        return finish(false, "the plan ended " + std::to_string(dist(seen.pose, task.goal)) +
+                                 " m from the goal");
+      ++result.replans;
+      if (auto err = requestPlan("replanning")) return finish(false, *err);
+      next = 0;
+      continue;
+    }
+
+    // execute one action
+    const planning::PlanAction& a = plan.actions[next];
+    const Observation before = seen;
+    pushgrasp::action_outcome_t out{};
+    out.task_id = task.task_id;
+    out.action_index = result.actions;
+    out.class_name = core::className(task.object.cls);
+    out.dims[0] = task.object.dims.x;
+    out.dims[1] = task.object.dims.y;
+    out.dims[2] = task.object.dims.z;
+    out.ori = static_cast<int16_t>(before.pose.ori);
+    out.part = static_cast<int16_t>(a.part);
+    out.gripper_roll = static_cast<int8_t>(a.gripper_roll);
+    report("executing", "action " + std::to_string(result.actions + 1) + ": " +
+                            (a.kind == planning::ActionKind::Push ? "push part " : "grasp part ") +
+                            std::to_string(a.part),
+           static_cast<int>(plan.actions.size()), seen.pose);
+    core::ObjectPose expected = a.expected;
+    if (a.kind == planning::ActionKind::Push) {
+      const SimRobot::PushMotion m = robot.push(before, a.part, settings.push_length_m);
+      if (arm && events.trajectory) {
+        pushgrasp::joint_trajectory_t t = arm->solve({m.start_W - 0.03 * m.direction_W, m.start_W, m.end_W},
+                                                     a.gripper_world_ori, 0.1);
+        t.task_id = task.task_id;
+        t.action_index = result.actions;
+        events.trajectory(t);
+      }
+      out.kind = 0;
+    } else {
+      // a grasp carries the object to the following place action's pose (or its own expected)
+      core::ObjectPose place = a.expected;
+      if (next + 1 < plan.actions.size() && plan.actions[next + 1].kind == planning::ActionKind::Place) {
+        place = plan.actions[next + 1].expected;
+        ++next;
+      }
+      expected = place;
+      out.kind = 1;
+      out.success = robot.graspAndPlace(before, a.part, a.gripper_roll, place);
+      if (arm && events.trajectory) {
+        const Eigen::Vector3d lift(0, 0, 0.03);
+        const Eigen::Vector3d place_W = a.gripper_position_W + Eigen::Vector3d(place.x - a.before.x, place.y - a.before.y, 0);
+        pushgrasp::joint_trajectory_t t = arm->solve(
+            {a.gripper_position_W + lift, a.gripper_position_W, a.gripper_position_W + lift, place_W + lift, place_W},
+            a.gripper_world_ori, 0.1);
+        t.task_id = task.task_id;
+        t.action_index = result.actions;
+        events.trajectory(t);
+      }
+    }
+    ++result.actions;
+    ++next;
+    seen = robot.observe();
+    out.utime = messaging::nowUtime();
+    out.before = messaging::toMsg(before.pose);
+    out.after = messaging::toMsg(seen.pose);
+    const core::LocalOutcome lo = core::toLocalOutcome(before.pose, seen.pose, settings.push_length_m);
+    out.cell = static_cast<int8_t>(lo.cell);
+    out.outcome_ori = static_cast<int16_t>(lo.ori);
+    if (events.state) events.state(stateMsg(task, result.actions, seen));
+    if (!seen.on_table) {
+      if (events.outcome) events.outcome(out);
+      return finish(false, "the object fell off the table");
+    }
+    if (events.outcome) events.outcome(out);
+    report("observed", "after action " + std::to_string(result.actions) + ": at (" + fmtPose(seen.pose) +
+                           "), the plan expected (" + fmtPose(expected) + ")",
+           static_cast<int>(plan.actions.size()), seen.pose);
+
+    // drifted from the plan?
+    if (dist(seen.pose, expected) > settings.drift_tolerance_m &&
+        dist(seen.pose, task.goal) > settings.goal_threshold_m && task.replanning) {
+      if (result.replans >= settings.max_replans)
+        return finish(false, "the object drifted and the replan limit (" + std::to_string(settings.max_replans) +
+                                 ") is reached");
+      ++result.replans;
+      if (auto err = requestPlan("replanning")) return finish(false, *err);
+      next = 0;
+    }
+  }
+}
+
+}  // namespace pushgrasp::exec

@@ -1,0 +1,133 @@
+#include "sim_robot.hpp"
+
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/transforms.hpp"
+#include "pushgrasp/physics/trials.hpp"
+
+#include <cmath>
+
+namespace pushgrasp::exec {
+namespace {
+
+physics::EngineSettings tableSized(physics::EngineSettings s, const core::TableConfig& table) {
+  // the simulated table top is the real one (square: the larger side), so objects can fall off
+  s.table_half_extent_m = 0.5 * std::max(table.size_x_m, table.size_y_m);
+  s.table_thickness_m = table.thickness_m;
+  return s;
+}
+
+}  // namespace
+
+SimRobot::SimRobot(physics::Engine engine, const core::TableConfig& table, const core::ObjectSpec& object,
+                   const physics::LearnerConfig& learner, SensingNoise noise, std::uint64_t seed)
+    : table_(table), object_(object), learner_(learner), noise_(noise), rng_(physics::trialRng(seed, 0x5e5e)),
+      centre_(0.5 * table.size_x_m, 0.5 * table.size_y_m, 0.0) {
+  learner_.engine_settings = tableSized(learner.engine_settings, table);
+  scene_ = physics::makeScene(engine, physics::makeSceneSpec(object, learner_), learner_.engine_settings);
+}
+
+double SimRobot::gauss() {
+  // Box-Muller on the project's bit-reproducible uniform
+  const double u1 = std::max(physics::uniform01(rng_), 1e-300);
+  const double u2 = physics::uniform01(rng_);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void SimRobot::place(const core::ObjectPose& pose) {
+  Eigen::Isometry3d X_WO = core::objectInWorld(pose, object_.dims);
+  X_WO.translation() = toScene(X_WO.translation()) + Eigen::Vector3d(0, 0, 1e-4);
+  scene_->reset(X_WO);
+  settle();
+}
+
+Eigen::Isometry3d SimRobot::truePose() const {
+  Eigen::Isometry3d X = scene_->state(physics::Body::Object).X_WB;
+  X.translation() = toWorld(X.translation());
+  return X;
+}
+
+Observation SimRobot::observe() {
+  const Eigen::Isometry3d X = truePose();
+  Observation o;
+  o.position_W = X.translation() + Eigen::Vector3d(noise_.position_m * gauss(), noise_.position_m * gauss(), 0);
+  const double dyaw = noise_.yaw_rad * gauss();
+  o.q_WO = Eigen::Quaterniond(Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()) * X.rotation());
+  o.q_WO.normalize();
+  o.pose = {o.position_W.x(), o.position_W.y(), core::nearestOrientation(o.q_WO.toRotationMatrix())};
+  // off the table: the centre left the table top's area or dropped below it
+  o.on_table = X.translation().z() > -0.005 && X.translation().x() >= 0 && X.translation().y() >= 0 &&
+               X.translation().x() <= table_.size_x_m && X.translation().y() <= table_.size_y_m;
+  return o;
+}
+
+void SimRobot::settle() {
+  const physics::PushSettings& s = learner_.push;
+  const int max_steps = static_cast<int>(s.settle_max_s / scene_->timestep());
+  int quiet = 0;
+  for (int i = 0; i < max_steps && quiet < s.settle_steps; ++i) {
+    scene_->step();
+    const physics::BodyState b = scene_->state(physics::Body::Object);
+    quiet = (b.v_W.norm() < s.settle_linear_m_s && b.w_W.norm() < s.settle_angular_rad_s) ? quiet + 1 : 0;
+  }
+}
+
+SimRobot::PushMotion SimRobot::push(const Observation& seen, int part, double push_length_m) {
+  const std::vector<core::Part> parts = core::objectParts(object_.dims);
+  const core::Part& p = parts.at(static_cast<std::size_t>(part));
+  const Eigen::Matrix3d R = seen.q_WO.toRotationMatrix();
+  // the push goes along the inward facet normal, kept horizontal (the hand pushes over the table)
+  Eigen::Vector3d dir = -(R * p.normal);
+  dir.z() = 0;
+  if (dir.norm() < 1e-6) dir = Eigen::Vector3d::UnitX();
+  dir.normalize();
+  const Eigen::Vector3d contact_W = seen.position_W + R * p.center;
+  const physics::PushSettings& s = learner_.push;
+  const double r = s.pusher_radius_m;
+  PushMotion m;
+  m.direction_W = dir;
+  m.start_W = contact_W - dir * (r + s.contact_gap_m);
+  m.start_W.z() = std::max(m.start_W.z(), r + 1e-3);  // the sphere stays above the table top
+  m.end_W = m.start_W + dir * (push_length_m + s.contact_gap_m);
+
+  Eigen::Isometry3d X_SP = Eigen::Isometry3d::Identity();
+  X_SP.translation() = toScene(m.start_W);
+  scene_->enable(physics::Body::Pusher, X_SP);
+  const int steps = static_cast<int>(std::ceil((push_length_m + s.contact_gap_m) / (s.speed_m_s * scene_->timestep())));
+  for (int i = 0; i < steps; ++i) {
+    scene_->setVelocity(physics::Body::Pusher, dir * s.speed_m_s);
+    scene_->step();
+  }
+  scene_->disable(physics::Body::Pusher);
+  settle();
+  return m;
+}
+
+bool SimRobot::graspAndPlace(const Observation& seen, int part, int roll, const core::ObjectPose& place_pose) {
+  // the grasp itself runs in a second scene of the same engine with the object as it rests now
+  // (its yaw does not change a grasp); the thumb lands where the observation put the part, so
+  // sensing error becomes a thumb offset on the facet
+  const std::vector<core::Part> parts = core::objectParts(object_.dims);
+  const core::Part& p = parts.at(static_cast<std::size_t>(part));
+  const Eigen::Isometry3d X_true = truePose();
+  const Eigen::Vector3d seen_part = seen.position_W + seen.q_WO.toRotationMatrix() * p.center;
+  const Eigen::Vector3d err_O = X_true.rotation().transpose() * (seen_part - X_true * p.center);
+  physics::GraspTrial trial;
+  trial.ori = seen.pose.ori;
+  trial.part = part;
+  trial.roll = roll;
+  trial.offset_m = Eigen::Vector2d(err_O.dot(p.right), err_O.dot(p.up));
+  auto grasp_scene = physics::makeScene(scene_->engine(), physics::makeSceneSpec(object_, learner_),
+                                        learner_.engine_settings);
+  const physics::GraspResult g =
+      physics::runGraspTrial(*grasp_scene, object_.dims, parts, trial, learner_.grasp);
+  if (!g.success()) {
+    // a failed lift leaves the object where it was, disturbed by the fingers at most
+    settle();
+    return false;
+  }
+  place(place_pose);
+  return true;
+}
+
+}  // namespace pushgrasp::exec

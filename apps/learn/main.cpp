@@ -1,0 +1,520 @@
+// pushgrasp-learn: learns push and grasp transition models of the object classes from simulated
+// trials in Bullet or ODE (paper sections III-A2, III-A3, V-A), and inspects, compares and merges
+// model files.
+
+#include "compare.hpp"
+#include "model_store.hpp"
+#include "serve.hpp"
+#include "pushgrasp/messaging/bus.hpp"
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/util.hpp"
+#include "pushgrasp/physics/runner.hpp"
+#include "pushgrasp/physics/settings.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pg = pushgrasp;
+using nlohmann::json;
+
+namespace {
+
+struct Common {
+  std::string config;
+  std::uint64_t seed = 1;
+  bool json = false;
+  bool quiet = false;
+};
+
+struct LearnArgs {
+  std::string cls, dims, engine, out, shard = "0/1";
+  int trials = 0, threads = 1;
+};
+
+void addCommon(CLI::App* c, Common& common, bool seed) {
+  c->add_option("--config", common.config, "top-level config file (default: $PUSHGRASP_CONFIG or config/pushgrasp.yaml)");
+  if (seed) c->add_option("--seed", common.seed, "random seed: same seed -> same model, bit for bit");
+  c->add_flag("--json", common.json, "print the result as JSON on stdout");
+  c->add_flag("--quiet", common.quiet, "no progress bar");
+}
+
+void addLearn(CLI::App* c, LearnArgs& a) {
+  c->add_option("--class", a.cls, "object class SSS..LLL (the example object of config/objects.yaml)");
+  c->add_option("--dims", a.dims, "object box sides in metres, e.g. 0.03,0.03,0.10 (mass, friction: its class' object)");
+  c->add_option("--engine", a.engine, "physics engine: bullet | ode (default: learner.engine)");
+  c->add_option("--trials", a.trials, "trials per row (default: from config/learner.yaml)")->check(CLI::PositiveNumber);
+  c->add_option("--threads", a.threads, "worker threads (the result does not depend on it)")->check(CLI::PositiveNumber);
+  c->add_option("--shard", a.shard, "K/N: run only trials i with i mod N == K (join the parts with merge)");
+  c->add_option("--out", a.out, "output model file (default: <model_dir>/<CLASS>-<engine>-push|grasp.pgmodel)");
+}
+
+struct Loaded {
+  pg::core::Config cfg;
+  pg::physics::LearnerConfig learner;
+};
+
+Loaded loadAll(const Common& common) {
+  Loaded l;
+  l.cfg = pg::core::loadConfig(common.config.empty() ? pg::core::defaultConfigPath() : std::filesystem::path(common.config));
+  l.learner = pg::physics::loadLearnerConfig(l.cfg.learner_file);
+  return l;
+}
+
+pg::core::ObjectSpec resolveObject(const Loaded& l, const LearnArgs& a) {
+  if (a.cls.empty() == a.dims.empty()) throw std::invalid_argument("give exactly one of --class NAME and --dims X,Y,Z");
+  if (!a.cls.empty()) return l.cfg.object(pg::core::classFromName(a.cls));
+  const auto v = pg::core::parseNumbers(a.dims, "--dims");
+  if (v.size() != 3) throw std::invalid_argument("--dims: expected three sides X,Y,Z in metres, got '" + a.dims + "'");
+  pg::core::ObjectSpec s = l.cfg.object(pg::core::classify(pg::core::canonicalDims(v[0], v[1], v[2]), l.cfg.table.D_m));
+  s.dims = pg::core::canonicalDims(v[0], v[1], v[2]);
+  s.name = "custom";
+  return s;
+}
+
+pg::physics::RunOptions runOptions(const Common& common, const LearnArgs& a) {
+  pg::physics::RunOptions o;
+  o.seed = common.seed;
+  o.threads = a.threads;
+  o.shard = pg::core::parseShard(a.shard);
+  o.trials = a.trials;
+  return o;
+}
+
+std::int64_t nowUtime() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string engineOf(const Loaded& l, const LearnArgs& a) { return a.engine.empty() ? l.learner.engine : a.engine; }
+
+json statsJson(const pg::physics::RunStats& s) {
+  return {{"trials", s.trials}, {"counted", s.counted}, {"toppled", s.toppled}, {"fell_off", s.fell_off},
+          {"unsettled", s.unsettled}, {"successes", s.successes}, {"infeasible", s.infeasible},
+          {"seconds", s.seconds}, {"trials_per_s", s.seconds > 0 ? double(s.trials) / s.seconds : 0.0}};
+}
+
+std::filesystem::path defaultOut(const Loaded& l, const pg::core::ObjectSpec& obj, const std::string& engine,
+                                 const std::string& kind, const pg::core::Shard& shard) {
+  std::string name = pg::core::className(obj.cls) + "-" + engine + "-" + kind;
+  if (shard.n > 1) name += "-" + std::to_string(shard.k) + "of" + std::to_string(shard.n);
+  return l.cfg.model_dir / (name + ".pgmodel");
+}
+
+pg::learning::PushModel runPush(const Loaded& l, const pg::core::ObjectSpec& obj, pg::physics::Engine engine,
+                                pg::physics::RunOptions opt, bool quiet, pg::physics::RunStats& stats) {
+  pg::core::Progress progress("push " + pg::core::className(obj.cls) + " " + pg::physics::engineName(engine),
+                              pg::physics::pushTrialCount(obj, l.cfg.table, l.learner, opt), !quiet);
+  opt.progress = [&](std::int64_t n) { progress.advance(n); };
+  auto model = pg::physics::learnPushModel(obj, l.cfg.table, l.learner, engine, opt, &stats);
+  progress.finish();
+  model.provenance.created_utime = nowUtime();
+  return model;
+}
+
+pg::learning::GraspModel runGrasp(const Loaded& l, const pg::core::ObjectSpec& obj, pg::physics::Engine engine,
+                                  pg::physics::RunOptions opt, bool quiet, pg::physics::RunStats& stats) {
+  pg::core::Progress progress("grasp " + pg::core::className(obj.cls) + " " + pg::physics::engineName(engine),
+                              pg::physics::graspTrialCount(obj, l.cfg.table, l.learner, opt), !quiet);
+  opt.progress = [&](std::int64_t n) { progress.advance(n); };
+  auto model = pg::physics::learnGraspModel(obj, l.cfg.table, l.learner, engine, opt, &stats);
+  progress.finish();
+  model.provenance.created_utime = nowUtime();
+  return model;
+}
+
+int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
+  const Loaded l = loadAll(common);
+  const auto obj = resolveObject(l, a);
+  const std::string engine_name = engineOf(l, a);
+  const auto engine = pg::physics::engineFromName(engine_name);
+  const auto opt = runOptions(common, a);
+  const auto out = a.out.empty() ? defaultOut(l, obj, engine_name, push ? "push" : "grasp", opt.shard)
+                                 : std::filesystem::path(a.out);
+  pg::physics::RunStats stats;
+  if (push) {
+    const auto model = runPush(l, obj, engine, opt, common.quiet, stats);
+    pg::learn::store::savePushModel(out, model);
+  } else {
+    const auto model = runGrasp(l, obj, engine, opt, common.quiet, stats);
+    pg::learn::store::saveGraspModel(out, model);
+  }
+  json j = statsJson(stats);
+  j["class"] = pg::core::className(obj.cls);
+  j["engine"] = engine_name;
+  j["out"] = out.string();
+  if (common.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s %s model of %s (%s): %lld trials (%lld counted) in %.2f s, %.0f trials/s -> %s\n",
+                engine_name.c_str(), push ? "push" : "grasp", obj.name.c_str(), pg::core::className(obj.cls).c_str(),
+                static_cast<long long>(stats.trials), static_cast<long long>(stats.counted), stats.seconds,
+                j["trials_per_s"].get<double>(), out.string().c_str());
+    if (push)
+      std::printf("  toppled %lld, fell off %lld, unsettled %lld\n", static_cast<long long>(stats.toppled),
+                  static_cast<long long>(stats.fell_off), static_cast<long long>(stats.unsettled));
+    else
+      std::printf("  successes %lld, infeasible %lld\n", static_cast<long long>(stats.successes),
+                  static_cast<long long>(stats.infeasible));
+  }
+  return 0;
+}
+
+int cmdAll(const Common& common, const LearnArgs& a, const std::string& out_dir,
+           const std::vector<std::string>& only) {
+  const Loaded l = loadAll(common);
+  const std::string engine_name = engineOf(l, a);
+  const auto engine = pg::physics::engineFromName(engine_name);
+  const auto opt = runOptions(common, a);
+  const std::filesystem::path dir = out_dir.empty() ? l.cfg.model_dir : std::filesystem::path(out_dir);
+  json rows = json::array();
+  for (const std::string& c : only) (void)pg::core::classFromName(c);  // validates
+  for (const auto& obj : l.cfg.objects) {
+    if (!only.empty() && std::find(only.begin(), only.end(), pg::core::className(obj.cls)) == only.end()) continue;
+    pg::physics::RunStats ps, gs;
+    const auto push = runPush(l, obj, engine, opt, common.quiet, ps);
+    const auto grasp = runGrasp(l, obj, engine, opt, common.quiet, gs);
+    std::string name = pg::core::className(obj.cls);
+    if (opt.shard.n > 1) name += "-" + std::to_string(opt.shard.k) + "of" + std::to_string(opt.shard.n);
+    const auto file = dir / (name + ".pgmodel");
+    pg::learn::store::saveModels(file, &push, &grasp);
+    rows.push_back({{"class", pg::core::className(obj.cls)}, {"push", statsJson(ps)}, {"grasp", statsJson(gs)},
+                    {"out", file.string()}});
+    if (!common.json)
+      std::printf("%s: push %lld trials %.2f s, grasp %lld trials %.2f s -> %s\n", pg::core::className(obj.cls).c_str(),
+                  static_cast<long long>(ps.trials), ps.seconds, static_cast<long long>(gs.trials), gs.seconds,
+                  file.string().c_str());
+  }
+  if (common.json) std::cout << json{{"engine", engine_name}, {"classes", rows}}.dump(2) << "\n";
+  return 0;
+}
+
+// "ORI,PART"
+std::pair<int, int> parseRow(const std::string& text) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw std::invalid_argument("--row: expected ORI,PART, got '" + text + "'");
+  const int ori = pg::core::parseOrientation(text.substr(0, comma));
+  const auto v = pg::core::parseNumbers(text.substr(comma + 1), "--row part");
+  if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 0)
+    throw std::invalid_argument("--row: part must be a non-negative integer, got '" + text + "'");
+  return {ori, int(v[0])};
+}
+
+json provenanceJson(const pg::learning::ModelProvenance& p) {
+  return {{"engine", p.engine}, {"config_hash", p.config_hash}, {"seed", p.seed},
+          {"created_utime", p.created_utime}, {"shard", std::to_string(p.shard_k) + "/" + std::to_string(p.shard_n)}};
+}
+
+int cmdInfo(const Common& common, const std::string& file, const std::string& row, int top) {
+  const auto sections = pg::learn::store::modelSections(file);
+  json j = {{"file", file}};
+  std::ostringstream text;
+  std::optional<pg::learning::PushModel> push;
+  if (sections.push) {
+    push = pg::learn::store::loadPushModel(file);
+    const auto& m = *push;
+    int rows = 0, observed = 0;
+    double trials = 0;
+    for (int c = 0; c < pg::learning::kCanonical; ++c)
+      for (int p = 0; p < m.parts(); ++p) {
+        if (m.pushable(12 * c, p)) ++rows;
+        if (m.trials(12 * c, p) > 0) ++observed;
+        trials += m.trials(12 * c, p);
+      }
+    const auto d = m.dims();
+    j["push"] = {{"class", pg::core::className(m.objectClass())}, {"dims_m", {d.x, d.y, d.z}}, {"parts", m.parts()},
+                 {"pushable_rows", rows}, {"observed_rows", observed}, {"trials", trials},
+                 {"prior_alpha", m.priorAlpha()}, {"provenance", provenanceJson(m.provenance)}};
+    text << "push model: class " << pg::core::className(m.objectClass()) << ", dims " << d.x << " x " << d.y << " x "
+         << d.z << " m, " << m.parts() << " parts\n  rows: " << observed << " observed of " << rows
+         << " pushable (canonical), " << trials << " trials, prior alpha " << m.priorAlpha() << "\n  provenance: engine "
+         << m.provenance.engine << ", seed " << m.provenance.seed << ", config " << m.provenance.config_hash << ", shard "
+         << m.provenance.shard_k << "/" << m.provenance.shard_n << "\n";
+  }
+  if (sections.grasp) {
+    const auto g = pg::learn::store::loadGraspModel(file);
+    double trials = 0, succ = 0;
+    for (int c = 0; c < pg::learning::kCanonical; ++c)
+      for (int p = 0; p < g.parts(); ++p)
+        for (int r = 0; r < 4; ++r) {
+          trials += g.trials(12 * c, p, r);
+          succ += g.successes(c, p, r);
+        }
+    j["grasp"] = {{"parts", g.parts()}, {"trials", trials}, {"successes", succ},
+                  {"provenance", provenanceJson(g.provenance)}};
+    text << "grasp model: " << g.parts() << " parts, " << trials << " trials, " << succ << " successes, engine "
+         << g.provenance.engine << "\n";
+  }
+  if (!row.empty()) {
+    if (!push) throw std::invalid_argument(file + ": has no push model for --row");
+    const auto [ori, part] = parseRow(row);
+    if (part >= push->parts())
+      throw std::invalid_argument("--row: part " + std::to_string(part) + " out of range 0.." + std::to_string(push->parts() - 1));
+    const int c = pg::core::canonicalOf(ori) / 12;
+    struct Entry {
+      int cell, o;
+      double n, p;
+    };
+    std::vector<Entry> entries;
+    for (int o = 0; o < pg::learning::kOutcomes; ++o) {
+      const double n = push->count(c, part, o);
+      const int cell = o / pg::core::kNumOrientations, oo = o % pg::core::kNumOrientations;
+      if (n > 0) entries.push_back({cell, oo, n, push->probability(ori, part, cell, oo)});
+    }
+    std::stable_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) { return x.n > y.n; });
+    const double L = push->trials(ori, part);
+    json outs = json::array();
+    text << "row ori " << ori << ", part " << part << (push->pushable(ori, part) ? "" : " (not pushable)") << ": " << L
+         << " trials, entropy " << push->entropy(ori, part) << " nats\n";
+    char line[160];
+    std::snprintf(line, sizeof line, "  %4s %4s %9s %6s %8s %8s\n", "cell", "ori", "world_ori", "count", "freq", "p");
+    text << line;
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const auto& e = entries[i];
+      const int world = pg::core::rotateYaw(e.o, pg::core::yawStep(ori));
+      outs.push_back({{"cell", e.cell}, {"ori", e.o}, {"world_ori", world}, {"count", e.n}, {"p", e.p}});
+      if (int(i) < top) {
+        std::snprintf(line, sizeof line, "  %4d %4d %9d %6.0f %8.3f %8.3f\n", e.cell, e.o, world, e.n, L > 0 ? e.n / L : 0.0, e.p);
+        text << line;
+      }
+    }
+    j["row"] = {{"ori", ori}, {"part", part}, {"trials", L}, {"entropy", push->entropy(ori, part)}, {"outcomes", outs}};
+  }
+  if (common.json) std::cout << j.dump(2) << "\n";
+  else std::cout << text.str();
+  return 0;
+}
+
+json comparisonJson(const pg::learn::Comparison& c) {
+  json rows = json::array();
+  for (const auto& r : c.rows)
+    rows.push_back({{"ori", r.ori}, {"part", r.part}, {"tv", r.tv}, {"modal_agree", r.modal_agree},
+                    {"modal_a", {{"cell", r.modal_a / 72}, {"ori", r.modal_a % 72}}},
+                    {"modal_b", {{"cell", r.modal_b / 72}, {"ori", r.modal_b % 72}}},
+                    {"trials_a", r.trials_a}, {"trials_b", r.trials_b}});
+  return {{"rows", rows}, {"modal_agreement", c.modal_agreement}, {"mean_tv", c.mean_tv}};
+}
+
+int cmdCompare(const Common& common, const std::string& a, const std::string& b) {
+  const auto ma = pg::learn::store::loadPushModel(a), mb = pg::learn::store::loadPushModel(b);
+  const auto c = pg::learn::comparePushModels(ma, mb);
+  if (common.json) {
+    std::cout << comparisonJson(c).dump(2) << "\n";
+  } else {
+    std::printf("%-5s %-5s %-7s %-6s\n", "ori", "part", "tv", "modal");
+    for (const auto& r : c.rows)
+      std::printf("%-5d %-5d %-7.3f %s\n", r.ori, r.part, r.tv, r.modal_agree ? "agree" : "differ");
+    std::printf("rows %zu, modal agreement %.3f, mean TV %.3f\n", c.rows.size(), c.modal_agreement, c.mean_tv);
+  }
+  return 0;
+}
+
+int cmdMerge(const Common& common, const std::string& out, const std::vector<std::string>& inputs) {
+  if (inputs.empty()) throw std::invalid_argument("merge: give the input files");
+  std::optional<pg::learning::PushModel> push;
+  std::optional<pg::learning::GraspModel> grasp;
+  for (const auto& f : inputs) {
+    const auto s = pg::learn::store::modelSections(f);
+    if (s.push) {
+      auto m = pg::learn::store::loadPushModel(f);
+      if (push) push->merge(m);
+      else push = std::move(m);
+    }
+    if (s.grasp) {
+      auto m = pg::learn::store::loadGraspModel(f);
+      if (grasp) grasp->merge(m);
+      else grasp = std::move(m);
+    }
+  }
+  if (push) push->provenance.shard_k = 0, push->provenance.shard_n = 1;
+  if (grasp) grasp->provenance.shard_k = 0, grasp->provenance.shard_n = 1;
+  pg::learn::store::saveModels(out, push ? &*push : nullptr, grasp ? &*grasp : nullptr);
+  if (common.json) std::cout << json{{"out", out}, {"inputs", inputs.size()}, {"push", bool(push)}, {"grasp", bool(grasp)}}.dump(2) << "\n";
+  else std::printf("merged %zu files -> %s\n", inputs.size(), out.c_str());
+  return 0;
+}
+
+int cmdBench(const Common& common, int threads, int trials, bool all_classes) {
+  const Loaded l = loadAll(common);
+  const auto& ssl = l.cfg.object(pg::core::ObjectClass::SSL);
+  pg::physics::RunOptions opt;
+  opt.seed = common.seed;
+  opt.threads = threads;
+  opt.trials = trials;
+  json engines = json::array();
+  std::vector<pg::learning::PushModel> models;
+  for (const auto engine : {pg::physics::Engine::Bullet, pg::physics::Engine::Ode}) {
+    pg::physics::RunStats st;
+    models.push_back(runPush(l, ssl, engine, opt, common.quiet, st));
+    json e = {{"name", pg::physics::engineName(engine)}, {"trials_per_s", double(st.trials) / st.seconds},
+              {"ssl_push_seconds", st.seconds}, {"ssl_trials", st.trials}};
+    if (all_classes) {
+      double seconds = 0;
+      std::int64_t n = 0;
+      for (const auto& obj : l.cfg.objects) {
+        pg::physics::RunStats s;
+        runPush(l, obj, engine, opt, common.quiet, s);
+        seconds += s.seconds;
+        n += s.trials;
+      }
+      e["all_classes_seconds"] = seconds;
+      e["all_classes_trials"] = n;
+    } else {
+      e["all_classes_seconds"] = nullptr;
+    }
+    engines.push_back(e);
+  }
+  const auto c = pg::learn::comparePushModels(models[0], models[1]);
+  json j = {{"engines", engines}, {"modal_agreement", c.modal_agreement}, {"mean_tv", c.mean_tv},
+            {"threads", threads}, {"rows", c.rows.size()}};
+  if (common.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%-8s %12s %16s %20s\n", "engine", "trials/s", "SSL push [s]", "all classes [s]");
+    for (const auto& e : engines) {
+      std::string all = e["all_classes_seconds"].is_null() ? "-" : std::to_string(e["all_classes_seconds"].get<double>());
+      std::printf("%-8s %12.0f %16.2f %20s\n", e["name"].get<std::string>().c_str(), e["trials_per_s"].get<double>(),
+                  e["ssl_push_seconds"].get<double>(), all.c_str());
+    }
+    std::printf("Bullet vs ODE on SSL: %zu rows, modal agreement %.3f, mean TV %.3f (threads %d; targets: SSL <= 5 s, >= 500 trials/s)\n",
+                c.rows.size(), c.modal_agreement, c.mean_tv, threads);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return pg::core::guardedMain([&]() -> int {
+    CLI::App app{"pushgrasp-learn: learn push and grasp transition models of the object classes from Bullet or ODE "
+                 "simulations (paper sections III-A2, III-A3, V-A)"};
+    app.require_subcommand(1);
+    app.footer(
+        "Examples:\n"
+        "  pushgrasp-learn push --class SSL --engine bullet --threads 2\n"
+        "  pushgrasp-learn push --dims 0.03,0.03,0.10 --engine ode --trials 100 --out ssl-ode.pgmodel\n"
+        "  pushgrasp-learn grasp --class SSL --engine bullet\n"
+        "  pushgrasp-learn all --engine bullet --threads 2\n"
+        "  pushgrasp-learn push --class SSL --shard 0/2 --out a.pgmodel   # on one machine ...\n"
+        "  pushgrasp-learn push --class SSL --shard 1/2 --out b.pgmodel   # ... and another\n"
+        "  pushgrasp-learn merge --out ssl.pgmodel a.pgmodel b.pgmodel\n"
+        "  pushgrasp-learn info ssl.pgmodel --row 36,0                    # the row of the paper's fig. 6\n"
+        "  pushgrasp-learn compare ssl-bullet.pgmodel ssl-ode.pgmodel --json\n"
+        "  pushgrasp-learn bench --json");
+    Common common;
+    LearnArgs la;
+
+    auto* push = app.add_subcommand("push", "learn the push model of one class (six canonical orientations x pushable parts)");
+    addCommon(push, common, true);
+    addLearn(push, la);
+    push->footer("Example: pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel");
+
+    auto* grasp = app.add_subcommand("grasp", "learn the grasp model of one class (orientations x parts x 4 rolls)");
+    addCommon(grasp, common, true);
+    addLearn(grasp, la);
+    grasp->footer("Example: pushgrasp-learn grasp --class SSL --engine bullet --trials 20");
+
+    std::string out_dir;
+    auto* all = app.add_subcommand("all", "learn push and grasp models of all ten classes of config/objects.yaml");
+    addCommon(all, common, true);
+    all->add_option("--engine", la.engine, "physics engine: bullet | ode");
+    all->add_option("--trials", la.trials, "trials per row")->check(CLI::PositiveNumber);
+    all->add_option("--threads", la.threads, "worker threads")->check(CLI::PositiveNumber);
+    all->add_option("--shard", la.shard, "K/N: this machine's part of every class");
+    all->add_option("--out-dir", out_dir, "folder for <CLASS>.pgmodel (default: <model_dir>)");
+    std::vector<std::string> all_only;
+    all->add_option("--class", all_only, "only these classes (repeat the option)");
+    all->footer("Example: pushgrasp-learn all --engine ode --threads 2 --out-dir models/");
+
+    std::string info_file, info_row;
+    int top = 20;
+    auto* info = app.add_subcommand("info", "describe a model file; --row ORI,PART prints one push row as a table");
+    addCommon(info, common, false);
+    info->add_option("file", info_file, "model file")->required();
+    info->add_option("--row", info_row, "ORI,PART: push row (ORI 0..71 or alpha:beta:gamma in degrees)");
+    info->add_option("--top", top, "rows of the table to print")->check(CLI::PositiveNumber);
+    info->footer("Example: pushgrasp-learn info SSL-bullet-push.pgmodel --row 36,0");
+
+    std::string ca, cb;
+    auto* compare = app.add_subcommand("compare", "Bullet vs ODE: per-row total variation and modal agreement");
+    addCommon(compare, common, false);
+    compare->add_option("a", ca, "first model file")->required();
+    compare->add_option("b", cb, "second model file")->required();
+    compare->footer("Example: pushgrasp-learn compare SSL-bullet-push.pgmodel SSL-ode-push.pgmodel --json\n"
+                    "JSON: {\"rows\": [{ori, part, tv, modal_agree, ...}], \"modal_agreement\", \"mean_tv\"}");
+
+    std::string merge_out;
+    std::vector<std::string> merge_in;
+    auto* merge = app.add_subcommand("merge", "join shard files (counts add up to the one-machine model)");
+    addCommon(merge, common, false);
+    merge->add_option("--out", merge_out, "merged model file")->required();
+    merge->add_option("inputs", merge_in, "shard model files")->required();
+    merge->footer("Example: pushgrasp-learn merge --out SSL.pgmodel SSL-0of2.pgmodel SSL-1of2.pgmodel");
+
+    int bench_threads = 2, bench_trials = 0;
+    bool bench_no_all = false;
+    auto* bench = app.add_subcommand("bench", "speed of both engines: trials/s, SSL push model time, all classes, agreement");
+    addCommon(bench, common, true);
+    bench->add_option("--threads", bench_threads, "threads (default 2)")->check(CLI::PositiveNumber);
+    bench->add_option("--trials", bench_trials, "trials per row (default: config)")->check(CLI::PositiveNumber);
+    bench->add_flag("--no-all", bench_no_all, "skip timing all ten classes");
+    bench->footer("Example: pushgrasp-learn bench --json\n"
+                  "JSON: {\"engines\": [{name, trials_per_s, ssl_push_seconds, all_classes_seconds}], "
+                  "\"modal_agreement\", \"mean_tv\"}\nTargets: SSL push model <= 5 s per engine on 2 cores; >= 500 push trials/s");
+
+    std::vector<std::string> serve_models;
+    std::string serve_out_dir, serve_url = pg::messaging::defaultLcmUrl();
+    auto* serve = app.add_subcommand("serve", "learn from experience: PUSHGRASP_ACTION_OUTCOME updates the models, "
+                                              "each update is saved and published on PUSHGRASP_MODEL");
+    addCommon(serve, common, false);
+    serve->add_option("--model", serve_models, "model files to serve (default: every <model_dir>/<CLASS>.pgmodel)");
+    serve->add_option("--out-dir", serve_out_dir, "save updated models here (default: in place)");
+    serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
+    serve->footer("Example: pushgrasp-learn serve --model build/data/models/SSL.pgmodel --out-dir build/data/live");
+
+    std::string exp_file, exp_model, exp_out;
+    auto* experience = app.add_subcommand("experience", "rebuild a model from a base model and an executor's experience file");
+    addCommon(experience, common, false);
+    experience->add_option("file", exp_file, "experience file (LCM log of PUSHGRASP_ACTION_OUTCOME)")->required();
+    experience->add_option("--model", exp_model, "base model file")->required();
+    experience->add_option("--out", exp_out, "output model file")->required();
+    experience->footer("Example: pushgrasp-learn experience build/data/experience.lcmlog --model SSL.pgmodel --out SSL-exp.pgmodel");
+
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      throw std::invalid_argument(e.what());
+    }
+    if (*push) return cmdLearn(common, la, true);
+    if (*grasp) return cmdLearn(common, la, false);
+    if (*all) return cmdAll(common, la, out_dir, all_only);
+    if (*info) return cmdInfo(common, info_file, info_row, top);
+    if (*compare) return cmdCompare(common, ca, cb);
+    if (*merge) return cmdMerge(common, merge_out, merge_in);
+    if (*bench) return cmdBench(common, bench_threads, bench_trials, !bench_no_all);
+    if (*serve) {
+      std::vector<std::filesystem::path> files(serve_models.begin(), serve_models.end());
+      if (files.empty()) {
+        const pg::core::Config cfg = pg::core::loadConfig(common.config.empty() ? pg::core::defaultConfigPath() : std::filesystem::path(common.config));
+        for (const auto& obj : cfg.objects) {
+          const auto f = cfg.model_dir / (pg::core::className(obj.cls) + ".pgmodel");
+          if (std::filesystem::exists(f)) files.push_back(f);
+        }
+      }
+      return pg::learn::serveModels(files, serve_out_dir, serve_url);
+    }
+    if (*experience) return pg::learn::rebuildFromExperience(exp_file, exp_model, exp_out);
+    return 2;
+  });
+}

@@ -1,0 +1,135 @@
+// pushgrasp-learn serve: learning from experience (paper section III-B) as a service.
+#include "serve.hpp"
+
+#include "pushgrasp/action_outcome_t.hpp"
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/util.hpp"
+#include "pushgrasp/messaging/bus.hpp"
+#include "pushgrasp/messaging/channels.hpp"
+#include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/transition_model_t.hpp"
+
+#include <lcm/eventlog.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <map>
+
+namespace pushgrasp::learn {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ClassModel {
+  fs::path in, out;
+  learning::PushModel push;
+  std::optional<learning::GraspModel> grasp;
+};
+
+}  // namespace
+
+void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m) {
+  const std::string t = "action_outcome_t";
+  const core::ObjectDims dims = core::canonicalDims(m.dims[0], m.dims[1], m.dims[2]);
+  const core::ObjectDims& md = push.dims();
+  if (std::abs(dims.x - md.x) > 1e-6 || std::abs(dims.y - md.y) > 1e-6 || std::abs(dims.z - md.z) > 1e-6)
+    throw std::invalid_argument(t + ".dims: not the model's object");
+  if (m.ori < 0 || m.ori >= core::kNumOrientations)
+    throw std::invalid_argument(t + ".ori: " + std::to_string(m.ori) + " is outside 0..71");
+  if (m.part < 0 || m.part >= push.parts())
+    throw std::invalid_argument(t + ".part: " + std::to_string(m.part) + " is outside 0.." + std::to_string(push.parts() - 1));
+  if (m.kind == 0) {
+    if (m.cell < 0 || m.cell >= core::kGridCells)
+      throw std::invalid_argument(t + ".cell: " + std::to_string(m.cell) + " is outside 0..8");
+    if (m.outcome_ori < 0 || m.outcome_ori >= core::kNumOrientations)
+      throw std::invalid_argument(t + ".outcome_ori: " + std::to_string(m.outcome_ori) + " is outside 0..71");
+    if (!push.pushable(m.ori, m.part))
+      throw std::invalid_argument(t + ": part " + std::to_string(m.part) + " cannot be pushed in orientation " +
+                                  std::to_string(m.ori));
+    push.add(m.ori, m.part, m.cell, m.outcome_ori, 1.0);
+  } else if (m.kind == 1) {
+    if (!grasp) throw std::invalid_argument(t + ": a grasp outcome, but the model has no grasp section");
+    if (m.gripper_roll < 0 || m.gripper_roll > 3)
+      throw std::invalid_argument(t + ".gripper_roll: " + std::to_string(m.gripper_roll) + " is outside 0..3");
+    grasp->add(m.ori, m.part, m.gripper_roll, m.success, 1.0);
+  } else {
+    throw std::invalid_argument(t + ".kind: " + std::to_string(m.kind) + " (0 push, 1 grasp)");
+  }
+}
+
+int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, const std::string& lcm_url) {
+  std::map<core::ObjectClass, ClassModel> by_class;
+  for (const fs::path& f : models) {
+    ClassModel cm{f, out_dir.empty() ? f : out_dir / f.filename(), messaging::loadPushModel(f), std::nullopt};
+    try {
+      cm.grasp = messaging::loadGraspModel(f);
+    } catch (const std::invalid_argument&) {
+    }
+    const core::ObjectClass cls = cm.push.objectClass();
+    by_class.emplace(cls, std::move(cm));
+  }
+  if (by_class.empty()) throw std::invalid_argument("no model to serve (give --model FILE)");
+  messaging::Bus bus(lcm_url);
+  messaging::Heartbeat heartbeat(bus, "pushgrasp-learn");
+  messaging::installStopHandlers();
+  const auto publish = [&](const ClassModel& cm) {
+    pushgrasp::transition_model_t msg = messaging::toMsg(&cm.push, cm.grasp ? &*cm.grasp : nullptr);
+    msg.utime = messaging::nowUtime();
+    bus.publish(messaging::kChannelModel, msg);
+  };
+  bus.subscribe<pushgrasp::action_outcome_t>(messaging::kChannelActionOutcome, [&](const pushgrasp::action_outcome_t& m) {
+    const core::ObjectClass cls = core::classFromName(m.class_name);
+    auto it = by_class.find(cls);
+    if (it == by_class.end()) throw std::invalid_argument("no model of class " + m.class_name + " is served here");
+    ClassModel& cm = it->second;
+    applyOutcome(cm.push, cm.grasp ? &*cm.grasp : nullptr, m);
+    cm.push.provenance.created_utime = messaging::nowUtime();
+    messaging::saveModels(cm.out, &cm.push, cm.grasp ? &*cm.grasp : nullptr);
+    publish(cm);
+    spdlog::info("learned from task {} action {} ({} part {} ori {}): L_P now {}", m.task_id, m.action_index,
+                 m.kind == 0 ? "push" : "grasp", m.part, m.ori, cm.push.trials(m.ori, m.part));
+  });
+  spdlog::info("pushgrasp-learn serving {} model(s) on {}", by_class.size(), bus.url());
+  for (auto& [cls, cm] : by_class) publish(cm);  // a planner that starts first gets them too
+  while (!messaging::stopRequested()) {
+    heartbeat.tick("idle");
+    bus.handle(100);
+  }
+  heartbeat.tick("stopping", true);
+  return 0;
+}
+
+int rebuildFromExperience(const fs::path& experience, const fs::path& base_model, const fs::path& out) {
+  learning::PushModel push = messaging::loadPushModel(base_model);
+  std::optional<learning::GraspModel> grasp;
+  try {
+    grasp = messaging::loadGraspModel(base_model);
+  } catch (const std::invalid_argument&) {
+  }
+  lcm_eventlog_t* log = lcm_eventlog_create(experience.c_str(), "r");
+  if (!log) throw std::invalid_argument("cannot read the experience file " + experience.string());
+  int used = 0, skipped = 0;
+  while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
+    pushgrasp::action_outcome_t m;
+    bool ok = std::string(ev->channel) == messaging::kChannelActionOutcome &&
+              m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+    if (ok) {
+      try {
+        applyOutcome(push, grasp ? &*grasp : nullptr, m);
+        ++used;
+      } catch (const std::invalid_argument& e) {
+        ok = false;
+      }
+    }
+    if (!ok) ++skipped;
+    lcm_eventlog_free_event(ev);
+  }
+  lcm_eventlog_destroy(log);
+  push.provenance.engine += "+experience";
+  messaging::saveModels(out, &push, grasp ? &*grasp : nullptr);
+  std::printf("%d outcomes learned, %d skipped -> %s\n", used, skipped, out.c_str());
+  return 0;
+}
+
+}  // namespace pushgrasp::learn

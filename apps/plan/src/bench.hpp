@@ -1,0 +1,30 @@
+#pragma once
+// `pushgrasp-plan bench`: the paper's table IV (section V-C) for our planner with the paper's
+// action rule and ours, and OMPL's control::RRT on the same model, per map.
+
+#include "resources.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::app {
+
+struct BenchOptions {
+  int runs = 200;
+  std::uint64_t seed = 0;
+  std::vector<std::string> maps{"icub", "ubiquitous"};
+  bool ompl = true;
+  bool progress = true;
+};
+
+/// Runs the benchmark; `icub` uses `icub` resources' map, `ubiquitous` the ubiquitous map over
+/// the same table. Returns {"results": [...]} as issue 5 specifies.
+nlohmann::json runBench(const Resources& icub, const Resources& ubiquitous,
+                        const BenchOptions& options);
+/// The table: each row of table IV, with the paper's numbers beside ours.
+std::string benchTable(const nlohmann::json& results);
+
+}  // namespace pushgrasp::app

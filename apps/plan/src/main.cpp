@@ -1,0 +1,181 @@
+// pushgrasp-plan: push, grasp and mixed planning (paper section IV) from the command line.
+#include "bench.hpp"
+#include "resources.hpp"
+#include "solve.hpp"
+#include "serve.hpp"
+#include "pushgrasp/messaging/bus.hpp"
+
+#include "pushgrasp/core/util.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <iostream>
+#include <stdexcept>
+#include <sstream>
+
+using namespace pushgrasp;
+
+namespace {
+
+void addSources(CLI::App* cmd, app::Sources& s, std::string& dims) {
+  cmd->add_option("--config", s.config_file, "top-level config file")
+      ->default_str(core::defaultConfigPath().string());
+  cmd->add_option("--map", s.map, "reach map file (.pgmap); default: the config's map_file");
+  cmd->add_flag("--ubiquitous", s.ubiquitous,
+                "use the ubiquitous map (every push and grasp reachable, paper fig. 10(b))");
+  cmd->add_option("--model", s.model,
+                  "model file (.pgmodel); default: <model_dir>/<CLASS>.pgmodel from the config");
+  cmd->add_flag("--kinematic-model", s.kinematic,
+                "use the hand-made geometric push model (learning::kinematicPushModel) and a flat "
+                "Beta(1,1) grasp model instead of a learned model file");
+  cmd->add_option("--object", s.object, "object class of table I (SSS ... LLL); its example "
+                                        "object comes from config/objects.yaml")
+      ->default_str("SSL");
+  cmd->add_option("--dims", dims, "box sides a,b,c in metres (instead of --object)");
+  cmd->add_option("--set", s.set, "override a planner parameter, name=value (repeatable), e.g. "
+                                  "--set rule=progress --set time_limit_s=0.5");
+}
+
+void finishSources(app::Sources& s, const std::string& dims) {
+  if (s.config_file.empty()) s.config_file = core::defaultConfigPath();
+  if (!dims.empty()) s.dims = core::parseNumbers(dims, "--dims");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return core::guardedMain([&]() -> int {
+    CLI::App cli{"pushgrasp-plan: plans pushes, grasps and mixed push-grasp actions that take a "
+                 "box from one pose on the table to another (RRT of the paper's algorithms 1-6)."};
+    cli.require_subcommand(1);
+    cli.footer(
+        "Poses are X,Y,ORI: metres in the table frame (a table corner, z up) and an orientation "
+        "index 0-71 (table II) or alpha:beta:gamma in degrees, snapped to the nearest of the 72.\n"
+        "Exit codes: 0 done (plan solved), 1 task failed (no plan within the threshold), 2 bad "
+        "input.\n\nExamples:\n"
+        "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0\n"
+        "  pushgrasp-plan solve --start 0.05,0.05,0 --goal 0.25,0.25,0 --mode mixed --json\n"
+        "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.2,0.1,38 --goal 0.1,0.2,24\n"
+        "  pushgrasp-plan bench --runs 200 --json\n"
+        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 50");
+
+    // solve
+    auto* solve = cli.add_subcommand("solve", "plan one task and print the plan");
+    app::Sources ss;
+    std::string sdims, start, goal, mode = "push", out;
+    std::uint64_t seed = 0;
+    bool json = false;
+    addSources(solve, ss, sdims);
+    solve->add_option("--start", start, "start pose X,Y,ORI")->required();
+    solve->add_option("--goal", goal, "goal pose X,Y,ORI")->required();
+    solve->add_option("--mode", mode, "push | grasp | mixed")->default_str("push");
+    solve->add_option("--seed", seed, "random seed (same seed, same plan)")->default_str("0");
+    solve->add_option("--out", out, "write the plan as an LCM log file (.pgplan)");
+    solve->add_flag("--json", json, "print the plan as JSON");
+    solve->footer(
+        "JSON: {status, actions: [{type, part, gripper_roll, gripper_world_ori, expected: {x, y, "
+        "ori}, probability, ...}], final, distance, targets, tree_nodes, path_nodes, cost, "
+        "success_probability, time_ms}.\nStatus: solved | approximate | failed | invalid.\n\n"
+        "Examples:\n"
+        "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 3\n"
+        "  pushgrasp-plan solve --object SML --start 0.1,0.1,0 --goal 0.2,0.2,6 --mode grasp\n"
+        "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.05,0.05,0 "
+        "--goal 0.25,0.25,0 --mode mixed --json");
+
+    // bench
+    auto* bench = cli.add_subcommand("bench", "the paper's table IV: 2 cases x N runs per "
+                                              "planner, rule and map, with OMPL's control::RRT");
+    app::Sources bs;
+    std::string bdims, maps = "icub,ubiquitous";
+    app::BenchOptions bo;
+    bool bjson = false, no_ompl = false;
+    addSources(bench, bs, bdims);
+    bench->add_option("--runs", bo.runs, "runs per case, planner, rule and map")
+        ->default_str("200")->check(CLI::Range(1, 1000000));
+    bench->add_option("--maps", maps, "comma-separated: icub (the --map file) and/or ubiquitous")
+        ->default_str("icub,ubiquitous");
+    bench->add_option("--seed", bo.seed, "base seed (run i uses seed*1000003+i)")->default_str("0");
+    bench->add_flag("--no-ompl", no_ompl, "skip the OMPL control::RRT baseline");
+    bench->add_flag("--json", bjson, "print {\"results\": [...]} as JSON");
+    bench->footer(
+        "Rows: successes, failures, targets / RRT nodes / path nodes when successful (max, min, "
+        "median), RRT nodes when failed, planning time; beside the paper's numbers.\n"
+        "rule 'ours' is the config's rule when it is not 'paper', else 'progress'.\n\n"
+        "Examples:\n"
+        "  pushgrasp-plan bench\n"
+        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json");
+
+    std::string serve_config, serve_map, serve_url = messaging::defaultLcmUrl();
+    std::vector<std::string> serve_models;
+    auto* serve = cli.add_subcommand("serve", "answer PUSHGRASP_PLAN_REQUEST with PUSHGRASP_PLAN over LCM; maps "
+                                              "and models arriving on LCM replace the loaded ones");
+    serve->add_option("--config", serve_config, "top-level config file");
+    serve->add_option("--map", serve_map, "reach map (default: the config's map_file)");
+    serve->add_option("--model", serve_models, "model files, one per class (default: every <model_dir>/<CLASS>.pgmodel)");
+    serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
+    serve->footer("Example: pushgrasp-plan serve --map build/data/icub.pgmap --model build/data/models/SSL.pgmodel");
+
+    try {
+      cli.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return cli.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+      throw std::invalid_argument(e.what());  // one `error:` line, exit 2
+    }
+
+    if (solve->parsed()) {
+      finishSources(ss, sdims);
+      const auto res = app::loadResources(ss);
+      app::SolveRequest req;
+      req.start = core::parsePose(start);
+      req.goal = core::parsePose(goal);
+      req.mode = app::parseMode(mode);
+      req.seed = seed;
+      const auto plan = app::solveRequest(res, req);
+      if (!out.empty()) app::savePlanFile(out, plan);
+      if (json) std::cout << app::planJson(plan).dump(2) << "\n";
+      else std::cout << app::planText(plan);
+      return plan.status == planning::PlanStatus::Solved ? 0 : 1;
+    }
+    if (serve->parsed()) {
+      const core::Config cfg = core::loadConfig(serve_config.empty() ? core::defaultConfigPath() : std::filesystem::path(serve_config));
+      const auto planner_yaml = core::ConfigReader::load(cfg.planner_file);
+      const planning::PlannerParams params = planning::loadPlannerParams(planner_yaml);
+      const auto obstacles = planner_yaml.has("planner") ? planning::loadObstacles(planner_yaml.child("planner"))
+                                                         : std::vector<planning::Obstacle>{};
+      std::vector<std::filesystem::path> models(serve_models.begin(), serve_models.end());
+      if (models.empty())
+        for (const auto& obj : cfg.objects) {
+          const auto f = cfg.model_dir / (core::className(obj.cls) + ".pgmodel");
+          if (std::filesystem::exists(f)) models.push_back(f);
+        }
+      return plan::servePlans(cfg, params, obstacles, serve_map.empty() ? cfg.map_file : std::filesystem::path(serve_map),
+                              models, serve_url);
+    }
+    if (bench->parsed()) {
+      finishSources(bs, bdims);
+      bo.maps.clear();
+      std::stringstream list(maps);
+      for (std::string m; std::getline(list, m, ',');) {
+        if (m != "icub" && m != "ubiquitous")
+          throw std::invalid_argument("--maps: expected icub and/or ubiquitous, got '" + m + "'");
+        bo.maps.push_back(m);
+      }
+      bo.ompl = !no_ompl;
+      bo.progress = !bjson;
+      app::Sources us = bs;
+      us.ubiquitous = true;
+      const auto ubiq = app::loadResources(us);
+      const bool need_icub =
+          std::find(bo.maps.begin(), bo.maps.end(), "icub") != bo.maps.end();
+      const auto icub = need_icub ? app::loadResources(bs) : ubiq;
+      const auto results = app::runBench(icub, ubiq, bo);
+      std::cout << (bjson ? results.dump(2) + "\n" : app::benchTable(results));
+      return 0;
+    }
+    return 2;
+  });
+}

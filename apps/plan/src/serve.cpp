@@ -1,0 +1,176 @@
+#include "serve.hpp"
+
+#include "pushgrasp/heartbeat_t.hpp"
+#include "pushgrasp/messaging/bus.hpp"
+#include "pushgrasp/messaging/channels.hpp"
+#include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/reach_map_t.hpp"
+#include "pushgrasp/transition_model_t.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+
+namespace pushgrasp::plan {
+namespace fs = std::filesystem;
+
+PlanService::PlanService(core::Config config, planning::PlannerParams params,
+                         std::vector<planning::Obstacle> obstacles)
+    : config_(std::move(config)), params_(params), obstacles_(std::move(obstacles)) {}
+
+void PlanService::setMap(reachability::ReachMap map) {
+  map_ = std::move(map);
+  planners_.clear();
+}
+
+void PlanService::setModels(learning::PushModel push, std::optional<learning::GraspModel> grasp) {
+  const core::ObjectClass cls = push.objectClass();
+  push.prepare();
+  push_.insert_or_assign(cls, std::move(push));
+  if (grasp) grasp_.insert_or_assign(cls, std::move(*grasp));
+  planners_.erase(cls);
+  ++model_updates_;
+}
+
+pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) {
+  pushgrasp::plan_t failed{};
+  failed.utime = messaging::nowUtime();
+  failed.request_id = request.request_id;
+  failed.task_id = request.task_id;
+  failed.seed = request.seed;
+  failed.status = "failed";
+  failed.mode = request.mode == "grasp" || request.mode == "mixed" ? request.mode : "push";
+  failed.start = request.start;
+  failed.goal = request.goal;
+  failed.final_pose = request.start;
+  failed.push_only_cost = failed.grasp_path_cost = -1;
+  try {
+    const core::ObjectSpec object = messaging::fromMsg(request.object);
+    const core::ObjectPose start = messaging::fromMsg(request.start);
+    const core::ObjectPose goal = messaging::fromMsg(request.goal);
+    planning::PlanMode mode;
+    if (request.mode == "push" || request.mode.empty()) mode = planning::PlanMode::Push;
+    else if (request.mode == "grasp") mode = planning::PlanMode::Grasp;
+    else if (request.mode == "mixed") mode = planning::PlanMode::Mixed;
+    else throw std::invalid_argument("mode '" + request.mode + "' (push, grasp or mixed)");
+    if (!map_) throw std::invalid_argument("the planner has no reach map yet");
+    auto pm = push_.find(object.cls);
+    if (pm == push_.end()) throw std::invalid_argument("no model for class " + core::className(object.cls));
+    auto it = planners_.find(object.cls);
+    if (it == planners_.end()) {
+      planning::Problem problem;
+      problem.table = config_.table;
+      problem.push_model = &pm->second;
+      auto gm = grasp_.find(object.cls);
+      problem.grasp_model = gm == grasp_.end() ? nullptr : &gm->second;
+      problem.map = &*map_;
+      problem.obstacles = obstacles_;
+      it = planners_.emplace(object.cls, std::make_unique<planning::Planner>(problem, params_)).first;
+    }
+    if (request.num_obstacles < 0 || request.num_obstacles > 1000 ||
+        static_cast<std::size_t>(request.num_obstacles) != request.obstacles.size())
+      throw std::invalid_argument("num_obstacles " + std::to_string(request.num_obstacles) + " is outside 0..1000");
+    std::unique_ptr<planning::Planner> with_obstacles;
+    if (request.num_obstacles > 0) {
+      // a request's own obstacles: a planner for this request only
+      planning::Problem problem = it->second->problem();
+      for (const pushgrasp::obstacle_t& o : request.obstacles) {
+        for (double v : {o.center[0], o.center[1], o.half_size[0], o.half_size[1], o.yaw, o.height})
+          if (!std::isfinite(v)) throw std::invalid_argument("an obstacle has a non-finite field");
+        if (o.half_size[0] <= 0 || o.half_size[1] <= 0) throw std::invalid_argument("an obstacle has no size");
+        planning::Obstacle ob;
+        ob.center_W = {o.center[0], o.center[1]};
+        ob.half_size = {o.half_size[0], o.half_size[1]};
+        ob.yaw = o.yaw;
+        ob.height_m = o.height;
+        problem.obstacles.push_back(ob);
+      }
+      with_obstacles = std::make_unique<planning::Planner>(problem, params_);
+    }
+    planning::Planner& planner = with_obstacles ? *with_obstacles : *it->second;
+    planner.params() = params_;
+    if (request.rule == "ours") {
+      planner.params().rule = params_.rule == planning::ActionRule::Paper ? planning::ActionRule::Progress : params_.rule;
+      planner.params().goal_once = true;
+    } else if (!request.rule.empty()) {
+      planner.params().rule = planning::parseActionRule(request.rule);
+    }
+    if (request.time_limit < 0 || request.time_limit > 60 || !std::isfinite(request.time_limit))
+      throw std::invalid_argument("time_limit " + std::to_string(request.time_limit) + " s is outside 0..60");
+    if (request.time_limit > 0) planner.params().time_limit_s = request.time_limit;
+    if (request.max_targets < 0 || request.max_targets > 1000000)
+      throw std::invalid_argument("max_targets " + std::to_string(request.max_targets) + " is outside 0..1000000");
+    if (request.max_targets > 0) planner.params().max_targets = request.max_targets;
+    planning::Plan plan = planner.solve(start, goal, mode, static_cast<std::uint64_t>(request.seed));
+    plan.request_id = request.request_id;
+    pushgrasp::plan_t msg = messaging::toMsg(plan);
+    msg.task_id = request.task_id;
+    const learning::PushModel& model = pm->second;
+    for (int c = 0; c < learning::kCanonical; ++c)
+      for (int p = 0; p < model.parts(); ++p) msg.model_trials += model.trials(12 * c, p);
+    return msg;
+  } catch (const std::exception& e) {
+    failed.reason = e.what();
+    return failed;
+  }
+}
+
+int servePlans(const core::Config& config, const planning::PlannerParams& params,
+               const std::vector<planning::Obstacle>& obstacles, const fs::path& map_file,
+               const std::vector<fs::path>& model_files, const std::string& lcm_url) {
+  PlanService service(config, params, obstacles);
+  // files first (LCM has no latched topics), updates over LCM later replace them
+  if (!map_file.empty()) {
+    if (!fs::exists(map_file))
+      throw std::invalid_argument("no map at " + map_file.string() + " (make it with: pushgrasp-reach build)");
+    service.setMap(messaging::loadReachMap(map_file));
+  }
+  for (const fs::path& f : model_files) {
+    std::optional<learning::GraspModel> grasp;
+    try {
+      grasp = messaging::loadGraspModel(f);
+    } catch (const std::invalid_argument&) {
+    }
+    service.setModels(messaging::loadPushModel(f), std::move(grasp));
+  }
+  messaging::Bus bus(lcm_url);
+  messaging::Heartbeat heartbeat(bus, "pushgrasp-plan");
+  messaging::installStopHandlers();
+  std::deque<pushgrasp::plan_request_t> queue;
+  bus.subscribe<pushgrasp::plan_request_t>(messaging::kChannelPlanRequest,
+                                           [&](const pushgrasp::plan_request_t& m) {
+                                             if (queue.size() >= 1000)
+                                               throw std::invalid_argument("request queue full (1000): request " +
+                                                                           std::to_string(m.request_id) + " dropped");
+                                             queue.push_back(m);
+                                           });
+  bus.subscribe<pushgrasp::reach_map_t>(messaging::kChannelReachMap, [&](const pushgrasp::reach_map_t& m) {
+    service.setMap(messaging::fromMsg(m));
+    spdlog::info("reach map swapped in ({} x {} x {} cells, robot {})", m.nx, m.ny, m.nz, m.robot);
+  });
+  bus.subscribe<pushgrasp::transition_model_t>(messaging::kChannelModel, [&](const pushgrasp::transition_model_t& m) {
+    messaging::Models models = messaging::fromMsg(m);
+    if (!models.push) throw std::invalid_argument("a model without a push section");
+    service.setModels(std::move(*models.push), std::move(models.grasp));
+    spdlog::info("model of class {} swapped in (engine {})", m.class_name, m.engine);
+  });
+  spdlog::info("pushgrasp-plan serving on {}", bus.url());
+  while (!messaging::stopRequested()) {
+    heartbeat.tick(queue.empty() ? "idle" : "busy");
+    bus.handle(queue.empty() ? 100 : 0);
+    if (queue.empty()) continue;
+    const pushgrasp::plan_request_t req = queue.front();
+    queue.pop_front();
+    const pushgrasp::plan_t plan = service.answer(req);
+    bus.publish(messaging::kChannelPlan, plan);
+    spdlog::info("request {}: {} ({} actions, {:.1f} ms){}", req.request_id, plan.status, plan.num_actions,
+                 plan.time_ms, plan.reason.empty() ? "" : " - " + plan.reason);
+  }
+  heartbeat.tick("stopping", true);
+  return 0;
+}
+
+}  // namespace pushgrasp::plan

@@ -1,0 +1,49 @@
+#pragma once
+// pushgrasp-plan serve: PUSHGRASP_PLAN_REQUEST -> PUSHGRASP_PLAN over LCM.
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/learning/models.hpp"
+#include "pushgrasp/plan_request_t.hpp"
+#include "pushgrasp/plan_t.hpp"
+#include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/planning/planner.hpp"
+#include "pushgrasp/reachability/reach_map.hpp"
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::plan {
+
+/// The planner's state between requests: the map, the models per class, a Planner per class
+/// (rebuilt when a map or model is swapped in).
+class PlanService {
+ public:
+  PlanService(core::Config config, planning::PlannerParams params, std::vector<planning::Obstacle> obstacles = {});
+  void setMap(reachability::ReachMap map);
+  void setModels(learning::PushModel push, std::optional<learning::GraspModel> grasp);
+  /// Answers a request. Never throws: bad requests give a failed or invalid plan with a reason.
+  pushgrasp::plan_t answer(const pushgrasp::plan_request_t& request);
+  /// The number of models swapped in over LCM (and total observations of the last one).
+  int modelUpdates() const { return model_updates_; }
+
+ private:
+  core::Config config_;
+  planning::PlannerParams params_;
+  std::vector<planning::Obstacle> obstacles_;  // from the config, on every plan
+  std::optional<reachability::ReachMap> map_;
+  std::map<core::ObjectClass, learning::PushModel> push_;
+  std::map<core::ObjectClass, learning::GraspModel> grasp_;
+  std::map<core::ObjectClass, std::unique_ptr<planning::Planner>> planners_;
+  int model_updates_ = -1;
+};
+
+/// Runs the service loop until SIGINT/SIGTERM.
+int servePlans(const core::Config& config, const planning::PlannerParams& params,
+               const std::vector<planning::Obstacle>& obstacles, const std::filesystem::path& map_file, const std::vector<std::filesystem::path>& model_files,
+               const std::string& lcm_url);
+
+}  // namespace pushgrasp::plan

@@ -1,0 +1,51 @@
+#pragma once
+// A captured run (lcm-logger log of every channel) read into per-task records for the report:
+// the task, every plan made for it (the first and the replans), the observed states after each
+// action and the executor's last status.
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/planning/plan.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::report {
+
+struct LoggedStatus {
+  std::string state;    // "accepted", "planning", "executing", "replanning", "reached", "failed"
+  std::string message;
+  int actions_done = 0, actions_planned = 0, replans = 0;
+  core::ObjectPose pose;
+  double distance_m = 0;
+  double planned_probability = 0;
+};
+
+struct LoggedTask {
+  std::int64_t task_id = 0;
+  bool has_task = false;        // the PUSHGRASP_TASK message was in the log
+  core::ObjectSpec object;      // from the task or its first plan request
+  bool has_object = false;
+  core::ObjectPose start, goal;
+  std::string mode, engine;
+  std::vector<planning::Plan> plans;           // in log order
+  std::vector<core::ObjectPose> observed;      // after each action, in log order
+  std::optional<LoggedStatus> last_status;
+};
+
+struct RunLog {
+  std::vector<LoggedTask> tasks;               // in order of first appearance
+  std::vector<planning::Plan> plans;           // every plan, in log order
+  std::map<std::int64_t, core::ObjectSpec> request_objects;  // request_id -> object
+  int events = 0;
+  int undecodable = 0;                         // events on our channels that did not decode
+};
+
+/// Reads an LCM event log. Throws std::invalid_argument when the file is missing or not an LCM
+/// log; events that do not decode are counted and skipped.
+RunLog readRunLog(const std::filesystem::path& file);
+
+}  // namespace pushgrasp::report

@@ -1,0 +1,63 @@
+#pragma once
+// The robot section of the configuration (config/robot.yaml): which URDF, which chain, the tool
+// frame G1 of the paper (table III: thumb +X, arm continuation +Y, tip -Y) on the URDF's hand,
+// the robot base pose in the table frame W, collision capsules, IK and path settings.
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/kinematics/chain.hpp"
+#include "pushgrasp/kinematics/collision.hpp"
+#include "pushgrasp/kinematics/ik.hpp"
+#include "pushgrasp/kinematics/path.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::kinematics {
+
+/// Settings of the reach map builder (section V-B), read from robot.yaml's `reach` section.
+struct ReachSettings {
+  double free_angle_rad = 30.0 * M_PI / 180.0;  // tolerance about the tool's push axis
+  Eigen::Vector3d free_axis_G = -Eigen::Vector3d::UnitY();  // the tip direction of G1
+  int restarts = 1;       // random IK restarts per (cell, orientation)
+  int first_seeds = 2;    // neighbour seeds tried for the first solution (more for path retries)
+  int probe_restarts = 20;  // restarts at the probe cells that provide the neighbour seeds
+  int path_retries = 2;   // extra IK solutions tried when a path check fails
+  std::uint64_t seed = 1; // base seed of the per-cell random streams
+  double push_length_m = 0.03;  // push path along the tip (table.push_length_m)
+  double lift_height_m = 0.03;  // grasp check: lift path straight up along W z
+};
+
+/// Everything about the robot that the maps need; immutable after loadRobot, shared by threads.
+struct Robot {
+  std::string name;                    // e.g. "iCubLisboa01"
+  std::filesystem::path config_file;   // robot.yaml
+  std::filesystem::path urdf_file;     // resolved URDF
+  std::string urdf_hash;               // core::hashHex of the URDF text
+  std::string config_hash;             // hash of robot.yaml text and the table dimensions
+  ChainModel chain;                    // includes the tool transform X_tip_tool
+  CollisionModel collision;            // includes X_W_B and the table box
+  Eigen::Isometry3d X_W_B = Eigen::Isometry3d::Identity();  // chain base in W
+  IkOptions ik;
+  PathOptions path;
+  ReachSettings reach;
+  std::vector<Eigen::VectorXd> home_seeds;  // IK seeds tried first (mid-limits + configured)
+};
+
+/// Resolves a URDF reference: "icub-models:<robot>" looks for share/iCub/robots/<robot>/model.urdf
+/// under $PUSHGRASP_VENV, then under the build's default venv, then asks the venv's Python
+/// (`icub_models.get_model_file`); anything else is a path relative to `config_dir`.
+/// Throws std::invalid_argument naming the reference when nothing is found.
+std::filesystem::path resolveUrdf(const std::string& reference, const std::filesystem::path& config_dir);
+
+/// Loads robot.yaml (top-level key `robot`) and its URDF; the table (W frame, section II-A)
+/// gives the collision box. Throws std::invalid_argument naming file, key and value.
+Robot loadRobot(const std::filesystem::path& robot_file, const core::TableConfig& table);
+/// As loadRobot, from an already parsed reader and URDF text (tests use inline URDFs).
+Robot makeRobot(const core::ConfigReader& robot_section, const std::string& urdf_text,
+                const std::string& urdf_source, const core::TableConfig& table);
+
+/// Rotation from "rpy_deg: [r, p, y]" (fixed XYZ, R = Rz(y) Ry(p) Rx(r)) and "xyz: [x, y, z]".
+Eigen::Isometry3d readPose(const core::ConfigReader& r, const std::string& key);
+
+}  // namespace pushgrasp::kinematics

@@ -1,0 +1,3 @@
+pushgrasp_add_test(learning_test
+  SOURCES models_test.cpp
+  LIBS pushgrasp::learning)

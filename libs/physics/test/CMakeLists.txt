@@ -1,0 +1,3 @@
+pushgrasp_add_test(physics_test
+  SOURCES physics_test.cpp
+  LIBS pushgrasp::physics)

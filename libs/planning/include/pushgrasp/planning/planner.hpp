@@ -1,0 +1,174 @@
+#pragma once
+// Push planning with an RRT (algorithms 1-5), grasp planning (algorithm 6), carry and place,
+// and the mixed push-grasp planner (section IV-A3).
+//
+// A Planner is built once per problem (object, models, map, table, obstacles); it precomputes
+// the gripper poses of every (orientation, part, roll) and keeps its search buffers, so repeated
+// solve() calls do not allocate in the inner loop. One Planner per thread.
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/grid.hpp"
+#include "pushgrasp/learning/models.hpp"
+#include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/planning/plan.hpp"
+#include "pushgrasp/reachability/reach_map.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <vector>
+
+namespace pushgrasp::planning {
+
+/// A box standing on the table (lcmtypes/obstacle_t).
+struct Obstacle {
+  Eigen::Vector2d center_W = Eigen::Vector2d::Zero();  // m, footprint centre in W
+  Eigen::Vector2d half_size = Eigen::Vector2d::Zero(); // m, along the obstacle's own x, y
+  double yaw = 0;                                      // rad about W z
+  double height_m = 0.1;                               // m above the table top
+};
+
+/// Reads `obstacles:` (a list of {center_m: [x, y], half_size_m: [hx, hy], yaw_deg, height_m})
+/// under the given node; an absent key gives none. Throws std::invalid_argument.
+std::vector<Obstacle> loadObstacles(const core::ConfigReader& node);
+
+/// Everything a planning call needs. The pointers must outlive the Planner.
+struct Problem {
+  core::TableConfig table;
+  std::vector<Obstacle> obstacles;
+  const learning::PushModel* push_model = nullptr;   // required
+  const learning::GraspModel* grasp_model = nullptr; // required for grasp and mixed modes
+  const reachability::ReachMap* map = nullptr;       // required
+};
+
+/// A chosen grasp (algorithm 6).
+struct GraspChoice {
+  int part = 0;
+  int roll = 0;        // index into admissibleGripperOrientations(Grasp, facet)
+  int g = 0;           // table III row
+  int world_ori = 0;   // eq. (4)
+  Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  // thumb point
+  double probability = 0;
+};
+
+class Planner {
+ public:
+  /// Throws std::invalid_argument when the models or map are missing or the models' dims
+  /// differ, or the parameters are out of range.
+  Planner(Problem problem, PlannerParams params);
+
+  const PlannerParams& params() const { return params_; }
+  PlannerParams& params() { return params_; }
+  const Problem& problem() const { return problem_; }
+
+  /// Plans from start to goal in the given mode with its own RNG seeded by `seed` (same seed,
+  /// same plan). Invalid start / goal give InvalidStart / InvalidGoal; no path gives Failed or
+  /// Approximate with a reason. Grasp and mixed need a grasp model (else invalid_argument).
+  Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
+             std::uint64_t seed);
+
+  /// Pose distance of ARCHITECTURE.md with the configured orientation weight.
+  double distance(const core::ObjectPose& a, const core::ObjectPose& b) const;
+  /// Footprint inside the table and clear of every obstacle (and a valid orientation).
+  bool stateValid(const core::ObjectPose& s) const;
+  /// Why a state is invalid ("" when valid).
+  std::string stateProblem(const core::ObjectPose& s) const;
+  /// The first admissible roll (0..3) whose gripper pose is pushable in the map for a push on
+  /// `part` at `s`, or -1. Checks the facet (not on the table, not facing up) too.
+  int pushRoll(const core::ObjectPose& s, int part) const;
+  /// True when the pusher path for that push (approach + push length along the push direction)
+  /// and the object's sweep to `after` stay clear of the obstacles.
+  bool pushClear(const core::ObjectPose& before, int part, const core::ObjectPose& after) const;
+  /// Algorithm 6: the most probable graspable, grippable grasp at `s`.
+  std::optional<GraspChoice> bestGrasp(const core::ObjectPose& s) const;
+  /// Whether a grasp (part, roll) can be placed at `s`: the same gripper pose relative to the
+  /// object is graspable in the map there, and `s` is a valid state.
+  bool placeable(const core::ObjectPose& s, int part, int roll) const;
+  /// Grippable by the hand's geometry (finger length, opening), see the source for the rule.
+  bool grippable(int ori, int part, int roll) const;
+
+  /// Nearest node (algorithm 3) of the tree of the last RRT to `target`, by the grid index
+  /// (exact; ties to the lowest index). For tests and tools.
+  int nearestInLastTree(const core::ObjectPose& target) const { return nearest(target); }
+
+  /// Fills the PlanAction of a push on `part` with roll `roll` from `before` to `after`.
+  PlanAction pushAction(const core::ObjectPose& before, int part, int roll,
+                        const core::ObjectPose& after, double probability) const;
+
+ private:
+  struct Geom {  // per (ori, part)
+    Eigen::Vector3d offset_W = Eigen::Vector3d::Zero();  // part point minus (x, y, 0)
+    Eigen::Vector3d push_dir_W = Eigen::Vector3d::Zero();
+    std::array<int, 4> push_g{}, push_world{}, grasp_g{}, grasp_world{};
+    bool facet_side = false;  // facet neither on the table nor facing up
+  };
+  struct Node {
+    core::ObjectPose pose;
+    int parent = -1;
+    int action_begin = 0, action_end = 0;  // into actions_
+    double cost = 0;                       // from the root
+    int next_in_cell = -1;                 // nearest-neighbour index chain
+    bool goal_tried = false;               // extended towards the goal already (goal_once)
+  };
+  struct Support {  // observed outcomes of a canonical row
+    std::vector<int> cell, ori;
+    std::vector<double> p;  // normalised over the observed outcomes
+    int mode = -1;          // index of the most likely one
+    double mode_p = 0;      // its posterior probability
+  };
+  struct RrtResult {
+    bool solved = false;
+    bool timed_out = false;
+    int best = 0;  // node closest to the goal
+    int targets = 0;
+  };
+  using Clock = std::chrono::steady_clock;
+
+  const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
+  RrtResult rrt(const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
+                Clock::time_point deadline, std::mt19937_64& rng);
+  // algorithm 4; returns whether the goal was reached on the way
+  bool localPushPlanner(int near, const core::ObjectPose& target, const core::ObjectPose& goal,
+                        std::mt19937_64& rng);
+  core::ObjectPose randomState(std::mt19937_64& rng) const;
+  // nearest-neighbour index: per orientation, a grid of table cells with node chains
+  void indexClear();
+  void indexAdd(int node);
+  int nearest(const core::ObjectPose& target, bool skip_goal_tried = false) const;
+  // writes the RRT path ending at `node` into plan (tree, path_nodes, actions)
+  void appendPath(int node, Plan& plan) const;
+  void finishPlan(Plan& plan) const;
+  Plan solvePush(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
+                 std::mt19937_64& rng, Clock::time_point deadline, int max_targets);
+  Plan solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal);
+  Plan solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
+                  std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
+  std::optional<GraspChoice> graspAt(const core::ObjectPose& s, int part, int roll) const;
+
+  Problem problem_;
+  PlannerParams params_;
+  core::ObjectDims dims_;
+  int parts_ = 0;
+  double L_ = 0.03;  // push length = local cell size
+  std::vector<Geom> geom_;
+  std::vector<std::array<Eigen::Vector2d, 4>> corners_;  // footprint corners per ori, centre 0
+  std::array<double, 72 * 72> angle_{};                  // orientation weight * geodesic angle
+  std::vector<std::vector<int>> candidates_;             // per ori: side-facet observed parts
+  std::vector<Support> support_;                         // per canonical row * parts
+  std::vector<std::array<Eigen::Vector2d, 4>> obstacle_corners_;
+  // search buffers (reused)
+  std::vector<Node> nodes_;
+  std::vector<PlanAction> actions_;
+  std::vector<int> head_;     // [ori][cell] -> first node
+  std::vector<int> touched_;  // heads to reset
+  std::vector<int> bucket_count_;  // nodes per orientation
+  int gx_ = 1, gy_ = 1;
+  double gcell_ = 0.03;
+  std::vector<int> allowed_;  // per part: roll or -1 (current local planner state)
+};
+
+}  // namespace pushgrasp::planning

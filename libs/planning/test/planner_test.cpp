@@ -1,0 +1,415 @@
+#include "pushgrasp/planning/planner.hpp"
+
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/transforms.hpp"
+#include "pushgrasp/learning/kinematic.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace pushgrasp;
+using core::ObjectPose;
+using planning::ActionKind;
+using planning::Planner;
+using planning::PlanMode;
+using planning::PlanStatus;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+core::ObjectDims ssl() { return {0.03, 0.03, 0.10}; }
+
+core::TableConfig table() { return core::TableConfig{}; }  // 30 x 30 cm, 3 cm cells
+
+reachability::ReachMap ubiquitous() {
+  const auto t = table();
+  return reachability::ReachMap::ubiquitous(t.nx(), t.ny(), t.nz(), t.cell_size_m,
+                                            Eigen::Vector3d::Zero());
+}
+
+// pushing any side facet moves the object one local cell along the push with p = 0.8,
+// otherwise it stays; the orientation never changes
+learning::PushModel stepper() {
+  learning::PushModel m(ssl(), 0.03, 0.0);
+  const auto parts = core::objectParts(ssl());
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < m.parts(); ++p) {
+      if (!m.pushable(12 * c, p)) continue;
+      const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
+      const int cx = std::abs(d.x()) > 0.5 ? (d.x() > 0 ? 2 : 0) : 1;
+      const int ry = std::abs(d.y()) > 0.5 ? (d.y() > 0 ? 0 : 2) : 1;
+      m.add(12 * c, p, 3 * ry + cx, 12 * c, 8);
+      m.add(12 * c, p, 4, 12 * c, 2);
+    }
+  return m;
+}
+
+planning::Problem problem(const learning::PushModel& pm, const reachability::ReachMap& map,
+                          const learning::GraspModel* gm = nullptr) {
+  planning::Problem p;
+  p.table = table();
+  p.push_model = &pm;
+  p.grasp_model = gm;
+  p.map = &map;
+  return p;
+}
+
+// the checks every plan must pass: a chain of expected transitions from the start to the final
+// state, each push allowed by the map at the gripper pose of core and probable in the model
+void checkPlan(const planning::Plan& plan, const learning::PushModel& pm,
+               const reachability::ReachMap& map, double L = 0.03) {
+  ObjectPose s = plan.start;
+  double prob = 1, cost = 0;
+  for (const auto& a : plan.actions) {
+    CHECK(a.before == s);
+    prob *= a.probability;
+    cost += 1 - a.probability;
+    CHECK(a.probability > 0);
+    if (a.kind == ActionKind::Push) {
+      const auto part = core::objectParts(pm.dims())[a.part];
+      CHECK(pm.pushable(a.before.ori, a.part));
+      const auto g = core::admissibleGripperOrientations(core::ActionType::Push, part.facet);
+      REQUIRE(a.gripper_roll >= 0);
+      REQUIRE(a.gripper_roll < 4);
+      CHECK(a.gripper_ori == g[a.gripper_roll]);
+      const auto gp = core::gripperInWorld(a.before, pm.dims(), part, a.gripper_ori);
+      CHECK(gp.world_ori == a.gripper_world_ori);
+      CHECK((gp.X_WG.translation() - a.gripper_position_W).norm() < 1e-9);
+      CHECK(map.pushable(gp.X_WG.translation(), gp.world_ori));
+      // the expected state is an outcome of the model row, with the reported probability
+      const auto lo = core::toLocalOutcome(a.before, a.expected, L);
+      CHECK(core::applyLocalOutcome(a.before, lo.cell, lo.ori, L) == a.expected);
+      CHECK(pm.probability(a.before.ori, a.part, lo.cell, lo.ori) == Approx(a.probability));
+    }
+    s = a.expected;
+  }
+  CHECK(s == plan.final_pose);
+  CHECK(plan.distance == Approx(core::poseDistance(plan.final_pose, plan.goal)).margin(1e-12));
+  CHECK(plan.success_probability == Approx(prob));
+  CHECK(plan.cost == Approx(cost));
+  if (plan.status == PlanStatus::Solved) CHECK(plan.distance <= 0.03 + 1e-12);
+  // the path is a chain of parents in the tree
+  REQUIRE(!plan.path_nodes.empty());
+  for (std::size_t i = 1; i < plan.path_nodes.size(); ++i) {
+    const int k = plan.path_nodes[i];
+    const int parent = plan.tree.at(k).parent;
+    if (parent >= 0) CHECK(parent == plan.path_nodes[i - 1]);
+  }
+  CHECK(plan.tree.at(plan.path_nodes.front()).pose == plan.start);
+}
+
+const ObjectPose kCase1Start{0.20, 0.10, core::nearestOrientation(core::fixedXYZ({kPi, 0, kPi / 3}))};
+const ObjectPose kCase1Goal{0.10, 0.20, core::nearestOrientation(core::fixedXYZ({0, -kPi / 2, 0}))};
+
+}  // namespace
+
+TEST_CASE("planner parameters: section V defaults from config/planner.yaml", "[planning]") {
+  const auto p = planning::loadPlannerParams(std::string(PUSHGRASP_SOURCE_DIR) +
+                                             "/config/planner.yaml");
+  CHECK(p.goal_bias == Approx(0.1));
+  CHECK(p.eps_m == Approx(0.001));
+  CHECK(p.pushes_per_step == 300);
+  CHECK(p.max_iter == 3);
+  CHECK(p.max_fail == 3);
+  CHECK(p.max_targets == 1000);
+  CHECK(p.goal_threshold_m == Approx(0.03));
+  CHECK(p.orientation_weight == Approx(0.03 / (kPi / 6)));
+  planning::PlannerParams q;
+  q.set("rule", "ours");
+  CHECK(q.rule == planning::ActionRule::Progress);
+  CHECK_THROWS_AS(q.set("goal_bias", "1.5"), std::invalid_argument);
+  CHECK_THROWS_AS(q.set("nonsense", "1"), std::invalid_argument);
+  CHECK_THROWS_AS(planning::loadPlannerParams(core::ConfigReader::parse(
+                      "planner:\n  pushes_per_step: 0\n", "test.yaml")),
+                  std::invalid_argument);
+}
+
+TEST_CASE("every push of a plan is pushable in the map and probable in the model", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  // a map that allows only every other gripper world orientation: the planner must pick rolls
+  auto map = ubiquitous();
+  for (std::size_t i = 0; i < map.push.size(); ++i) map.push[i] = (i % 72) % 2 == 0;
+  for (auto rule : {planning::ActionRule::Paper, planning::ActionRule::Progress}) {
+    planning::PlannerParams params;
+    params.rule = rule;
+    Planner planner(problem(pm, map), params);
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto plan = planner.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed);
+      INFO("rule " << planning::actionRuleName(rule) << " seed " << seed << " status "
+                   << planning::statusName(plan.status) << " " << plan.reason);
+      CHECK(plan.status != PlanStatus::InvalidStart);
+      CHECK(!plan.actions.empty());
+      checkPlan(plan, pm, map);
+      for (const auto& a : plan.actions) CHECK(a.gripper_world_ori % 2 == 0);
+    }
+  }
+}
+
+TEST_CASE("replaying a plan's expected transitions reaches its final state", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  Planner planner(problem(pm, map), {});
+  int solved = 0;
+  for (std::uint64_t seed = 10; seed < 30; ++seed) {
+    const auto plan = planner.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed);
+    checkPlan(plan, pm, map);
+    solved += plan.status == PlanStatus::Solved;
+    // tree statistics are consistent
+    CHECK(plan.path_nodes.size() <= plan.tree.size());
+    CHECK(plan.targets >= 1);
+    CHECK(plan.targets <= 1000);
+  }
+  CHECK(solved >= 18);
+}
+
+TEST_CASE("same seed, same plan", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  Planner a(problem(pm, map), {});
+  Planner b(problem(pm, map), {});
+  for (std::uint64_t seed : {1ull, 99ull, 12345ull}) {
+    const auto p = a.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed);
+    a.solve(kCase1Goal, kCase1Start, PlanMode::Push, seed + 1);  // reused buffers do not matter
+    const auto q = b.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed);
+    const auto r = a.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed);
+    for (const auto* other : {&q, &r}) {
+      REQUIRE(p.actions.size() == other->actions.size());
+      for (std::size_t i = 0; i < p.actions.size(); ++i) {
+        CHECK(p.actions[i].part == other->actions[i].part);
+        CHECK(p.actions[i].gripper_roll == other->actions[i].gripper_roll);
+        CHECK(p.actions[i].expected == other->actions[i].expected);
+      }
+      CHECK(p.targets == other->targets);
+      CHECK(p.tree.size() == other->tree.size());
+      CHECK(p.final_pose == other->final_pose);
+    }
+  }
+}
+
+TEST_CASE("a goal one push away is solved with one push", "[planning]") {
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  for (auto rule : {planning::ActionRule::Paper, planning::ActionRule::Progress,
+                    planning::ActionRule::Probability}) {
+    planning::PlannerParams params;
+    params.goal_bias = 1.0;          // the first target is the goal
+    params.goal_threshold_m = 0.01;  // one push (3 cm) is not already "at the goal"
+    params.rule = rule;
+    Planner planner(problem(pm, map), params);
+    for (int yaw = 0; yaw < 12; yaw += 5) {
+      const ObjectPose start{0.15, 0.15, yaw};
+      // one local cell along the object's +x (pushing its X- facet)
+      const ObjectPose goal = core::applyLocalOutcome(start, 5, 0, 0.03);
+      const auto plan = planner.solve(start, goal, PlanMode::Push, 7);
+      REQUIRE(plan.status == PlanStatus::Solved);
+      REQUIRE(plan.actions.size() == 1);
+      CHECK(plan.actions[0].expected == goal);
+      CHECK(plan.actions[0].probability == Approx(0.8));
+      CHECK(plan.cost == Approx(0.2));
+      CHECK(plan.distance < 1e-9);
+      CHECK(plan.tree.size() == 2);
+      CHECK(plan.path_nodes.size() == 2);
+      checkPlan(plan, pm, map);
+    }
+  }
+}
+
+TEST_CASE("an obstacle between start and goal is never crossed", "[planning]") {
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  auto prob = problem(pm, map);
+  // a wall across the table at x = 0.15 with a gap at y < 0.07
+  planning::Obstacle wall;
+  wall.center_W = {0.15, 0.185};
+  wall.half_size = {0.02, 0.115};
+  wall.height_m = 0.2;
+  prob.obstacles.push_back(wall);
+  planning::PlannerParams params;
+  params.time_limit_s = 10;
+  params.max_targets = 5000;
+  Planner planner(prob, params);
+  auto inside = [&](const Eigen::Vector2d& p) {
+    return std::abs(p.x() - 0.15) < 0.02 && std::abs(p.y() - 0.185) < 0.115;
+  };
+  const ObjectPose start{0.05, 0.22, 0}, goal{0.25, 0.22, 0};
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+    solved += plan.status == PlanStatus::Solved;
+    checkPlan(plan, pm, map);
+    ObjectPose prev = start;
+    for (const auto& a : plan.actions) {
+      const ObjectPose& s = a.expected;
+      // the footprint's boundary and the centre's path stay out of the wall
+      const auto fp = core::footprint(pm.dims(), s.ori, s.x, s.y);
+      for (int k = 0; k < 4; ++k)
+        for (int i = 0; i <= 20; ++i)
+          CHECK(!inside(fp[k] + (fp[(k + 1) % 4] - fp[k]) * (i / 20.0)));
+      for (int i = 0; i <= 50; ++i) {
+        const double t = i / 50.0;
+        CHECK(!inside({prev.x + t * (s.x - prev.x), prev.y + t * (s.y - prev.y)}));
+      }
+      // the pusher's path too
+      const Eigen::Vector2d p = a.gripper_position_W.head<2>(), d = a.push_direction_W.head<2>();
+      for (int i = 0; i <= 20; ++i) CHECK(!inside(p + d * (0.03 * i / 20.0)));
+      prev = s;
+    }
+  }
+  CHECK(solved >= 4);
+  // a start or goal in the wall is invalid input, not a search failure
+  const auto bad = planner.solve(start, {0.15, 0.2, 0}, PlanMode::Push, 1);
+  CHECK(bad.status == PlanStatus::InvalidGoal);
+  CHECK(planning::statusName(bad.status) == "invalid");
+  CHECK(bad.targets == 0);
+  CHECK(planner.solve({0.15, 0.2, 0}, goal, PlanMode::Push, 1).status == PlanStatus::InvalidStart);
+  CHECK(planner.solve(start, {0.299, 0.2, 0}, PlanMode::Push, 1).status == PlanStatus::InvalidGoal);
+}
+
+TEST_CASE("an unreachable goal fails with the right status inside the budget", "[planning]") {
+  const auto pm = stepper();  // never changes the orientation
+  const auto map = ubiquitous();
+  planning::PlannerParams params;
+  params.time_limit_s = 20;
+  Planner planner(problem(pm, map), params);
+  const ObjectPose start{0.05, 0.05, 0}, goal{0.2, 0.2, 24};
+  const auto plan = planner.solve(start, goal, PlanMode::Push, 3);
+  CHECK(plan.status == PlanStatus::Approximate);  // closer, never within the threshold
+  CHECK(plan.targets == 1000);
+  CHECK(!plan.reason.empty());
+  CHECK(plan.distance > 0.03);
+  CHECK(plan.distance < core::poseDistance(start, goal));
+  checkPlan(plan, pm, map);
+  // the time limit is a budget too
+  planner.params().time_limit_s = 1e-4;
+  const auto quick = planner.solve(start, goal, PlanMode::Push, 3);
+  CHECK(quick.status != PlanStatus::Solved);
+  CHECK(quick.targets < 1000);
+  CHECK(quick.reason.find("time limit") != std::string::npos);
+}
+
+TEST_CASE("nearest node by the grid index equals a linear scan", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  Planner planner(problem(pm, map), {});
+  planner.params().max_targets = 300;
+  const auto plan = planner.solve({0.05, 0.05, 0}, {0.25, 0.25, 30}, PlanMode::Push, 5);
+  REQUIRE(plan.tree.size() > 10);
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0, 0.3);
+  for (int i = 0; i < 500; ++i) {
+    const ObjectPose t{u(rng), u(rng), static_cast<int>(rng() % 72)};
+    double best = 1e9;
+    for (const auto& n : plan.tree) best = std::min(best, planner.distance(n.pose, t));
+    const int k = planner.nearestInLastTree(t);
+    CHECK(planner.distance(plan.tree[k].pose, t) == Approx(best).margin(1e-12));
+  }
+}
+
+TEST_CASE("grasp planning picks the most probable graspable grasp", "[planning]") {
+  const auto pm = stepper();
+  auto map = ubiquitous();
+  learning::GraspModel gm(ssl(), 0.03, 1.0, 1.0);
+  const ObjectPose start{0.15, 0.15, 0};  // standing: grasps on the side facets
+  planning::PlannerParams params;
+  Planner probe(problem(pm, map, &gm), params);
+  // collect grippable grasps; make two of them the most probable
+  std::vector<std::pair<int, int>> grippable;
+  for (int p = 0; p < pm.parts(); ++p)
+    for (int r = 0; r < 4; ++r)
+      if (probe.grippable(start.ori, p, r)) grippable.push_back({p, r});
+  REQUIRE(grippable.size() >= 2);
+  const auto [pa, ra] = grippable.front();
+  const auto [pb, rb] = grippable.back();
+  gm.add(start.ori, pa, ra, true, 18);   // 0.95
+  gm.add(start.ori, pb, rb, true, 8);    // 0.9
+  {
+    Planner planner(problem(pm, map, &gm), params);
+    const auto g = planner.bestGrasp(start);
+    REQUIRE(g);
+    CHECK(g->part == pa);
+    CHECK(g->roll == ra);
+    CHECK(g->probability == Approx(19.0 / 20.0));
+  }
+  // the best one is not graspable in the map: the next best is chosen
+  const auto parts = core::objectParts(ssl());
+  const int ga = core::admissibleGripperOrientations(core::ActionType::Grasp, parts[pa].facet)[ra];
+  const auto gpa = core::gripperInWorld(start, ssl(), parts[pa], ga);
+  map.grasp[map.entry(map.cellOf(gpa.X_WG.translation()), gpa.world_ori)] = 0;
+  Planner planner(problem(pm, map, &gm), params);
+  const auto g = planner.bestGrasp(start);
+  REQUIRE(g);
+  CHECK(g->part == pb);
+  CHECK(g->roll == rb);
+  // brute force over every part and roll agrees
+  double best = 0;
+  for (int p = 0; p < pm.parts(); ++p)
+    for (int r = 0; r < 4; ++r) {
+      if (!planner.grippable(start.ori, p, r)) continue;
+      const int gg = core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)[r];
+      const auto gp = core::gripperInWorld(start, ssl(), parts[p], gg);
+      if (!map.graspable(gp.X_WG.translation(), gp.world_ori)) continue;
+      best = std::max(best, gm.probability(start.ori, p, r));
+    }
+  CHECK(g->probability == Approx(best));
+  // the top and bottom facets are never grippable for a standing object
+  for (int p = 0; p < pm.parts(); ++p)
+    if (parts[p].facet == core::Axis::ZPos || parts[p].facet == core::Axis::ZNeg)
+      for (int r = 0; r < 4; ++r) CHECK(!planner.grippable(0, p, r));
+  // grasp mode: grasp, carry, place at the goal (same up axis, new yaw)
+  const ObjectPose goal{0.25, 0.05, 3};
+  const auto plan = planner.solve(start, goal, PlanMode::Grasp, 1);
+  REQUIRE(plan.status == PlanStatus::Solved);
+  REQUIRE(plan.actions.size() == 2);
+  CHECK(plan.actions[0].kind == ActionKind::Grasp);
+  CHECK(plan.actions[0].part == pb);
+  CHECK(plan.actions[1].kind == ActionKind::Place);
+  CHECK(plan.actions[1].expected == goal);
+  CHECK(plan.success_probability == Approx(0.9));
+  checkPlan(plan, pm, map);
+  // a goal on another facet cannot be placed directly: the nearest place pose, approximate
+  const auto other = planner.solve(start, {0.25, 0.05, 24}, PlanMode::Grasp, 1);
+  CHECK(other.status == PlanStatus::Approximate);
+  CHECK(core::canonicalOf(other.final_pose.ori) == 0);
+}
+
+TEST_CASE("mixed mode chooses the cheaper of push-only and grasp paths", "[planning]") {
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  learning::GraspModel gm(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) gm.add(12 * c, p, r, true, 18);  // 0.95
+  planning::PlannerParams params;
+  params.rule = planning::ActionRule::Progress;
+  Planner planner(problem(pm, map, &gm), params);
+  // far goal: pushes cost 0.2 each, the grasp 0.05
+  const ObjectPose start{0.05, 0.05, 0}, far{0.25, 0.25, 0};
+  const auto p1 = planner.solve(start, far, PlanMode::Mixed, 1);
+  REQUIRE(p1.status == PlanStatus::Solved);
+  REQUIRE(p1.grasp_path_cost >= 0);
+  CHECK(p1.grasp_path_cost == Approx(0.05));
+  if (p1.push_only_cost >= 0) CHECK(p1.push_only_cost > p1.grasp_path_cost);
+  CHECK(p1.cost == Approx(p1.grasp_path_cost));
+  bool grasped = false;
+  for (const auto& a : p1.actions) grasped |= a.kind == ActionKind::Grasp;
+  CHECK(grasped);
+  checkPlan(p1, pm, map);
+
+  // near goal with poor grasps: one push (0.2) beats the grasp (0.8)
+  learning::GraspModel poor(ssl(), 0.03, 1.0, 4.0);  // 0.2
+  Planner planner2(problem(pm, map, &poor), params);
+  planner2.params().goal_bias = 1.0;
+  planner2.params().goal_threshold_m = 0.01;
+  const ObjectPose near = core::applyLocalOutcome(start, 5, 0, 0.03);
+  const auto p2 = planner2.solve(start, near, PlanMode::Mixed, 1);
+  REQUIRE(p2.status == PlanStatus::Solved);
+  CHECK(p2.push_only_cost == Approx(0.2));
+  CHECK(p2.grasp_path_cost == Approx(0.8));
+  CHECK(p2.cost == Approx(0.2));
+  for (const auto& a : p2.actions) CHECK(a.kind == ActionKind::Push);
+  checkPlan(p2, pm, map);
+}

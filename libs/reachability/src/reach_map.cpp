@@ -1,0 +1,67 @@
+#include "pushgrasp/reachability/reach_map.hpp"
+
+#include <cmath>
+
+namespace pushgrasp::reachability {
+
+ReachMap ReachMap::empty(int nx, int ny, int nz, double cell_size_m, const Eigen::Vector3d& origin_W) {
+  ReachMap m;
+  m.nx = nx;
+  m.ny = ny;
+  m.nz = nz;
+  m.cell_size_m = cell_size_m;
+  m.origin_W = origin_W;
+  const std::size_t n = static_cast<std::size_t>(m.cells()) * m.orientations;
+  m.push.assign(n, 0);
+  m.grasp.assign(n, 0);
+  m.done.assign(static_cast<std::size_t>(m.cells()), 0);
+  return m;
+}
+
+ReachMap ReachMap::ubiquitous(int nx, int ny, int nz, double cell_size_m, const Eigen::Vector3d& origin_W) {
+  ReachMap m = empty(nx, ny, nz, cell_size_m, origin_W);
+  std::fill(m.push.begin(), m.push.end(), 1);
+  std::fill(m.grasp.begin(), m.grasp.end(), 1);
+  std::fill(m.done.begin(), m.done.end(), 1);
+  m.provenance.robot = "ubiquitous";
+  return m;
+}
+
+int ReachMap::cellOf(const Eigen::Vector3d& p_W) const {
+  if (!p_W.allFinite() || cell_size_m <= 0) return -1;
+  const Eigen::Vector3d u = (p_W - origin_W) / cell_size_m;
+  const double ix = std::floor(u.x()), iy = std::floor(u.y()), iz = std::floor(u.z());
+  if (ix < 0 || iy < 0 || iz < 0 || ix >= nx || iy >= ny || iz >= nz) return -1;
+  return cellIndex(static_cast<int>(ix), static_cast<int>(iy), static_cast<int>(iz));
+}
+
+Eigen::Vector3d ReachMap::cellCenter(int cell) const {
+  const int ix = cell % nx, iy = (cell / nx) % ny, iz = cell / (nx * ny);
+  return origin_W + cell_size_m * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+}
+
+bool ReachMap::pushable(const Eigen::Vector3d& p_W, int world_ori) const {
+  const int c = cellOf(p_W);
+  if (c < 0 || world_ori < 0 || world_ori >= orientations) return false;
+  return push[entry(c, world_ori)] != 0;
+}
+
+bool ReachMap::graspable(const Eigen::Vector3d& p_W, int world_ori) const {
+  const int c = cellOf(p_W);
+  if (c < 0 || world_ori < 0 || world_ori >= orientations) return false;
+  return grasp[entry(c, world_ori)] != 0;
+}
+
+int ReachMap::pushCount(int cell) const {
+  int n = 0;
+  for (int o = 0; o < orientations; ++o) n += push[entry(cell, o)] != 0;
+  return n;
+}
+
+int ReachMap::graspCount(int cell) const {
+  int n = 0;
+  for (int o = 0; o < orientations; ++o) n += grasp[entry(cell, o)] != 0;
+  return n;
+}
+
+}  // namespace pushgrasp::reachability

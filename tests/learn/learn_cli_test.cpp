@@ -1,0 +1,135 @@
+// pushgrasp-learn end to end: push/grasp with few trials, info --row, compare --json keys,
+// shards + merge = one run, same seed = same counts, errors exit 2.
+
+#include "pushgrasp/messaging/files.hpp"
+
+#include "pushgrasp/core/util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace pushgrasp;
+
+namespace {
+
+const fs::path kBin = fs::path(PUSHGRASP_BIN_DIR) / "pushgrasp-learn";
+// one folder per test process: ctest runs the test cases in parallel
+const fs::path kDir = fs::path(PUSHGRASP_BINARY_DIR) / "test-tmp" / ("learn-" + std::to_string(::getpid()));
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+Run run(const std::string& args) {
+  fs::create_directories(kDir);
+  const auto out = kDir / "stdout.txt", err = kDir / "stderr.txt";
+  const std::string cmd = kBin.string() + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = core::readFile(out);
+  r.err = core::readFile(err);
+  return r;
+}
+
+std::string path(const std::string& name) { return (kDir / name).string(); }
+
+bool sameCounts(const learning::PushModel& a, const learning::PushModel& b) {
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < a.parts(); ++p)
+      for (int o = 0; o < learning::kOutcomes; ++o)
+        if (a.count(c, p, o) != b.count(c, p, o)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
+  // two engines, 2 trials per row
+  for (const std::string e : {"bullet", "ode"}) {
+    const auto r = run("push --class SSL --engine " + e + " --trials 2 --threads 2 --seed 4 --quiet --json --out " +
+                       path("ssl-" + e + ".pgmodel"));
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto j = json::parse(r.out);
+    CHECK(j["trials"] == 112);  // 56 rows x 2
+    CHECK(j["engine"] == e);
+  }
+  const auto b = messaging::loadPushModel(path("ssl-bullet.pgmodel"));
+  CHECK(b.provenance.engine == "bullet");
+  CHECK(b.provenance.seed == 4);
+  CHECK(b.trials(36, 0) >= 1);
+
+  SECTION("info --row prints the fig. 6 row") {
+    const auto r = run("info " + path("ssl-bullet.pgmodel") + " --row 36,0 --json");
+    REQUIRE(r.code == 0);
+    const auto j = json::parse(r.out);
+    CHECK(j["row"]["ori"] == 36);
+    CHECK(j["row"]["part"] == 0);
+    CHECK(j["row"]["outcomes"].size() >= 1);
+    CHECK(j["push"]["class"] == "SSL");
+    const auto t = run("info " + path("ssl-bullet.pgmodel") + " --row 36,0");
+    CHECK(t.out.find("row ori 36, part 0") != std::string::npos);
+  }
+  SECTION("compare --json has the issue's keys") {
+    const auto r = run("compare " + path("ssl-bullet.pgmodel") + " " + path("ssl-ode.pgmodel") + " --json");
+    REQUIRE(r.code == 0);
+    const auto j = json::parse(r.out);
+    CHECK(j["rows"].size() == 56);
+    CHECK(j["modal_agreement"].get<double>() >= 0);
+    CHECK(j["modal_agreement"].get<double>() <= 1);
+    CHECK(j["mean_tv"].get<double>() >= 0);
+    const auto self = json::parse(run("compare " + path("ssl-bullet.pgmodel") + " " + path("ssl-bullet.pgmodel") + " --json").out);
+    CHECK(self["modal_agreement"] == 1.0);
+    CHECK(self["mean_tv"] == 0.0);
+  }
+  SECTION("the same seed gives the same model whatever the threads; shards merge to it") {
+    REQUIRE(run("push --class SSL --engine bullet --trials 2 --threads 1 --seed 4 --quiet --out " + path("t1.pgmodel")).code == 0);
+    REQUIRE(run("push --class SSL --engine bullet --trials 2 --seed 4 --quiet --shard 0/2 --out " + path("s0.pgmodel")).code == 0);
+    REQUIRE(run("push --class SSL --engine bullet --trials 2 --seed 4 --quiet --shard 1/2 --out " + path("s1.pgmodel")).code == 0);
+    REQUIRE(run("merge --out " + path("merged.pgmodel") + " " + path("s0.pgmodel") + " " + path("s1.pgmodel")).code == 0);
+    CHECK(sameCounts(b, messaging::loadPushModel(path("t1.pgmodel"))));
+    CHECK(sameCounts(b, messaging::loadPushModel(path("merged.pgmodel"))));
+    const auto other = messaging::loadPushModel(path("s0.pgmodel"));
+    CHECK_FALSE(sameCounts(b, other));
+  }
+}
+
+TEST_CASE("learn grasp writes a grasp model", "[cli]") {
+  const auto r = run("grasp --class SSS --engine ode --trials 1 --quiet --json --out " + path("sss-grasp.pgmodel"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = json::parse(r.out);
+  CHECK(j["trials"] == 6 * 6 * 4);  // canonical orientations x parts x rolls
+  const auto g = messaging::loadGraspModel(path("sss-grasp.pgmodel"));
+  double trials = 0;
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < g.parts(); ++p)
+      for (int k = 0; k < 4; ++k) trials += g.trials(12 * c, p, k);
+  CHECK(trials == 144);
+  CHECK_THROWS_AS(messaging::loadPushModel(path("sss-grasp.pgmodel")), std::invalid_argument);
+}
+
+TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
+  for (const std::string args : {"push --class XYZ --trials 1", "push --trials 1", "push --class SSL --engine havok",
+                                 "push --class SSL --shard 2/2", "info /nonexistent.pgmodel", "frobnicate"}) {
+    const auto r = run(args);
+    INFO(args << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind("error: ", 0) == 0);
+  }
+  core::writeFileAtomic(kDir / "junk.pgmodel", "not a model");
+  const auto r = run("info " + path("junk.pgmodel"));
+  CHECK(r.code == 2);
+  CHECK(r.err.find("junk.pgmodel") != std::string::npos);
+  CHECK(run("--help").code == 0);
+}

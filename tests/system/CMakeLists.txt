@@ -1,0 +1,16 @@
+# The whole system: real processes over real LCM (udpm, ttl=0, a private port per test).
+# A fixture builds the iCub reach map and the SSL model once into the build tree.
+set(data ${CMAKE_BINARY_DIR}/test-data/system)
+add_test(NAME system_fixture_map
+  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-reach build --out ${data}/icub.pgmap)
+add_test(NAME system_fixture_model
+  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-learn all --class SSL --quiet --out-dir ${data})
+set_tests_properties(system_fixture_map system_fixture_model PROPERTIES
+  FIXTURES_SETUP system_data LABELS integration TIMEOUT 600)
+
+foreach(case IN ITEMS task client learning replay kill silent garbage)
+  add_test(NAME system_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py ${case})
+  set_tests_properties(system_${case} PROPERTIES
+    FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
+    ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data};PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+endforeach()

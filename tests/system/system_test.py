@@ -1,0 +1,388 @@
+#!/usr/bin/env python3
+"""Integration tests of the whole system: real processes over real LCM (udpm, ttl=0, a private
+port per test), driven from Python with the generated types and PyPI's lcm.
+
+  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client
+
+Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
+Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
+"""
+import os
+import random
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.environ["PUSHGRASP_SOURCE_DIR"]
+BIN = os.environ["PUSHGRASP_BIN_DIR"]
+DATA = os.environ["PUSHGRASP_TEST_DATA"]
+sys.path.insert(0, os.environ["PUSHGRASP_PYTHON_TYPES"])
+import lcm  # noqa: E402
+import pushgrasp  # noqa: E402
+
+MAP = os.path.join(DATA, "icub.pgmap")
+MODEL = os.path.join(DATA, "SSL.pgmodel")
+CASE1 = ("0.20,0.10,180:0:60", "0.10,0.20,0:-90:0")
+CLIENT = os.path.join(ROOT, "tools", "python", "pushgrasp_client.py")
+
+
+class System:
+    """Starts services on a private port; stops them (and checks they stop cleanly) at the end."""
+
+    def __init__(self, name):
+        self.port = 7800 + (os.getpid() * 7 + random.randrange(1000)) % 1000
+        self.url = f"udpm://239.255.76.67:{self.port}?ttl=0"
+        self.dir = tempfile.mkdtemp(prefix=f"pushgrasp-{name}-")
+        self.procs = {}
+        self.env = dict(os.environ, PUSHGRASP_LCM_URL=self.url)
+        self.lc = lcm.LCM(self.url)
+        self.config = self.make_config()
+
+    def make_config(self, **executor):
+        """A copy of config/ with executor settings overridden."""
+        cdir = os.path.join(self.dir, "config")
+        if not os.path.isdir(cdir):
+            shutil.copytree(os.path.join(ROOT, "config"), cdir)
+        lines = ["executor:\n"] + [f"  {k}: {v}\n" for k, v in executor.items()]
+        if executor:
+            with open(os.path.join(cdir, "executor.yaml"), "w") as f:
+                f.writelines(lines)
+        return os.path.join(cdir, "pushgrasp.yaml")
+
+    def start(self, name, *args):
+        log = open(os.path.join(self.dir, f"{name}.log"), "a")
+        p = subprocess.Popen(list(args), env=self.env, stdout=log, stderr=subprocess.STDOUT)
+        self.procs[name] = p
+        return p
+
+    def plan(self):
+        return self.start("plan", f"{BIN}/pushgrasp-plan", "serve", "--config", self.config, "--map", MAP,
+                          "--model", MODEL)
+
+    def exec(self, *extra):
+        return self.start("exec", f"{BIN}/pushgrasp-exec", "--config", self.config, "serve", "--no-arm",
+                          "--experience", os.path.join(self.dir, "experience.lcmlog"), *extra)
+
+    def learn(self):
+        return self.start("learn", f"{BIN}/pushgrasp-learn", "serve", "--config", self.config, "--model", MODEL,
+                          "--out-dir", os.path.join(self.dir, "models"))
+
+    def logger(self, path):
+        return self.start("logger", "lcm-logger", f"--lcm-url={self.url}", "--quiet", "-f", path)
+
+    def log(self, name):
+        try:
+            with open(os.path.join(self.dir, f"{name}.log")) as f:
+                return f.read()
+        except OSError:
+            return ""
+
+    def handle(self, seconds):
+        rd, _, _ = select.select([self.lc.fileno()], [], [], seconds)
+        if rd:
+            self.lc.handle()
+
+    def collect(self, channel, cls, seconds, until=None):
+        got = []
+
+        def on(_c, data):
+            try:
+                got.append(cls.decode(data))
+            except ValueError:
+                pass
+
+        sub = self.lc.subscribe(channel, on)
+        deadline = time.time() + seconds
+        while time.time() < deadline and not (until and until(got)):
+            self.handle(0.1)
+        self.lc.unsubscribe(sub)
+        return got
+
+    def wait_beats(self, *names, seconds=30):
+        beats = self.collect("PUSHGRASP_HEARTBEAT", pushgrasp.heartbeat_t, seconds,
+                             until=lambda g: all(n in {b.process for b in g} for n in names))
+        seen = {b.process for b in beats}
+        missing = [n for n in names if n not in seen]
+        check(not missing, f"no heartbeat from {missing}")
+        return beats
+
+    def client(self, *args, timeout=240):
+        r = subprocess.run([sys.executable, CLIENT, "--lcm-url", self.url, *args], env=self.env,
+                           capture_output=True, text=True, timeout=timeout)
+        return r
+
+    def stop(self):
+        for name, p in self.procs.items():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for name, p in self.procs.items():
+            try:
+                rc = p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                raise AssertionError(f"{name} did not stop on SIGTERM")
+            if name != "logger" and rc not in (0, -9):
+                raise AssertionError(f"{name} exited with {rc}:\n{self.log(name)}")
+
+    def dump(self):
+        for name in self.procs:
+            sys.stderr.write(f"---- {name} log ----\n{self.log(name)[-4000:]}\n")
+
+
+def check(cond, msg):
+    if not cond:
+        raise AssertionError(msg)
+
+
+def task_msg(task_id, start, goal, seed=1):
+    """A task_t for the SSL example object."""
+    import math  # noqa: F401
+    t = pushgrasp.task_t()
+    t.utime = int(time.time() * 1e6)
+    t.task_id = task_id
+    t.seed = seed
+    t.object.name = "SSL"
+    t.object.class_name = "SSL"
+    t.object.dims = [0.03, 0.03, 0.10]
+    t.object.mass = 0.1
+    t.object.friction = 0.5
+    t.start.x, t.start.y, t.start.ori = start
+    t.goal.x, t.goal.y, t.goal.ori = goal
+    t.mode, t.rule, t.replanning, t.engine = "push", "paper", True, "bullet"
+    return t
+
+
+def run_task(sys_, task, seconds=240):
+    """Publishes a task (again while unheard) and returns its final exec_status_t."""
+    statuses = []
+
+    def on(_c, data):
+        try:
+            s = pushgrasp.exec_status_t.decode(data)
+        except ValueError:
+            return
+        if s.task_id == task.task_id:
+            statuses.append(s)
+
+    sub = sys_.lc.subscribe("PUSHGRASP_EXEC_STATUS", on)
+    sys_.lc.publish("PUSHGRASP_TASK", task.encode())
+    deadline = time.time() + seconds
+    resend = time.time() + 3
+    while time.time() < deadline and not any(s.state in ("reached", "failed") for s in statuses):
+        sys_.handle(0.1)
+        if not statuses and time.time() > resend:
+            sys_.lc.publish("PUSHGRASP_TASK", task.encode())
+            resend = time.time() + 3
+    sys_.lc.unsubscribe(sub)
+    ends = [s for s in statuses if s.state in ("reached", "failed")]
+    check(ends, f"task {task.task_id} did not end within {seconds} s; states {[s.state for s in statuses]}")
+    return ends[0], statuses
+
+
+# --- cases -------------------------------------------------------------------------------------
+
+def case_task(s):
+    """task -> plan -> execution -> status, with the object state and outcomes on the bus."""
+    s.plan()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
+    states = []
+    s.lc.subscribe("PUSHGRASP_OBJECT_STATE", lambda c, d: states.append(pushgrasp.object_state_t.decode(d)))
+    end, statuses = run_task(s, task_msg(11, (0.20, 0.10, 38), (0.10, 0.20, 60)))
+    seen = [x.state for x in statuses]
+    check("planning" in seen and "executing" in seen, f"status stream {seen}")
+    check(end.state == "reached", f"case 1 not reached: {end.message}")
+    check(end.actions_done >= 1 and end.distance <= 0.03, f"end {end.actions_done} actions, {end.distance} m")
+    check(os.path.getsize(os.path.join(s.dir, "experience.lcmlog")) > 0, "experience file is empty")
+
+
+def case_learning(s):
+    """outcomes reach pushgrasp-learn serve; its model reaches the planner; a later plan uses it."""
+    s.plan()
+    s.learn()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
+
+    def ask(rid):
+        req = pushgrasp.plan_request_t()
+        req.request_id = rid
+        req.seed = 5
+        req.object = task_msg(0, (0, 0, 0), (0, 0, 0)).object
+        req.start.x, req.start.y, req.start.ori = 0.15, 0.15, 0
+        req.goal.x, req.goal.y, req.goal.ori = 0.09, 0.15, 0
+        req.mode, req.rule = "push", "paper"
+        plans = []
+        for _ in range(3):
+            s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
+            plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 5,
+                              until=lambda g: any(p.request_id == rid for p in g))
+            plans = [p for p in plans if p.request_id == rid]
+            if plans:
+                return plans[0]
+        raise AssertionError(f"no plan for request {rid}")
+
+    before = ask(900001).model_trials
+    end, _ = run_task(s, task_msg(12, (0.20, 0.10, 38), (0.10, 0.20, 60)))
+    check(end.actions_done >= 1, "no action executed")
+    time.sleep(1.0)
+    after = ask(900002).model_trials
+    check(after >= before + end.actions_done - 0.5,
+          f"planner model trials {before} -> {after} after {end.actions_done} executed actions")
+    check(os.path.exists(os.path.join(s.dir, "models", "SSL.pgmodel")), "learner did not save its model")
+
+
+def case_replay(s):
+    """lcm-logplayer on a captured log drives a fresh planner to the same plans."""
+    log = os.path.join(s.dir, "run.lcmlog")
+    s.logger(log)
+    s.plan()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
+    run_task(s, task_msg(13, (0.20, 0.10, 38), (0.10, 0.20, 60)))
+    time.sleep(0.5)
+    s.stop()
+    s.procs = {}
+    original = {}
+    for ev in lcm.EventLog(log, "r"):
+        if ev.channel == "PUSHGRASP_PLAN":
+            p = pushgrasp.plan_t.decode(ev.data)
+            original.setdefault(p.request_id, p)
+    check(original, "the log holds no plans")
+
+    s2 = System("replay2")
+    s2.config = s.config
+    try:
+        s2.plan()
+        s2.wait_beats("pushgrasp-plan")
+        player = subprocess.Popen(["lcm-logplayer", f"--lcm-url={s2.url}", "-e",
+                                   "PUSHGRASP_(PLAN_REQUEST|MODEL|REACH_MAP)", log])
+        replayed = s2.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 60,
+                              until=lambda g: set(original) <= {p.request_id for p in g})
+        player.wait(timeout=60)
+        got = {p.request_id: p for p in replayed}
+        for rid, p in original.items():
+            check(rid in got, f"request {rid} was not answered on replay")
+            q = got[rid]
+            a = [(x.part, x.gripper_roll, x.expected.x, x.expected.y, x.expected.ori) for x in p.actions]
+            b = [(x.part, x.gripper_roll, x.expected.x, x.expected.y, x.expected.ori) for x in q.actions]
+            check(p.status == q.status and a == b and p.num_nodes == q.num_nodes and p.targets == q.targets,
+                  f"request {rid}: replayed plan differs ({p.status}/{len(a)} vs {q.status}/{len(b)})")
+        s2.stop()
+    except BaseException:
+        s2.dump()
+        raise
+
+
+def case_kill(s):
+    """kill -9 of the planner mid-task and a restart: the task finishes."""
+    s.config = s.make_config(plan_timeout_s=2, plan_retries=10)
+    plan = s.plan()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
+    plan.kill()  # SIGKILL before the task: the executor's request goes unanswered
+    plan.wait()
+    statuses = []
+
+    def on(_c, d):
+        x = pushgrasp.exec_status_t.decode(d)
+        if x.task_id == 14:
+            statuses.append(x)
+
+    s.lc.subscribe("PUSHGRASP_EXEC_STATUS", on)
+    t = task_msg(14, (0.20, 0.10, 38), (0.10, 0.20, 60))
+    s.lc.publish("PUSHGRASP_TASK", t.encode())
+    deadline = time.time() + 8
+    while time.time() < deadline:
+        s.handle(0.1)
+    check(any("silent" in x.message or "retrying" in x.message or "no planner" in x.message for x in statuses),
+          f"the executor did not say the planner is silent: {[x.message for x in statuses]}")
+    s.plan()  # restart
+    end, _ = run_task(s, t)  # the task id is already known: this only waits for the end
+    check(end.state == "reached", f"task did not finish after the planner restart: {end.message}")
+
+
+def case_silent(s):
+    """no planner at all: the executor says so and fails the task instead of hanging."""
+    s.config = s.make_config(plan_timeout_s=1.5, plan_retries=2)
+    s.exec()
+    s.wait_beats("pushgrasp-exec")
+    end, statuses = run_task(s, task_msg(15, (0.20, 0.10, 38), (0.10, 0.20, 60)), seconds=30)
+    check(end.state == "failed", f"expected failed, got {end.state}")
+    check("no plan" in end.message, f"end message: {end.message}")
+    check(any("planner" in x.message for x in statuses if x.state == "planning"), "no word about the planner")
+
+
+def case_garbage(s):
+    """garbage on every channel leaves every service running and serving."""
+    s.plan()
+    s.learn()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
+    channels = ["PUSHGRASP_TASK", "PUSHGRASP_PLAN_REQUEST", "PUSHGRASP_PLAN", "PUSHGRASP_MODEL",
+                "PUSHGRASP_REACH_MAP", "PUSHGRASP_ACTION_OUTCOME", "PUSHGRASP_EXEC_STATUS",
+                "PUSHGRASP_OBJECT_STATE", "PUSHGRASP_JOINT_TRAJECTORY", "PUSHGRASP_HEARTBEAT"]
+    rng = random.Random(7)
+    samples = [b"", b"\x00", b"garbage", bytes(rng.randrange(256) for _ in range(3000))]
+    # right fingerprints with nonsense inside
+    bad_task = task_msg(16, (float("nan"), 0.1, 0), (0.1, 0.1, 500))
+    samples_typed = {"PUSHGRASP_TASK": [bad_task.encode(), task_msg(17, (5.0, 5.0, 0), (0.1, 0.1, 0)).encode()]}
+    req = pushgrasp.plan_request_t()
+    req.request_id = 424242
+    req.object.class_name = "XYZ"
+    samples_typed["PUSHGRASP_PLAN_REQUEST"] = [req.encode()]
+    outcome = pushgrasp.action_outcome_t()
+    outcome.class_name = "SSL"
+    outcome.dims = [0.03, 0.03, 0.10]
+    outcome.part = 99
+    samples_typed["PUSHGRASP_ACTION_OUTCOME"] = [outcome.encode()]
+    for ch in channels:
+        for data in samples + samples_typed.get(ch, []):
+            s.lc.publish(ch, data)
+        # a valid fingerprint followed by a truncated body
+        if ch in samples_typed:
+            s.lc.publish(ch, samples_typed[ch][0][:12])
+    plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 424242 for p in g))
+    answered = [p for p in plans if p.request_id == 424242]
+    check(answered and answered[0].status in ("failed", "invalid") and answered[0].reason,
+          "a garbage request got no failed plan with a reason")
+    for name, p in s.procs.items():
+        check(p.poll() is None, f"{name} died on garbage:\n{s.log(name)}")
+    beats = s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
+    check(sum(b.rejected for b in beats) > 0, "no service counted a rejected message")
+    end, _ = run_task(s, task_msg(18, (0.20, 0.10, 38), (0.10, 0.20, 60)))
+    check(end.state == "reached", f"after the garbage, case 1 was not reached: {end.message}")
+
+
+def case_client(s):
+    """the Python client sends a task and prints the status stream to the end."""
+    s.plan()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
+    r = s.client("wait", "pushgrasp-plan", "pushgrasp-exec", "--timeout", "20")
+    check(r.returncode == 0, f"client wait: {r.stderr}")
+    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "19")
+    check(r.returncode == 0, f"client task failed ({r.returncode}): {r.stdout}\n{r.stderr}")
+    check("[reached" in r.stdout and "[executing" in r.stdout, f"client output:\n{r.stdout}")
+    r = s.client("task", "--start", "0.1,nan,0", "--goal", CASE1[1])
+    check(r.returncode == 2 and r.stderr.startswith("error:"), f"bad pose: {r.returncode} {r.stderr}")
+
+
+CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}
+
+if __name__ == "__main__":
+    name = sys.argv[1]
+    s = System(name)
+    try:
+        CASES[name](s)
+        s.stop()
+    except BaseException:
+        s.dump()
+        for p in s.procs.values():
+            if p.poll() is None:
+                p.kill()
+        raise
+    print(f"system {name}: ok")
