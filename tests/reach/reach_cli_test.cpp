@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -60,6 +59,16 @@ void writeText(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
+// replaces the value of `key:` (up to a comment or the end of the line) in YAML text
+std::string setValue(std::string text, const std::string& key, const std::string& value) {
+  const std::size_t k = text.find(key + ":");
+  REQUIRE(k != std::string::npos);
+  const std::size_t start = k + key.size() + 1;
+  const std::size_t end = text.find_first_of("#\n", start);
+  text.replace(start, end - start, " " + value + " ");
+  return text;
+}
+
 // a config folder: the project's config with a small table and the test arm as the robot
 fs::path testConfig(const std::string& name, const std::string& urdf, const std::string& tip = "tool") {
   const fs::path dir = kTmp / name;
@@ -68,12 +77,12 @@ fs::path testConfig(const std::string& name, const std::string& urdf, const std:
   for (const auto& e : fs::directory_iterator(kSource / "config"))
     if (e.path().extension() == ".yaml") fs::copy_file(e.path(), dir / e.path().filename());
   std::string top = core::readFile(dir / "pushgrasp.yaml");
-  top = std::regex_replace(top, std::regex("data_dir:[^\n#]*"), "data_dir: " + (dir / "data").string() + " ");
+  top = setValue(top, "data_dir", (dir / "data").string());
   writeText(dir / "pushgrasp.yaml", top);
   std::string table = core::readFile(dir / "table.yaml");
-  table = std::regex_replace(table, std::regex("size_x_m: *[0-9.]+"), "size_x_m: 0.09");
-  table = std::regex_replace(table, std::regex("size_y_m: *[0-9.]+"), "size_y_m: 0.09");
-  table = std::regex_replace(table, std::regex("max_height_m: *[0-9.]+"), "max_height_m: 0.06");
+  table = setValue(table, "size_x_m", "0.09");
+  table = setValue(table, "size_y_m", "0.09");
+  table = setValue(table, "max_height_m", "0.06");
   writeText(dir / "table.yaml", table);
   writeText(dir / "robot.yaml", R"(
 robot:

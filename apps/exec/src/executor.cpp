@@ -128,7 +128,18 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
   };
 
   if (dist(seen.pose, task.goal) <= settings.goal_threshold_m) return finish(true, "already at the goal");
-  if (auto err = requestPlan("planning")) return finish(false, *err);
+  // the RRT is randomized: a search that found nothing is tried again with the next seed while
+  // replans are left (a replan's request id and seed follow from the replan count)
+  const auto planWithRetries = [&](const std::string& state) -> std::optional<std::string> {
+    std::optional<std::string> err = requestPlan(state);
+    while (err && task.replanning && result.replans < settings.max_replans && plan.actions.empty() &&
+           plan.status != planning::PlanStatus::InvalidGoal && !result.plans.empty()) {
+      ++result.replans;
+      err = requestPlan("replanning");
+    }
+    return err;
+  };
+  if (auto err = planWithRetries("planning")) return finish(false, *err);
 
   std::size_t next = 0;
   while (true) {
@@ -141,7 +152,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
         return finish(false, "the plan ended " + std::to_string(dist(seen.pose, task.goal)) +
                                  " m from the goal");
       ++result.replans;
-      if (auto err = requestPlan("replanning")) return finish(false, *err);
+      if (auto err = planWithRetries("replanning")) return finish(false, *err);
       next = 0;
       continue;
     }
@@ -221,7 +232,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
         return finish(false, "the object drifted and the replan limit (" + std::to_string(settings.max_replans) +
                                  ") is reached");
       ++result.replans;
-      if (auto err = requestPlan("replanning")) return finish(false, *err);
+      if (auto err = planWithRetries("replanning")) return finish(false, *err);
       next = 0;
     }
   }

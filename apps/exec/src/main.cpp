@@ -301,7 +301,8 @@ int run(const Common& c, const RunArgs& a) {
 
 // --- bench -------------------------------------------------------------------------------------
 
-int bench(const Common& c, int runs, bool json, const std::string& map, const std::string& model, std::uint64_t seed) {
+int bench(const Common& c, int runs, bool json, const std::string& map, const std::string& model, std::uint64_t seed,
+          bool verbose) {
   const core::Config cfg = core::loadConfig(c.config);
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
@@ -318,9 +319,14 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
   std::vector<Case> random50;
   std::mt19937_64 rng(seed);
   const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  // move a lying box (one of the X and Y reference axes up or down) to another place and yaw on
+  // the same face: pushes topple a box that stands on its end and seldom turn one face up
+  // exactly, so a random face change would mostly test luck
   while (random50.size() < 50) {
-    Case k{{0.04 + 0.22 * u(), 0.04 + 0.22 * u(), static_cast<int>(rng() % 72)},
-           {0.04 + 0.22 * u(), 0.04 + 0.22 * u(), static_cast<int>(rng() % 72)}};
+    static const int groups[4] = {1, 2, 4, 5};
+    const int g = 12 * groups[rng() % 4];
+    Case k{{0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)},
+           {0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)}};
     if (core::poseDistance(k.start, k.goal) > 0.06) random50.push_back(k);
   }
 
@@ -348,6 +354,10 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
             t.replanning = replanning;
             t.engine = physics::engineFromName(c.engine);
             const exec::TaskResult r = exec::runTask(t, settings, learner, cfg.table, source, {}, nullptr);
+            if (!r.reached && verbose)
+              std::fprintf(stderr, "%s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", set.c_str(),
+                           rule.c_str(), replanning ? "replan" : "open-loop", static_cast<long long>(t.task_id),
+                           t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y, t.goal.ori, r.message.c_str());
             ++total;
             reached += r.reached;
             actions += r.actions;
@@ -422,6 +432,8 @@ int main(int argc, char** argv) {
     b->add_option("--model", bmodel, "SSL model (default: <model_dir>/SSL.pgmodel)");
     b->add_option("--seed", bseed, "seed")->capture_default_str();
     b->add_flag("--json", bjson, "print JSON");
+    bool bverbose = false;
+    b->add_flag("--failures", bverbose, "print every task that did not reach its goal, with the reason");
 
     try {
       app.parse(argc, argv);
@@ -435,6 +447,6 @@ int main(int argc, char** argv) {
     physics::engineFromName(c.engine);
     if (s->parsed()) return serve(c, experience, !no_arm);
     if (r->parsed()) return run(c, ra);
-    return bench(c, runs, bjson, bmap, bmodel, bseed);
+    return bench(c, runs, bjson, bmap, bmodel, bseed, bverbose);
   });
 }

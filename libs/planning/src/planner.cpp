@@ -803,7 +803,13 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   plan.goal = goal;
   plan.seed = seed;
   plan.mode = mode;
-  const std::string bad_start = stateProblem(start), bad_goal = stateProblem(goal);
+  // the start is where the object is: a footprint that overhangs the table edge (after a push
+  // near it) is still a start; only a centre off the table or an obstacle overlap is not
+  std::string bad_start = stateProblem(start);
+  if (bad_start == "footprint off the table" && start.x >= 0 && start.y >= 0 &&
+      start.x <= problem_.table.size_x_m && start.y <= problem_.table.size_y_m)
+    bad_start.clear();
+  const std::string bad_goal = stateProblem(goal);
   if (!bad_start.empty() || !bad_goal.empty()) {
     plan.status = bad_start.empty() ? PlanStatus::InvalidGoal : PlanStatus::InvalidStart;
     plan.reason = bad_start.empty() ? "invalid goal: " + bad_goal : "invalid start: " + bad_start;

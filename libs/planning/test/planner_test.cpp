@@ -267,6 +267,10 @@ TEST_CASE("an obstacle between start and goal is never crossed", "[planning]") {
   CHECK(bad.targets == 0);
   CHECK(planner.solve({0.15, 0.2, 0}, goal, PlanMode::Push, 1).status == PlanStatus::InvalidStart);
   CHECK(planner.solve(start, {0.299, 0.2, 0}, PlanMode::Push, 1).status == PlanStatus::InvalidGoal);
+  // a start whose footprint overhangs the edge is where the object is: planned from, not refused
+  CHECK(planner.solve({0.299, 0.05, 0}, goal, PlanMode::Push, 1).status != PlanStatus::InvalidStart);
+  // a start whose centre is off the table is not
+  CHECK(planner.solve({0.31, 0.05, 0}, goal, PlanMode::Push, 1).status == PlanStatus::InvalidStart);
 }
 
 TEST_CASE("an unreachable goal fails with the right status inside the budget", "[planning]") {
