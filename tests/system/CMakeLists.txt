@@ -1,8 +1,10 @@
 # The whole system: real processes over real LCM (udpm, ttl=0, a private port per test).
-# A fixture builds the iCub reach map and the SSL model once into the build tree.
+# A fixture builds the reach map and the SSL model once into the build tree. These tests are
+# about the processes (messages, liveness, learning, replay), so they plan on the ubiquitous map
+# of the paper's fig. 10(b); the iCub map is built and checked by tests/reach and tools/demo.
 set(data ${CMAKE_BINARY_DIR}/test-data/system)
 add_test(NAME system_fixture_map
-  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-reach build --out ${data}/icub.pgmap)
+  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-reach build --ubiquitous --no-progress --out ${data}/reach.pgmap)
 add_test(NAME system_fixture_model
   COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-learn all --class SSL --quiet --out-dir ${data})
 set_tests_properties(system_fixture_map system_fixture_model PROPERTIES

@@ -24,7 +24,7 @@ sys.path.insert(0, os.environ["PUSHGRASP_PYTHON_TYPES"])
 import lcm  # noqa: E402
 import pushgrasp  # noqa: E402
 
-MAP = os.path.join(DATA, "icub.pgmap")
+MAP = os.path.join(DATA, "reach.pgmap")
 MODEL = os.path.join(DATA, "SSL.pgmodel")
 CASE1 = ("0.20,0.10,180:0:60", "0.10,0.20,0:-90:0")
 CLIENT = os.path.join(ROOT, "tools", "python", "pushgrasp_client.py")
@@ -152,7 +152,7 @@ def task_msg(task_id, start, goal, seed=1):
     t.object.friction = 0.5
     t.start.x, t.start.y, t.start.ori = start
     t.goal.x, t.goal.y, t.goal.ori = goal
-    t.mode, t.rule, t.replanning, t.engine = "push", "paper", True, "bullet"
+    t.mode, t.rule, t.replanning, t.engine = "push", "ours", True, "bullet"
     return t
 
 
@@ -364,7 +364,7 @@ def case_client(s):
     s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
     r = s.client("wait", "pushgrasp-plan", "pushgrasp-exec", "--timeout", "20")
     check(r.returncode == 0, f"client wait: {r.stderr}")
-    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "19")
+    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "19", "--rule", "ours")
     check(r.returncode == 0, f"client task failed ({r.returncode}): {r.stdout}\n{r.stderr}")
     check("[reached" in r.stdout and "[executing" in r.stdout, f"client output:\n{r.stdout}")
     r = s.client("task", "--start", "0.1,nan,0", "--goal", CASE1[1])

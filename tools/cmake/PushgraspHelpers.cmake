@@ -63,8 +63,9 @@ function(pushgrasp_lcm_types target)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir} ${py_dir} ${java_dir}
     COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${cpp_dir} --python --ppath ${py_dir}
             --java --jpath ${java_dir} ${ARGN}
+    COMMAND ${CMAKE_COMMAND} -DDIR=${cpp_dir} -P ${CMAKE_SOURCE_DIR}/tools/cmake/LcmGuardArrays.cmake
     COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
-    DEPENDS ${ARGN} COMMENT "lcm-gen: ${target}" VERBATIM)
+    DEPENDS ${ARGN} ${CMAKE_SOURCE_DIR}/tools/cmake/LcmGuardArrays.cmake COMMENT "lcm-gen: ${target}" VERBATIM)
   add_custom_target(${target}_gen DEPENDS ${stamp})
   add_library(${target} INTERFACE)
   add_library(pushgrasp::lcmtypes ALIAS ${target})

@@ -17,6 +17,8 @@
 namespace pushgrasp::plan {
 namespace fs = std::filesystem;
 
+constexpr std::size_t kMaxQueue = 1000;  // requests waiting; more are refused with a reason
+
 PlanService::PlanService(core::Config config, planning::PlannerParams params,
                          std::vector<planning::Obstacle> obstacles)
     : config_(std::move(config)), params_(params), obstacles_(std::move(obstacles)) {}
@@ -142,9 +144,23 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
   std::deque<pushgrasp::plan_request_t> queue;
   bus.subscribe<pushgrasp::plan_request_t>(messaging::kChannelPlanRequest,
                                            [&](const pushgrasp::plan_request_t& m) {
-                                             if (queue.size() >= 1000)
-                                               throw std::invalid_argument("request queue full (1000): request " +
-                                                                           std::to_string(m.request_id) + " dropped");
+                                             if (queue.size() >= kMaxQueue) {
+                                               // refused with a reason, at once, so the sender need not wait
+                                               pushgrasp::plan_t busy{};
+                                               busy.utime = messaging::nowUtime();
+                                               busy.request_id = m.request_id;
+                                               busy.task_id = m.task_id;
+                                               busy.seed = m.seed;
+                                               busy.status = "failed";
+                                               busy.reason = "planner busy: " + std::to_string(kMaxQueue) +
+                                                             " requests are waiting";
+                                               busy.mode = "push";
+                                               busy.start = busy.goal = busy.final_pose = m.start;
+                                               busy.push_only_cost = busy.grasp_path_cost = -1;
+                                               bus.publish(messaging::kChannelPlan, busy);
+                                               throw std::invalid_argument("request " + std::to_string(m.request_id) +
+                                                                           " refused: queue full");
+                                             }
                                              queue.push_back(m);
                                            });
   bus.subscribe<pushgrasp::reach_map_t>(messaging::kChannelReachMap, [&](const pushgrasp::reach_map_t& m) {

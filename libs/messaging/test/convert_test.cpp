@@ -1,5 +1,7 @@
 #include "pushgrasp/messaging/convert.hpp"
 
+#include "pushgrasp/joint_trajectory_t.hpp"
+
 #include <catch2/catch.hpp>
 
 using namespace pushgrasp;
@@ -37,4 +39,21 @@ TEST_CASE("a plan message refuses a tree whose parents point nowhere", "[messagi
   m.tree[1].parent = 0;
   m.mode = "teleport";
   CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("mode"));
+}
+
+TEST_CASE("a message that claims more elements than it has bytes is refused before allocating",
+          "[messaging][convert]") {
+  pushgrasp::joint_trajectory_t t{};
+  t.robot = "";
+  std::string bytes(static_cast<std::size_t>(t.getEncodedSize()), '\0');
+  REQUIRE(t.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  // fingerprint 8, utime 8, task_id 8, action_index 4, robot "" (4 + 1): then num_joints
+  const std::size_t at = 8 + 8 + 8 + 4 + 5;
+  for (const std::uint32_t claim : {0x7fffffffu, 0x80000000u, 1000000u}) {
+    std::string bad = bytes;
+    for (int i = 0; i < 4; ++i) bad[at + i] = static_cast<char>((claim >> (24 - 8 * i)) & 0xff);
+    pushgrasp::joint_trajectory_t d;
+    CHECK(d.decode(bad.data(), 0, static_cast<int>(bad.size())) < 0);
+    CHECK(d.joint_names.capacity() < 1000);
+  }
 }
