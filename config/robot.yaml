@@ -22,19 +22,31 @@ robot:
     - {joint: torso_yaw, locked_deg: 0}
 
   # X_WB: root_link in the table frame. Rz(180 deg): the robot faces W +x (its x points to W -x)
-  # and its right (+y) is W -y. root_link sits 0.10 m behind the near table edge x = 0, 4 cm above
+  # and its right (+y) is W -y. root_link sits 0.10 m behind the near table edge x = 0, 7 cm above
   # the table top, its centre at W y = 0.27: the right shoulder (0.11 m to the right of the
   # centre) is over y = 0.16, so the 30 x 30 cm table lies in front-right of the robot (section
-  # V-B) and its top is slightly below the elbow (elbow of the hanging arm: 0.063 m above it).
-  base_in_table: {xyz: [-0.10, 0.27, 0.04], rpy_deg: [0, 0, 180]}
+  # V-B). Height: the elbow of the hanging arm (r_elbow_1, 0.023 m above root_link by FK) is 9.3 cm
+  # above the table top, so the paper's 18 cm high workspace is centred on the elbow, where the
+  # forearm works level (at 4 cm the workspace sat mostly above the elbow: 13 % fewer push entries
+  # over all levels, 355 instead of 415 at the lowest level; at 10 cm the elbow would be 12 cm
+  # above a table, higher than iCub demo tables).
+  base_in_table: {xyz: [-0.10, 0.27, 0.07], rpy_deg: [0, 0, 180]}
 
   # X_TG: the gripper frame G1 on r_hand_dh_frame T. In T (checked with the URDF's hand collision
-  # box, which lies on the -z side of T, and FK of the hanging arm): x_T runs along the fingers,
-  # z_T is the palm normal pointing out of the palm, -y_T points to the thumb side. The paper pushes
-  # along the palm normal (fig. 7), so the tip direction -Y_G = +z_T, the thumb +X_G = -y_T, and
-  # Z_G = X_G x Y_G = +x_T (the fingers). R_TG = [x_G y_G z_G] = [-y_T, -z_T, x_T]
-  # = Rz(-90) Ry(0) Rx(-90). The origin stays at T (the palm surface centre).
-  tool: {xyz: [0, 0, 0], rpy_deg: [-90, 0, -90]}
+  # mesh and FK of the hanging arm): x_T runs along the fingers, z_T is the palm normal pointing
+  # out of the palm, -y_T points to the thumb side. The paper pushes along the palm normal (fig. 7),
+  # so the tip direction -Y_G = +z_T, the thumb +X_G = -y_T, and Z_G = X_G x Y_G = +x_T (the
+  # fingers). R_TG = [x_G y_G z_G] = [-y_T, -z_T, x_T] = Rz(-90) Ry(0) Rx(-90).
+  # Origin (the paper's "gripper point chosen to execute the push"): the palmar pads of the distal
+  # phalanges, mid-width of the four fingers: x_T = 0.050 (the fingertips end at x_T = 0.064),
+  # y_T = 0.0205 (the hand spans y_T -0.012 .. 0.053), z_T = -0.004 (the palmar surface). T itself
+  # is not a usable push point at table height: it is the knuckle edge of the palm, 1.2 cm from the
+  # thumb-side edge and 4 cm from the little-finger edge, so at the lowest level (z = 1.5 cm) the
+  # fingers or the palm would have to go through the table in every posture but thumb-down, and
+  # there the wrist and forearm lie on the table. With the fingertip pads, the lowest level is
+  # pushed as a person pushes a flat object: fingers pointing down, tips 1.4 cm below the contact
+  # (just above the table), wrist and forearm above.
+  tool: {xyz: [0.050, 0.0205, -0.004], rpy_deg: [-90, 0, -90]}
 
   ik:
     position_tolerance_m: 1.0e-5
@@ -60,15 +72,28 @@ robot:
     lift_height_m: 0.03            # grasp check: lift 3 cm straight up (W z)
     seed: 1                        # base of the per-cell random streams (same seed -> same map)
 
-  # Arm-vs-table collision: capsules in their link frames (the URDF has meshes only; sizes from
-  # the iCub's simple collision meshes). gripper: true capsules may penetrate the table top by up
-  # to contact_tolerance_m (the hand works at the table); the others must keep clearance_m.
+  # Arm-vs-table collision: capsules in their link frames (the URDF has meshes only). Sizes from
+  # the bounding boxes of the iCub's simple collision meshes (share/iCub/meshes/upmc/collision/
+  # icub_simple_collision_{chest,r_arm,r_forearm,r_hand}.dae placed by the URDF's collision origins):
+  #  - r_forearm: y 0 .. -0.14, a 6.6 x 8 cm section near the elbow tapering to 3.8 x 4.5 cm at
+  #    the wrist (z -0.043 .. 0.002): two capsules, r 3.3 cm proximal and r 2.4 cm distal.
+  #  - the palm (r_hand mesh, in T): x -0.0625 .. 0.0065, y -0.012 .. 0.053, z -0.028 .. -0.004:
+  #    two r 1.2 cm capsules along its thumb-side and little-finger-side edges.
+  #  - the fingers are not in the iCub meshes: extended fingers, 5.75 cm past the knuckles
+  #    (tips at x_T = 0.064), 2 cm thick, over the palm's width: two r 1.0 cm capsules.
+  # gripper: true capsules (palm, fingers) may press into the table top by contact_tolerance_m,
+  # the compliance of the fingertip skin pads (a few mm; not a capsule radius: a tolerance as
+  # large as the radius would let the finger's axis reach the table top); the others must keep
+  # clearance_m.
   collision:
-    contact_tolerance_m: 0.01
+    contact_tolerance_m: 0.003
     clearance_m: 0.0
     capsules:
       - {link: chest, radius_m: 0.085, from: [-0.02, 0.06, 0], to: [-0.02, 0.15, 0]}
       - {link: r_upper_arm, radius_m: 0.035, from: [-0.02, 0, -0.05], to: [-0.02, 0, 0.075]}
-      - {link: r_forearm, radius_m: 0.033, from: [0, -0.01, -0.028], to: [0, -0.115, -0.02]}
-      - {link: r_hand_dh_frame, radius_m: 0.014, from: [-0.05, 0.005, -0.016], to: [0.05, 0.005, -0.016], gripper: true}
-      - {link: r_hand_dh_frame, radius_m: 0.014, from: [-0.05, 0.036, -0.016], to: [0.05, 0.036, -0.016], gripper: true}
+      - {link: r_forearm, radius_m: 0.033, from: [0, -0.01, -0.025], to: [0, -0.085, -0.025]}
+      - {link: r_forearm, radius_m: 0.024, from: [0, -0.095, -0.02], to: [0, -0.118, -0.02]}
+      - {link: r_hand_dh_frame, radius_m: 0.012, from: [-0.0505, 0.0, -0.016], to: [-0.0055, 0.0, -0.016], gripper: true}
+      - {link: r_hand_dh_frame, radius_m: 0.012, from: [-0.0505, 0.041, -0.016], to: [-0.0055, 0.041, -0.016], gripper: true}
+      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.0, -0.014], to: [0.054, 0.0, -0.014], gripper: true}
+      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.041, -0.014], to: [0.054, 0.041, -0.014], gripper: true}

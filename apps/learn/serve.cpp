@@ -112,8 +112,12 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
   int used = 0, skipped = 0;
   while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
     pushgrasp::action_outcome_t m;
-    bool ok = std::string(ev->channel) == messaging::kChannelActionOutcome &&
-              m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+    bool ok = false;
+    try {  // lcm-gen's decoders throw std::length_error for a corrupt string length
+      ok = std::string(ev->channel) == messaging::kChannelActionOutcome &&
+           m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+    } catch (const std::exception&) {
+    }
     if (ok) {
       try {
         applyOutcome(push, grasp ? &*grasp : nullptr, m);

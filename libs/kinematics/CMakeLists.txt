@@ -9,3 +9,12 @@ if(BUILD_TESTING)
   pushgrasp_add_test(kinematics_test SOURCES test/kinematics_test.cpp
     LIBS pushgrasp::kinematics)
 endif()
+
+# Under ASan, Eigen switches to its handmade aligned allocator (Memory.h checks
+# __SANITIZE_ADDRESS__) while Debian's orocos-KDL (the bench-ik baseline) was built with glibc's
+# aligned malloc; template instantiations are shared across the executable, so a VectorXd allocated
+# inside KDL would be freed by the other allocator. glibc's and ASan's malloc are both 16-byte
+# aligned on x86-64: keep Eigen on malloc in sanitizer builds too.
+if(PUSHGRASP_SANITIZE)
+  target_compile_definitions(pushgrasp_kinematics PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()

@@ -1,4 +1,5 @@
 #include "executor.hpp"
+#include "plan_source.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -40,6 +41,8 @@ pushgrasp::object_state_t stateMsg(const TaskSpec& task, int action_index, const
   m.on_table = o.on_table;
   return m;
 }
+
+constexpr int kSearchRetries = 3;  // searches with new seeds after one that found nothing
 
 std::string fmtPose(const core::ObjectPose& p) {
   char buf[64];
@@ -132,8 +135,9 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
   // replans are left (a replan's request id and seed follow from the replan count)
   const auto planWithRetries = [&](const std::string& state) -> std::optional<std::string> {
     std::optional<std::string> err = requestPlan(state);
-    while (err && task.replanning && result.replans < settings.max_replans && plan.actions.empty() &&
-           plan.status != planning::PlanStatus::InvalidGoal && !result.plans.empty()) {
+    for (int retry = 0; err && retry < kSearchRetries && task.replanning && result.replans < settings.max_replans &&
+                        plan.actions.empty() && plan.status == planning::PlanStatus::Failed && !result.plans.empty();
+         ++retry) {
       ++result.replans;
       err = requestPlan("replanning");
     }
@@ -236,6 +240,22 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
       next = 0;
     }
   }
+}
+
+TaskSpec taskFromMsg(const pushgrasp::task_t& m) {
+  TaskSpec t;
+  t.task_id = m.task_id;
+  t.seed = static_cast<std::uint64_t>(m.seed);
+  t.object = messaging::fromMsg(m.object);
+  t.start = messaging::fromMsg(m.start);
+  t.goal = messaging::fromMsg(m.goal);
+  t.mode = m.mode.empty() ? "push" : m.mode;
+  planning::parseMode(t.mode);  // validates
+  t.rule = m.rule.empty() ? "paper" : m.rule;
+  ruleFromName(t.rule);
+  t.replanning = m.replanning;
+  t.engine = physics::engineFromName(m.engine.empty() ? "bullet" : m.engine);
+  return t;
 }
 
 }  // namespace pushgrasp::exec

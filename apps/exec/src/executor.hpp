@@ -10,6 +10,7 @@
 #include "pushgrasp/joint_trajectory_t.hpp"
 #include "pushgrasp/object_state_t.hpp"
 #include "pushgrasp/plan_request_t.hpp"
+#include "pushgrasp/task_t.hpp"
 #include "pushgrasp/planning/plan.hpp"
 
 #include <functional>
@@ -44,6 +45,10 @@ struct TaskSpec {
   bool replanning = true;
   physics::Engine engine = physics::Engine::Bullet;
 };
+
+/// A task from PUSHGRASP_TASK, decoded and validated (object, poses, mode, rule, engine; empty
+/// mode/rule/engine take push/paper/bullet). Throws std::invalid_argument naming the bad field.
+TaskSpec taskFromMsg(const pushgrasp::task_t& m);
 
 struct TaskResult {
   bool reached = false;

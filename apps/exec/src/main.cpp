@@ -76,22 +76,6 @@ exec::ExecSettings loadSettings(const core::Config& cfg) {
   return s;
 }
 
-exec::TaskSpec taskFromMsg(const pushgrasp::task_t& m) {
-  exec::TaskSpec t;
-  t.task_id = m.task_id;
-  t.seed = static_cast<std::uint64_t>(m.seed);
-  t.object = messaging::fromMsg(m.object);
-  t.start = messaging::fromMsg(m.start);
-  t.goal = messaging::fromMsg(m.goal);
-  t.mode = m.mode.empty() ? "push" : m.mode;
-  exec::modeFromName(t.mode);  // validates
-  t.rule = m.rule.empty() ? "paper" : m.rule;
-  exec::ruleFromName(t.rule);
-  t.replanning = m.replanning;
-  t.engine = physics::engineFromName(m.engine.empty() ? "bullet" : m.engine);
-  return t;
-}
-
 void checkOnTable(const core::TableConfig& table, const core::ObjectPose& p, const std::string& what) {
   if (p.x < 0 || p.y < 0 || p.x > table.size_x_m || p.y > table.size_y_m)
     throw std::invalid_argument(what + " (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
@@ -155,7 +139,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
   std::set<std::int64_t> seen_tasks;  // a task sent twice (UDP can drop, clients resend) runs once
   bus.subscribe<pushgrasp::task_t>(messaging::kChannelTask, [&](const pushgrasp::task_t& m) {
     if (seen_tasks.count(m.task_id)) return;
-    exec::TaskSpec t = taskFromMsg(m);
+    exec::TaskSpec t = exec::taskFromMsg(m);
     if (m.engine.empty()) t.engine = physics::engineFromName(c.engine);
     checkOnTable(cfg.table, t.start, "start");
     checkOnTable(cfg.table, t.goal, "goal");
@@ -249,7 +233,7 @@ int run(const Common& c, const RunArgs& a) {
   checkOnTable(cfg.table, t.start, "start");
   checkOnTable(cfg.table, t.goal, "goal");
   t.mode = a.mode;
-  exec::modeFromName(t.mode);
+  planning::parseMode(t.mode);
   t.rule = a.rule;
   exec::ruleFromName(t.rule);
   t.replanning = !a.no_replan;

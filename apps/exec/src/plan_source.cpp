@@ -17,13 +17,6 @@ planning::ActionRule ruleFromName(const std::string& name) {
   return planning::parseActionRule(name);
 }
 
-planning::PlanMode modeFromName(const std::string& name) {
-  if (name == "push" || name.empty()) return planning::PlanMode::Push;
-  if (name == "grasp") return planning::PlanMode::Grasp;
-  if (name == "mixed") return planning::PlanMode::Mixed;
-  throw std::invalid_argument("mode '" + name + "': expected push, grasp or mixed");
-}
-
 LcmPlanSource::LcmPlanSource(messaging::Bus& bus, messaging::Heartbeat& heartbeat, double timeout_s, int attempts,
                              std::function<void(const std::string&)> notify)
     : bus_(bus), heartbeat_(heartbeat), timeout_s_(timeout_s), attempts_(attempts), notify_(std::move(notify)) {
@@ -115,7 +108,7 @@ std::optional<planning::Plan> LocalPlanSource::plan(const pushgrasp::plan_reques
     planning::Planner& planner = *it->second;
     planner.params().rule = ruleFromName(request.rule);
     planning::Plan plan = planner.solve(messaging::fromMsg(request.start), messaging::fromMsg(request.goal),
-                                        modeFromName(request.mode), static_cast<std::uint64_t>(request.seed));
+                                        planning::parseMode(request.mode), static_cast<std::uint64_t>(request.seed));
     plan.request_id = request.request_id;
     return plan;
   } catch (const std::exception& e) {

@@ -53,6 +53,5 @@ class LocalPlanSource : public PlanSource {
 
 /// "paper" -> the paper's rule; "ours" -> expected progress; any name planning knows.
 planning::ActionRule ruleFromName(const std::string& name);
-planning::PlanMode modeFromName(const std::string& name);
 
 }  // namespace pushgrasp::exec

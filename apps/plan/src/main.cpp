@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
       app::SolveRequest req;
       req.start = core::parsePose(start);
       req.goal = core::parsePose(goal);
-      req.mode = app::parseMode(mode);
+      req.mode = planning::parseMode(mode);
       req.seed = seed;
       const auto plan = app::solveRequest(res, req);
       if (!out.empty()) app::savePlanFile(out, plan);

@@ -37,27 +37,28 @@ void PlanService::setModels(learning::PushModel push, std::optional<learning::Gr
   ++model_updates_;
 }
 
-pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) {
+pushgrasp::plan_t failedPlan(const pushgrasp::plan_request_t& request, const std::string& reason) {
   pushgrasp::plan_t failed{};
   failed.utime = messaging::nowUtime();
   failed.request_id = request.request_id;
   failed.task_id = request.task_id;
   failed.seed = request.seed;
   failed.status = "failed";
+  failed.reason = reason;
   failed.mode = request.mode == "grasp" || request.mode == "mixed" ? request.mode : "push";
   failed.start = request.start;
   failed.goal = request.goal;
   failed.final_pose = request.start;
   failed.push_only_cost = failed.grasp_path_cost = -1;
+  return failed;
+}
+
+pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) {
   try {
     const core::ObjectSpec object = messaging::fromMsg(request.object);
     const core::ObjectPose start = messaging::fromMsg(request.start);
     const core::ObjectPose goal = messaging::fromMsg(request.goal);
-    planning::PlanMode mode;
-    if (request.mode == "push" || request.mode.empty()) mode = planning::PlanMode::Push;
-    else if (request.mode == "grasp") mode = planning::PlanMode::Grasp;
-    else if (request.mode == "mixed") mode = planning::PlanMode::Mixed;
-    else throw std::invalid_argument("mode '" + request.mode + "' (push, grasp or mixed)");
+    const planning::PlanMode mode = planning::parseMode(request.mode);
     if (!map_) throw std::invalid_argument("the planner has no reach map yet");
     auto pm = push_.find(object.cls);
     if (pm == push_.end()) throw std::invalid_argument("no model for class " + core::className(object.cls));
@@ -115,8 +116,7 @@ pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) 
       for (int p = 0; p < model.parts(); ++p) msg.model_trials += model.trials(12 * c, p);
     return msg;
   } catch (const std::exception& e) {
-    failed.reason = e.what();
-    return failed;
+    return failedPlan(request, e.what());
   }
 }
 
@@ -146,18 +146,9 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
                                            [&](const pushgrasp::plan_request_t& m) {
                                              if (queue.size() >= kMaxQueue) {
                                                // refused with a reason, at once, so the sender need not wait
-                                               pushgrasp::plan_t busy{};
-                                               busy.utime = messaging::nowUtime();
-                                               busy.request_id = m.request_id;
-                                               busy.task_id = m.task_id;
-                                               busy.seed = m.seed;
-                                               busy.status = "failed";
-                                               busy.reason = "planner busy: " + std::to_string(kMaxQueue) +
-                                                             " requests are waiting";
-                                               busy.mode = "push";
-                                               busy.start = busy.goal = busy.final_pose = m.start;
-                                               busy.push_only_cost = busy.grasp_path_cost = -1;
-                                               bus.publish(messaging::kChannelPlan, busy);
+                                               bus.publish(messaging::kChannelPlan,
+                                                           failedPlan(m, "planner busy: " + std::to_string(kMaxQueue) +
+                                                                             " requests are waiting"));
                                                throw std::invalid_argument("request " + std::to_string(m.request_id) +
                                                                            " refused: queue full");
                                              }
@@ -177,6 +168,10 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
   while (!messaging::stopRequested()) {
     heartbeat.tick(queue.empty() ? "idle" : "busy");
     bus.handle(queue.empty() ? 100 : 0);
+    // take in everything that has arrived (one message per handle call), so that this queue,
+    // not LCM's receive buffer, decides what waits and what is refused with a reason
+    for (std::size_t i = 0; i < 2 * kMaxQueue && bus.raw().handleTimeout(0) > 0; ++i) {
+    }
     if (queue.empty()) continue;
     const pushgrasp::plan_request_t req = queue.front();
     queue.pop_front();

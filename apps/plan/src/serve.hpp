@@ -41,6 +41,9 @@ class PlanService {
   int model_updates_ = -1;
 };
 
+/// A failed plan answering `request`, with the reason.
+pushgrasp::plan_t failedPlan(const pushgrasp::plan_request_t& request, const std::string& reason);
+
 /// Runs the service loop until SIGINT/SIGTERM.
 int servePlans(const core::Config& config, const planning::PlannerParams& params,
                const std::vector<planning::Obstacle>& obstacles, const std::filesystem::path& map_file, const std::vector<std::filesystem::path>& model_files,

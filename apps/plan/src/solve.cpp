@@ -15,22 +15,6 @@ planning::Plan solveRequest(const Resources& resources, const SolveRequest& requ
   return plan;
 }
 
-planning::PlanMode parseMode(const std::string& text) {
-  if (text == "push") return planning::PlanMode::Push;
-  if (text == "grasp") return planning::PlanMode::Grasp;
-  if (text == "mixed") return planning::PlanMode::Mixed;
-  throw std::invalid_argument("--mode: expected push, grasp or mixed, got '" + text + "'");
-}
-
-std::string modeName(planning::PlanMode m) {
-  switch (m) {
-    case planning::PlanMode::Push: return "push";
-    case planning::PlanMode::Grasp: return "grasp";
-    case planning::PlanMode::Mixed: return "mixed";
-  }
-  return "push";
-}
-
 std::string actionName(planning::ActionKind k) {
   switch (k) {
     case planning::ActionKind::Push: return "push";
@@ -49,7 +33,7 @@ nlohmann::json planJson(const planning::Plan& plan) {
   nlohmann::json j;
   j["status"] = planning::statusName(plan.status);
   if (!plan.reason.empty()) j["reason"] = plan.reason;
-  j["mode"] = modeName(plan.mode);
+  j["mode"] = planning::modeName(plan.mode);
   j["request_id"] = plan.request_id;
   j["seed"] = plan.seed;
   j["start"] = poseJson(plan.start);

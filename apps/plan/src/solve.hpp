@@ -23,9 +23,6 @@ struct SolveRequest {
 /// Plans one request over the resources.
 planning::Plan solveRequest(const Resources& resources, const SolveRequest& request);
 
-/// "push" | "grasp" | "mixed" (throws std::invalid_argument otherwise).
-planning::PlanMode parseMode(const std::string& text);
-std::string modeName(planning::PlanMode m);
 std::string actionName(planning::ActionKind k);
 
 /// The JSON of issue 5: status, actions, final, distance, targets, tree_nodes, path_nodes, cost,

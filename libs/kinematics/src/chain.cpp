@@ -90,6 +90,17 @@ ChainModel parseChain(const std::string& urdf_xml, const std::string& base_link,
   std::call_once(quiet, [] { console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE); });
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
   if (!urdf) throw std::invalid_argument(source + ": not a valid URDF (urdfdom could not parse it)");
+  constexpr std::size_t kMaxLinks = 1000;  // a robot arm has tens; a generated monster is refused
+  if (urdf->links_.size() > kMaxLinks)
+    throw std::invalid_argument(source + ": " + std::to_string(urdf->links_.size()) + " links (at most " +
+                                std::to_string(kMaxLinks) + ")");
+  // urdfdom accepts a loop of joints away from the root: every link must reach the root
+  for (const auto& [name, start] : urdf->links_) {
+    std::size_t up = 0;
+    for (urdf::LinkConstSharedPtr l = start; l && l->parent_joint; l = urdf->getLink(l->parent_joint->parent_link_name))
+      if (++up > urdf->links_.size())
+        throw std::invalid_argument(source + ": the joints above link '" + name + "' form a cycle");
+  }
   if (!urdf->getLink(base_link))
     throw std::invalid_argument(source + ": robot '" + urdf->getName() + "' has no link '" +
                                 base_link + "' (chain base)");
@@ -105,6 +116,8 @@ ChainModel parseChain(const std::string& urdf_xml, const std::string& base_link,
       throw std::invalid_argument(source + ": link '" + tip_link + "' is not below link '" +
                                   base_link + "' (no chain between them)");
     path.push_back(link->parent_joint);
+    if (path.size() > urdf->links_.size())
+      throw std::invalid_argument(source + ": the joints above link '" + tip_link + "' form a cycle");
     link = urdf->getLink(link->parent_joint->parent_link_name);
   }
   std::reverse(path.begin(), path.end());

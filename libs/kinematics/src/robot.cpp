@@ -105,6 +105,10 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
   }
   robot.chain = parseChain(urdf_text, r.string("base_link"), r.string("tip_link"), locked, urdf_source);
   robot.chain.X_tip_tool = readPose(r, "tool");
+  // the reach bound ends at the tool origin, not at the tip link: a tool point off the tip link
+  // (the fingertip pads) is farther from the last joint
+  robot.chain.reach_bound_m += (robot.chain.X_last_tip * robot.chain.X_tip_tool).translation().norm() -
+                               robot.chain.X_last_tip.translation().norm();
 
   // base pose in W and the table top box
   robot.X_W_B = readPose(r, "base_in_table");

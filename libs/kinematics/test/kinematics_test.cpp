@@ -290,6 +290,67 @@ TEST_CASE("cartesian path: a free straight line is smooth, a line into the table
   CHECK(checkCartesianPath(robot.chain, robot.collision, d, r.q, -up_B, robot.path, robot.ik, rng) == PathStatus::Collision);
 }
 
+TEST_CASE("iCub: the reach bound includes the tool offset (fingertip pads off the tip link)", "[kinematics]") {
+  const core::TableConfig table;
+  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  REQUIRE(robot.chain.X_tip_tool.translation().norm() > 0.01);
+  ChainData d(robot.chain);
+  std::mt19937_64 rng(21);
+  double farthest = 0;
+  for (int i = 0; i < 2000; ++i) {
+    forwardKinematics(robot.chain, d, randomConfiguration(robot.chain, rng));
+    farthest = std::max(farthest, (d.X_B_G.translation() - robot.chain.reach_anchor_B).norm());
+  }
+  CHECK(farthest <= robot.chain.reach_bound_m);
+}
+
+TEST_CASE("iCub: a push at the lowest level (z = 1.5 cm) with the fingertip pads, fingers down", "[kinematics][path]") {
+  // section V-B: a box lying on the table is pushed at z = 1.5 cm. The tool point is on the
+  // fingertip pads, so with the fingers pointing down the tips stay above the table, the wrist and
+  // forearm above them, and the 3 cm push along the palm normal is collision-free and smooth.
+  const core::TableConfig table;
+  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  ChainData d(robot.chain);
+  std::mt19937_64 rng(11);
+  IkOptions opt = robot.ik;
+  opt.restarts = 0;
+  opt.free_axis_G = robot.reach.free_axis_G;
+  opt.free_angle_rad = robot.reach.free_angle_rad;
+  Eigen::Matrix3d R_WG;  // tip -Y_G along -y_W (to the robot's right), fingers Z_G down, thumb X_G -x_W
+  R_WG.col(0) = -Eigen::Vector3d::UnitX();
+  R_WG.col(1) = Eigen::Vector3d::UnitY();
+  R_WG.col(2) = -Eigen::Vector3d::UnitZ();
+  const Eigen::Isometry3d X_BW = robot.X_W_B.inverse();
+  const Eigen::Vector3d tip_B = X_BW.linear() * -Eigen::Vector3d::UnitY();
+  PathOptions push = robot.path;
+  push.length_m = robot.reach.push_length_m;
+  int pushable = 0;
+  for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.105, 0.135), Eigen::Vector2d(0.105, 0.195),
+                                   Eigen::Vector2d(0.165, 0.135), Eigen::Vector2d(0.165, 0.195)}) {
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    X_WG.linear() = R_WG;
+    X_WG.translation() = Eigen::Vector3d(xy.x(), xy.y(), 0.015);
+    bool ok = false;
+    for (int attempt = 0; attempt < 30 && !ok; ++attempt) {
+      const Eigen::VectorXd seed = attempt == 0 ? robot.home_seeds.front() : randomConfiguration(robot.chain, rng);
+      const IkResult r = solveIk(robot.chain, d, X_BW * X_WG, std::span<const Eigen::VectorXd>(&seed, 1), opt, rng);
+      if (r.status != IkStatus::Solved) continue;
+      forwardKinematics(robot.chain, d, r.q);
+      if (firstCollision(robot.chain, d, robot.collision) >= 0) continue;
+      // honest contact: no hand capsule surface lower than the contact tolerance below the table top
+      for (const Capsule& c : robot.collision.capsules) {
+        const Eigen::Isometry3d X_WL = robot.X_W_B * linkPose(robot.chain, d, c.link_index);
+        const double bottom = std::min((X_WL * c.from_L).z(), (X_WL * c.to_L).z()) - c.radius_m;
+        CHECK(bottom >= -robot.collision.contact_tolerance_m - 1e-9);
+      }
+      ok = checkCartesianPath(robot.chain, robot.collision, d, r.q, tip_B, push, robot.ik, rng) == PathStatus::Ok;
+    }
+    pushable += ok;
+  }
+  CHECK(pushable >= 3);
+  CHECK(robot.collision.contact_tolerance_m <= 0.005);  // a few mm of pad compliance, not a capsule radius
+}
+
 TEST_CASE("URDF errors name the problem", "[kinematics][errors]") {
   CHECK_THROWS_AS(parseChain("<robot name='x'><link", "a", "b", {}, "bad.urdf"), std::invalid_argument);
   try {

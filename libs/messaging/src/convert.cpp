@@ -41,20 +41,13 @@ std::vector<std::uint8_t> unpackBits(const std::vector<std::uint8_t>& bytes, std
 constexpr int kMaxGrid = 1000;       // cells per axis
 constexpr long long kMaxCells = 1000000;
 
-std::string modeName(planning::PlanMode m) {
-  switch (m) {
-    case planning::PlanMode::Push: return "push";
-    case planning::PlanMode::Grasp: return "grasp";
-    case planning::PlanMode::Mixed: return "mixed";
-  }
-  return "push";
-}
-
 planning::PlanMode modeFromName(const std::string& s) {
-  if (s == "push") return planning::PlanMode::Push;
-  if (s == "grasp") return planning::PlanMode::Grasp;
-  if (s == "mixed") return planning::PlanMode::Mixed;
-  bad("plan_t", "mode", "unknown mode '" + s + "' (push, grasp or mixed)");
+  if (s.empty()) bad("plan_t", "mode", "empty (push, grasp or mixed)");
+  try {
+    return planning::parseMode(s);
+  } catch (const std::invalid_argument&) {
+    bad("plan_t", "mode", "unknown mode '" + s + "' (push, grasp or mixed)");
+  }
 }
 
 planning::PlanStatus statusFromName(const std::string& s, const std::string& reason) {
@@ -316,7 +309,7 @@ pushgrasp::plan_t toMsg(const planning::Plan& plan) {
   m.seed = static_cast<int64_t>(plan.seed);
   m.status = planning::statusName(plan.status);
   m.reason = plan.reason;
-  m.mode = modeName(plan.mode);
+  m.mode = planning::modeName(plan.mode);
   m.start = toMsg(plan.start);
   m.goal = toMsg(plan.goal);
   m.final_pose = toMsg(plan.final_pose);

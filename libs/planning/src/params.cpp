@@ -83,13 +83,13 @@ void PlannerParams::set(const std::string& name, const std::string& value) {
 
 void PlannerParams::validate() const {
   need(goal_bias >= 0 && goal_bias <= 1, "goal_bias", goal_bias, "expected 0..1");
-  need(max_targets >= 1, "max_targets", max_targets, "expected >= 1");
+  need(max_targets >= 1 && max_targets <= 100000000, "max_targets", max_targets, "expected 1..100000000");
   need(goal_threshold_m > 0, "goal_threshold_m", goal_threshold_m, "expected > 0");
   need(orientation_weight >= 0, "orientation_weight_m_per_30deg", orientation_weight * kPi / 6,
        "expected >= 0");
   need(time_limit_s > 0, "time_limit_s", time_limit_s, "expected > 0");
   need(eps_m >= 0, "eps_m", eps_m, "expected >= 0");
-  need(pushes_per_step >= 1, "pushes_per_step", pushes_per_step, "expected >= 1");
+  need(pushes_per_step >= 1 && pushes_per_step <= 1000000, "pushes_per_step", pushes_per_step, "expected 1..1000000");
   need(max_iter >= 1, "max_iter", max_iter, "expected >= 1");
   need(max_fail >= 1, "max_fail", max_fail, "expected >= 1");
   need(approach_m >= 0, "approach_m", approach_m, "expected >= 0");

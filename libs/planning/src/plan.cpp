@@ -1,5 +1,7 @@
 #include "pushgrasp/planning/plan.hpp"
 
+#include <stdexcept>
+
 namespace pushgrasp::planning {
 
 std::string statusName(PlanStatus s) {
@@ -11,6 +13,22 @@ std::string statusName(PlanStatus s) {
     case PlanStatus::InvalidGoal: return "invalid";
   }
   return "failed";
+}
+
+std::string modeName(PlanMode m) {
+  switch (m) {
+    case PlanMode::Push: return "push";
+    case PlanMode::Grasp: return "grasp";
+    case PlanMode::Mixed: return "mixed";
+  }
+  return "push";
+}
+
+PlanMode parseMode(const std::string& name) {
+  if (name == "push" || name.empty()) return PlanMode::Push;
+  if (name == "grasp") return PlanMode::Grasp;
+  if (name == "mixed") return PlanMode::Mixed;
+  throw std::invalid_argument("mode '" + name + "': expected push, grasp or mixed");
 }
 
 }  // namespace pushgrasp::planning

@@ -25,6 +25,10 @@ enum class PlanStatus {
 std::string statusName(PlanStatus s);
 
 enum class PlanMode { Push = 0, Grasp = 1, Mixed = 2 };
+/// "push", "grasp", "mixed".
+std::string modeName(PlanMode m);
+/// Parses a mode name ("" is push). Throws std::invalid_argument naming the value.
+PlanMode parseMode(const std::string& name);
 
 enum class ActionKind { Push = 0, Grasp = 1, Place = 2 };
 

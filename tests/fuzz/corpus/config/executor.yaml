@@ -1,0 +1,11 @@
+# pushgrasp-exec: the physics-simulated robot (apps/exec). Every key is optional.
+executor:
+  drift_tolerance_m: 0.03   # replan when the observed pose is farther than this from the plan's
+                            # expected state (pose distance, ARCHITECTURE.md: 3 cm or 30 deg)
+  max_replans: 30           # then the task fails
+  max_actions: 80           # a task never takes more actions than this
+  plan_timeout_s: 5         # wait this long for each plan request (UDP can drop) ...
+  plan_retries: 3           # ... sending it this many times in all
+  goal_threshold_m: 0.03    # reached: pose distance to the goal at most this (paper V-C)
+  noise_position_m: 0.002   # sensing noise of the observed object centre (std. dev., x and y)
+  noise_yaw_deg: 2          # sensing noise of the observed yaw (std. dev.)
