@@ -14,6 +14,10 @@ planner:
   max_iter: 3                           # MaxIter of algorithm 4
   max_fail: 3                           # MaxFail of algorithm 4
   rule: paper                           # selectAction: paper | progress | probability
+  unobserved_after: 150                 # progress/probability: after this many targets without
+                                        # getting closer to the goal, extensions towards the goal
+                                        # may use never-observed outcomes (prior mass) where no
+                                        # observed one gets closer (sparse models, iCub map)
   approach_m: 0.03                      # pusher path checked from this far before the part
   gripper:                              # grippability (algorithm 6)
     finger_length_m: 0.06               # palm to finger tips: how deep a part may lie

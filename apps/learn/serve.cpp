@@ -70,6 +70,7 @@ int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, co
     by_class.emplace(cls, std::move(cm));
   }
   if (by_class.empty()) throw std::invalid_argument("no model to serve (give --model FILE)");
+  messaging::logToStderr("pushgrasp-learn");
   messaging::Bus bus(lcm_url);
   messaging::Heartbeat heartbeat(bus, "pushgrasp-learn");
   messaging::installStopHandlers();

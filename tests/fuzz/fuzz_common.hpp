@@ -58,14 +58,15 @@ bool decodeAll(Msg& msg, const std::uint8_t* data, std::size_t size) {
   }
 }
 
-/// After a successful decode the message must encode again to the same size (what a service
-/// does when it republishes or saves it).
+/// After a successful decode the message must encode again (what a service does when it
+/// republishes or saves it). Not checked: the encoded size may be smaller than getEncodedSize()
+/// when a string holds a NUL byte (lcm-gen encodes strings up to the first NUL).
 template <class Msg>
 void reencode(const Msg& msg) {
   const int n = msg.getEncodedSize();
   if (n < 0) std::abort();
   std::string buf(static_cast<std::size_t>(n), '\0');
-  if (msg.encode(buf.data(), 0, n) != n) std::abort();
+  if (msg.encode(buf.data(), 0, n) < 0) std::abort();
 }
 
 }  // namespace pushgrasp::fuzz

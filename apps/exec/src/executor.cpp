@@ -71,7 +71,9 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
 pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans) {
   pushgrasp::plan_request_t r{};
   r.utime = messaging::nowUtime();
-  r.request_id = task.task_id * 1000 + replans;
+  // wraps (not UB) for a task id beyond 9.2e15: any 64-bit task id is valid on the wire
+  r.request_id = static_cast<std::int64_t>(static_cast<std::uint64_t>(task.task_id) * 1000u +
+                                           static_cast<std::uint64_t>(replans));
   r.task_id = task.task_id;
   r.seed = static_cast<int64_t>(task.seed + 7919u * static_cast<std::uint64_t>(replans));
   r.object = messaging::toMsg(task.object);

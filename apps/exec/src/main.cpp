@@ -131,6 +131,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   ExperienceLog log(experience.empty() ? cfg.data_dir / "experience.lcmlog" : fs::path(experience));
   auto arm = makeArm(cfg, arm_enabled);
+  messaging::logToStderr("pushgrasp-exec");
   messaging::Bus bus(c.lcm_url);
   messaging::Heartbeat heartbeat(bus, "pushgrasp-exec");
   messaging::installStopHandlers();

@@ -138,6 +138,7 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
     }
     service.setModels(messaging::loadPushModel(f), std::move(grasp));
   }
+  messaging::logToStderr("pushgrasp-plan");
   messaging::Bus bus(lcm_url);
   messaging::Heartbeat heartbeat(bus, "pushgrasp-plan");
   messaging::installStopHandlers();

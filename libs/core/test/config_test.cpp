@@ -3,6 +3,8 @@
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/util.hpp"
 
+#include "test_helpers.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -16,23 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// a fresh folder under the build tree, removed at the end of the test
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::path(PUSHGRASP_BINARY_DIR) / "tmp" / ("core_config_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return path / name;
-  }
-};
 
 const char* kTable = R"(table:
   size_x_m: 0.30
@@ -181,7 +166,7 @@ TEST_CASE("malformed YAML and missing files", "[config]") {
         "x.yaml: expected a YAML map at the top level, got '[1, 2]'");
   CHECK(errorOf([] { ConfigReader::load("/nonexistent/pushgrasp.yaml"); }) ==
         "cannot read /nonexistent/pushgrasp.yaml: no such file");
-  TempDir dir;
+  test::TempDir dir("core_config_");
   const fs::path bad = dir.write("bad.yaml", "table: {size_x_m: 0.3\n");
   CHECK_THAT(errorOf([&] { ConfigReader::load(bad); }),
              Catch::StartsWith(bad.string() + ":") && Catch::Contains("malformed YAML"));
@@ -226,7 +211,7 @@ TEST_CASE("ConfigReader accessors", "[config]") {
 }
 
 TEST_CASE("loadConfig: the top-level file and the files it names", "[config]") {
-  TempDir dir;
+  test::TempDir dir("core_config_");
   // the repo's own pushgrasp.yaml, table.yaml and objects.yaml with stand-in robot/planner/learner
   const fs::path src = fs::path(PUSHGRASP_SOURCE_DIR) / "config";
   for (const char* f : {"pushgrasp.yaml", "table.yaml", "objects.yaml"}) fs::copy_file(src / f, dir.path / f);

@@ -5,8 +5,32 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <system_error>
 
 namespace pushgrasp::core::test {
+
+/// A fresh folder under the build tree, removed at the end of the test.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& prefix) {
+    std::random_device rd;
+    path = std::filesystem::path(PUSHGRASP_BINARY_DIR) / "tmp" / (prefix + std::to_string(rd()));
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  /// Writes a file in the folder and returns its path.
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return path / name;
+  }
+};
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDeg = kPi / 180.0;

@@ -3,6 +3,8 @@
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/core/orientation.hpp"
 
+#include "test_helpers.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -21,18 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::path(PUSHGRASP_BINARY_DIR) / "tmp" / ("core_util_" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
 
 // captures std::cerr while alive
 struct CaptureCerr {
@@ -52,7 +42,7 @@ std::vector<std::string> entries(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("writeFileAtomic writes, creates folders and leaves no temporary file", "[util]") {
-  TempDir dir;
+  test::TempDir dir("core_util_");
   const fs::path file = dir.path / "a" / "b" / "out.bin";
   const std::string bytes("hello\0world", 11);
   writeFileAtomic(file, bytes);
@@ -65,7 +55,7 @@ TEST_CASE("writeFileAtomic writes, creates folders and leaves no temporary file"
 }
 
 TEST_CASE("writeFileAtomic replaces the file atomically (rename, not rewrite in place)", "[util]") {
-  TempDir dir;
+  test::TempDir dir("core_util_");
   const fs::path file = dir.path / "map.pgmap";
   writeFileAtomic(file, "old contents");
   // a reader that opened the old file keeps seeing the old, complete file
@@ -81,7 +71,7 @@ TEST_CASE("writeFileAtomic replaces the file atomically (rename, not rewrite in 
 }
 
 TEST_CASE("writeFileAtomic failures throw and clean up", "[util]") {
-  TempDir dir;
+  test::TempDir dir("core_util_");
   fs::create_directories(dir.path / "target_is_a_folder");
   CHECK_THROWS_AS(writeFileAtomic(dir.path / "target_is_a_folder", "x"), std::runtime_error);
   // a parent that is a file

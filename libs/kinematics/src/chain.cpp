@@ -88,6 +88,16 @@ ChainModel parseChain(const std::string& urdf_xml, const std::string& base_link,
   // urdfdom reports parse errors through console_bridge: keep stderr to our one-line errors
   static std::once_flag quiet;
   std::call_once(quiet, [] { console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE); });
+  // tinyxml 2.6 (under urdfdom) reads past the end of a text ending in a truncated UTF-8
+  // sequence (found by tests/fuzz urdf): refuse what is not UTF-8 before parsing
+  for (std::size_t i = 0; i < urdf_xml.size();) {
+    const auto c = static_cast<unsigned char>(urdf_xml[i]);
+    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = n > 0 && c != 0 && i + n <= urdf_xml.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(urdf_xml[i + k]) >> 6) == 0x2;
+    if (!ok) throw std::invalid_argument(source + ": not UTF-8 text (byte " + std::to_string(i) + ")");
+    i += n;
+  }
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
   if (!urdf) throw std::invalid_argument(source + ": not a valid URDF (urdfdom could not parse it)");
   constexpr std::size_t kMaxLinks = 1000;  // a robot arm has tens; a generated monster is refused

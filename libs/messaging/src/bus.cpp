@@ -4,6 +4,7 @@
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -73,6 +74,11 @@ void Heartbeat::tick(const std::string& state, bool force) {
   hb.handled = bus_.handled();
   hb.rejected = bus_.rejected();
   bus_.publish(kChannelHeartbeat, hb);
+}
+
+void logToStderr(const std::string& process) {
+  if (spdlog::get(process)) return;
+  spdlog::set_default_logger(spdlog::stderr_color_mt(process));
 }
 
 namespace {

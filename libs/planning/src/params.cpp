@@ -69,6 +69,7 @@ void PlannerParams::set(const std::string& name, const std::string& value) {
   else if (name == "max_iter") max_iter = toInt(name, value);
   else if (name == "max_fail") max_fail = toInt(name, value);
   else if (name == "rule") rule = parseActionRule(value);
+  else if (name == "unobserved_after") unobserved_after = toInt(name, value);
   else if (name == "approach_m") approach_m = toNumber(name, value);
   else if (name == "finger_length_m") finger_length_m = toNumber(name, value);
   else if (name == "gripper_opening_m") gripper_opening_m = toNumber(name, value);
@@ -92,6 +93,7 @@ void PlannerParams::validate() const {
   need(pushes_per_step >= 1 && pushes_per_step <= 1000000, "pushes_per_step", pushes_per_step, "expected 1..1000000");
   need(max_iter >= 1, "max_iter", max_iter, "expected >= 1");
   need(max_fail >= 1, "max_fail", max_fail, "expected >= 1");
+  need(unobserved_after >= 0, "unobserved_after", unobserved_after, "expected >= 0");
   need(approach_m >= 0, "approach_m", approach_m, "expected >= 0");
   need(finger_length_m > 0, "gripper.finger_length_m", finger_length_m, "expected > 0");
   need(gripper_opening_m > 0, "gripper.opening_m", gripper_opening_m, "expected > 0");
@@ -122,6 +124,8 @@ PlannerParams loadPlannerParams(const core::ConfigReader& root) {
       r.fail("rule", "expected paper, progress or probability");
     }
   }
+  if (r.has("unobserved_after"))
+    p.unobserved_after = r.integer("unobserved_after", 0, 100000000);
   if (r.has("approach_m")) p.approach_m = r.number("approach_m", 0.0, 1.0);
   if (r.has("gripper")) {
     const auto g = r.child("gripper");

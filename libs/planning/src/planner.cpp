@@ -179,6 +179,8 @@ Planner::Planner(Problem problem, PlannerParams params)
       }
       if (s.mode >= 0)
         s.mode_p = pm.probability(c * 12, p, s.cell[s.mode], s.ori[s.mode]);
+      if (pm.priorAlpha() > 0)
+        s.prior_p = pm.priorAlpha() / (total + learning::kOutcomes * pm.priorAlpha());
       for (auto& v : s.p) v /= total;
     }
   // obstacles
@@ -413,7 +415,8 @@ core::ObjectPose Planner::randomState(std::mt19937_64& rng) const {
 // RRT (algorithms 1-5)
 
 bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
-                               const core::ObjectPose& goal, std::mt19937_64& rng) {
+                               const core::ObjectPose& goal, bool unobserved,
+                               std::mt19937_64& rng) {
   const auto& model = *problem_.push_model;
   core::ObjectPose cur = nodes_[near].pose;
   double best = distance(cur, target);
@@ -445,23 +448,40 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
       }
     } else {
       // ours: every observed outcome of every pushable part is a candidate, scored by
-      // expected progress p * (bestDist - d) ("progress") or by its probability ("probability")
+      // expected progress p * (bestDist - d) ("progress") or by its probability ("probability").
+      // Observed outcomes alone may never reach the goal (a sparse model on a map that allows
+      // few pushes: on the iCub map no observed push carries the object into the goal region,
+      // the paper's rule gets there only through outcomes sampled from their prior mass). So
+      // when `unobserved` (towards the goal, after the search stalled) and no observed outcome
+      // gets closer, the unobserved outcomes are candidates too, scored the same way by their
+      // posterior probability: an improbable push is taken only where no likely one helps.
       const int c = core::canonicalOf(cur.ori) / 12;
       double sel_score = -kInf, sel_d = kInf;
+      auto consider = [&](int p, int cell, int ori, double q) {
+        const core::ObjectPose s2 = core::applyLocalOutcome(cur, cell, ori, L_);
+        const double d = distance(s2, target);
+        if (d >= best) return;
+        const double score = params_.rule == ActionRule::Progress ? q * (best - d) : q;
+        if (score < sel_score - 1e-12 || (std::abs(score - sel_score) <= 1e-12 && d >= sel_d))
+          return;
+        if (!stateValid(s2) || !pushClear(cur, p, s2)) return;
+        sel_score = score, sel_d = d, sel_part = p, sel_state = s2;
+        sel_p = model.probability(cur.ori, p, cell, ori);
+      };
       for (int p : cand) {
         if (allowed_[p] < 0) continue;
         const Support& sup = support_[c * parts_ + p];
-        for (std::size_t k = 0; k < sup.p.size(); ++k) {
-          const core::ObjectPose s2 = core::applyLocalOutcome(cur, sup.cell[k], sup.ori[k], L_);
-          const double d = distance(s2, target);
-          if (d >= best) continue;
-          const double score =
-              params_.rule == ActionRule::Progress ? sup.p[k] * (best - d) : sup.p[k];
-          if (score < sel_score - 1e-12 || (std::abs(score - sel_score) <= 1e-12 && d >= sel_d))
-            continue;
-          if (!stateValid(s2) || !pushClear(cur, p, s2)) continue;
-          sel_score = score, sel_d = d, sel_part = p, sel_state = s2;
-          sel_p = model.probability(cur.ori, p, sup.cell[k], sup.ori[k]);
+        for (std::size_t k = 0; k < sup.p.size(); ++k)
+          consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
+      }
+      if (sel_part < 0 && unobserved && model.priorAlpha() > 0) {
+        for (int p : cand) {
+          if (allowed_[p] < 0) continue;
+          const Support& sup = support_[c * parts_ + p];
+          if (sup.p.empty()) continue;  // an unobserved row: nothing is known of this push
+          const double q = sup.prior_p;
+          for (int o = 0; o < learning::kOutcomes; ++o)
+            if (model.count(c, p, o) <= 0) consider(p, o / 72, o % 72, q);
         }
       }
       if (sel_part >= 0) best = sel_d;
@@ -505,6 +525,7 @@ Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::Objec
   indexAdd(0);
   RrtResult res;
   double best_d = distance(start, goal);
+  int last_progress = 0;  // target count when the closest node to the goal last improved
   if (best_d <= params_.goal_threshold_m) {
     res.solved = true;
     return res;
@@ -522,11 +543,13 @@ Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::Objec
     if (near < 0) near = nearest(target);
     if (to_goal) nodes_[near].goal_tried = true;
     const std::size_t before = nodes_.size();
-    const bool reached = localPushPlanner(near, target, goal, rng);
+    const bool unobserved =
+        to_goal && res.targets - last_progress > params_.unobserved_after;
+    const bool reached = localPushPlanner(near, target, goal, unobserved, rng);
     if (nodes_.size() > before) {
       const int k = static_cast<int>(nodes_.size()) - 1;
       const double d = distance(nodes_[k].pose, goal);
-      if (d < best_d) best_d = d, res.best = k;
+      if (d < best_d) best_d = d, res.best = k, last_progress = res.targets;
     }
     if (reached) {
       res.solved = true;

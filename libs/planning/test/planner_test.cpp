@@ -417,3 +417,50 @@ TEST_CASE("mixed mode chooses the cheaper of push-only and grasp paths", "[plann
   for (const auto& a : p2.actions) CHECK(a.kind == ActionKind::Push);
   checkPlan(p2, pm, map);
 }
+
+TEST_CASE("ours reaches a goal that no observed push leads to, through prior mass", "[planning]") {
+  // a sparse model with prior mass (the stepper plus alpha = 0.01 per outcome) on a map that
+  // only allows pushes along +x: no observed outcome ever moves the object along y, so only
+  // unobserved outcomes (prior mass, what the paper's rule samples too) reach the goal
+  learning::PushModel pm(ssl(), 0.03, 0.01);
+  pm.merge(stepper());
+  const auto t = table();
+  auto map = reachability::ReachMap::empty(t.nx(), t.ny(), t.nz(), t.cell_size_m,
+                                           Eigen::Vector3d::Zero());
+  const auto parts = core::objectParts(ssl());
+  int allowed = 0;
+  for (int p = 0; p < pm.parts(); ++p) {
+    if (!pm.pushable(0, p)) continue;
+    const Eigen::Vector3d d = -parts[p].normal;  // orientation 0: object frame = W
+    if (d.x() < 0.5) continue;
+    const auto g = core::admissibleGripperOrientations(core::ActionType::Push, parts[p].facet);
+    for (int r = 0; r < 4; ++r) {
+      const int w = core::gripperInWorld({0, 0, 0}, ssl(), parts[p], g[r]).world_ori;
+      for (int c = 0; c < map.cells(); ++c) map.push[map.entry(c, w)] = 1;
+      ++allowed;
+    }
+  }
+  REQUIRE(allowed > 0);
+  const ObjectPose start{0.06, 0.06, 0}, goal{0.12, 0.18, 0};
+  for (const auto rule : {planning::ActionRule::Progress, planning::ActionRule::Probability}) {
+    planning::PlannerParams params;
+    params.rule = rule;
+    params.time_limit_s = 20;
+    Planner planner(problem(pm, map), params);
+    const auto plan = planner.solve(start, goal, PlanMode::Push, 5);
+    CHECK(plan.status == PlanStatus::Solved);
+    checkPlan(plan, pm, map);
+    // the observed +x pushes are used where they help: some push of the plan is likely
+    double best_p = 0;
+    for (const auto& a : plan.actions) best_p = std::max(best_p, a.probability);
+    CHECK(best_p > 0.3);
+    const auto again = planner.solve(start, goal, PlanMode::Push, 5);
+    CHECK(again.actions.size() == plan.actions.size());
+    CHECK(again.final_pose == plan.final_pose);
+    CHECK(again.success_probability == plan.success_probability);
+    // without the prior-mass candidates (a budget that never stalls long enough) it cannot
+    planner.params().unobserved_after = planner.params().max_targets;
+    const auto observed_only = planner.solve(start, goal, PlanMode::Push, 5);
+    CHECK(observed_only.status != PlanStatus::Solved);
+  }
+}

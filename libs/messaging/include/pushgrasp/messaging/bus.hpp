@@ -84,6 +84,10 @@ class Heartbeat {
   std::int64_t seq_ = 0;
 };
 
+/// Services log to stderr (stdout stays for results): makes spdlog's default logger a stderr one
+/// named after the process.
+void logToStderr(const std::string& process);
+
 /// SIGINT/SIGTERM set a flag that serve loops poll (the second signal exits at once).
 void installStopHandlers();
 bool stopRequested();

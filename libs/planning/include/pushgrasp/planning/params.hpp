@@ -35,6 +35,10 @@ struct PlannerParams {
   int max_iter = 3;                  // MaxIter
   int max_fail = 3;                  // MaxFail
   ActionRule rule = ActionRule::Paper;
+  int unobserved_after = 150;        // ours (progress, probability): after this many targets
+                                     // without getting closer to the goal, an extension towards
+                                     // the goal may also use outcomes never observed (their
+                                     // prior mass) where no observed one gets closer
   double approach_m = 0.03;          // pusher path checked from this far before the part
   // grasp (algorithm 6)
   double finger_length_m = 0.06;     // palm to finger tip

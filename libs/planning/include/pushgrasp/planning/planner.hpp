@@ -119,6 +119,7 @@ class Planner {
     std::vector<double> p;  // normalised over the observed outcomes
     int mode = -1;          // index of the most likely one
     double mode_p = 0;      // its posterior probability
+    double prior_p = 0;     // posterior probability of each unobserved outcome (prior mass)
   };
   struct RrtResult {
     bool solved = false;
@@ -131,9 +132,10 @@ class Planner {
   const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
   RrtResult rrt(const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
                 Clock::time_point deadline, std::mt19937_64& rng);
-  // algorithm 4; returns whether the goal was reached on the way
+  // algorithm 4; returns whether the goal was reached on the way. `unobserved`: rules other
+  // than the paper's may use never-observed outcomes when no observed one gets closer
   bool localPushPlanner(int near, const core::ObjectPose& target, const core::ObjectPose& goal,
-                        std::mt19937_64& rng);
+                        bool unobserved, std::mt19937_64& rng);
   core::ObjectPose randomState(std::mt19937_64& rng) const;
   // nearest-neighbour index: per orientation, a grid of table cells with node chains
   void indexClear();
