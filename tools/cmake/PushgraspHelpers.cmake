@@ -58,7 +58,14 @@ function(pushgrasp_lcm_types target)
   set(py_dir ${CMAKE_BINARY_DIR}/python)
   set(java_dir ${CMAKE_BINARY_DIR}/lcmtypes/java)
   set(stamp ${CMAKE_BINARY_DIR}/lcmtypes/generated.stamp)
-  add_custom_command(OUTPUT ${stamp}
+  # one struct per file, named as the file: declare the headers so that ninja rebuilds what
+  # includes them when a type changes
+  set(headers)
+  foreach(f IN LISTS ARGN)
+    get_filename_component(type ${f} NAME_WE)
+    list(APPEND headers ${cpp_dir}/pushgrasp/${type}.hpp)
+  endforeach()
+  add_custom_command(OUTPUT ${stamp} ${headers}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${cpp_dir} ${java_dir} ${py_dir}/pushgrasp
     COMMAND ${CMAKE_COMMAND} -E make_directory ${cpp_dir} ${py_dir} ${java_dir}
     COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${cpp_dir} --python --ppath ${py_dir}
