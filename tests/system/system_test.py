@@ -345,8 +345,13 @@ def case_garbage(s):
         # a valid fingerprint followed by a truncated body
         if ch in samples_typed:
             s.lc.publish(ch, samples_typed[ch][0][:12])
-    plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 424242 for p in g))
-    answered = [p for p in plans if p.request_id == 424242]
+    answered = []
+    for _ in range(5):  # UDP may drop the request in the flood: send it again until answered
+        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 424242 for p in g))
+        answered = [p for p in plans if p.request_id == 424242]
+        if answered:
+            break
+        s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
     check(answered and answered[0].status in ("failed", "invalid") and answered[0].reason,
           "a garbage request got no failed plan with a reason")
     for name, p in s.procs.items():
