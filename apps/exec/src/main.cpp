@@ -287,7 +287,8 @@ int run(const Common& c, const RunArgs& a) {
 // --- bench -------------------------------------------------------------------------------------
 
 int bench(const Common& c, int runs, bool json, const std::string& map, const std::string& model, std::uint64_t seed,
-          bool verbose) {
+          bool verbose, const std::string& mode) {
+  planning::parseMode(mode);  // validates
   const core::Config cfg = core::loadConfig(c.config);
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
@@ -336,6 +337,7 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
             t.start = cases[ci].start;
             t.goal = cases[ci].goal;
             t.rule = rule;
+            t.mode = mode;
             t.replanning = replanning;
             t.engine = physics::engineFromName(c.engine);
             const exec::TaskResult r = exec::runTask(t, settings, learner, cfg.table, source, {}, nullptr);
@@ -418,6 +420,8 @@ int main(int argc, char** argv) {
     b->add_option("--seed", bseed, "seed")->capture_default_str();
     b->add_flag("--json", bjson, "print JSON");
     bool bverbose = false;
+    std::string bmode = "push";
+    b->add_option("--mode", bmode, "push, grasp or mixed (the planner's mode for every task)")->capture_default_str();
     b->add_flag("--failures", bverbose, "print every task that did not reach its goal, with the reason");
 
     try {
@@ -432,6 +436,6 @@ int main(int argc, char** argv) {
     physics::engineFromName(c.engine);
     if (s->parsed()) return serve(c, experience, !no_arm);
     if (r->parsed()) return run(c, ra);
-    return bench(c, runs, bjson, bmap, bmodel, bseed, bverbose);
+    return bench(c, runs, bjson, bmap, bmodel, bseed, bverbose, bmode);
   });
 }

@@ -71,6 +71,7 @@ void PlannerParams::set(const std::string& name, const std::string& value) {
   else if (name == "rule") rule = parseActionRule(value);
   else if (name == "unobserved_after") unobserved_after = toInt(name, value);
   else if (name == "approach_m") approach_m = toNumber(name, value);
+  else if (name == "max_edge_risk") max_edge_risk = toNumber(name, value);
   else if (name == "finger_length_m") finger_length_m = toNumber(name, value);
   else if (name == "gripper_opening_m") gripper_opening_m = toNumber(name, value);
   else if (name == "mixed_samples") mixed_samples = toInt(name, value);
@@ -95,6 +96,7 @@ void PlannerParams::validate() const {
   need(max_fail >= 1, "max_fail", max_fail, "expected >= 1");
   need(unobserved_after >= 0, "unobserved_after", unobserved_after, "expected >= 0");
   need(approach_m >= 0, "approach_m", approach_m, "expected >= 0");
+  need(max_edge_risk >= 0 && max_edge_risk <= 1, "max_edge_risk", max_edge_risk, "expected 0..1");
   need(finger_length_m > 0, "gripper.finger_length_m", finger_length_m, "expected > 0");
   need(gripper_opening_m > 0, "gripper.opening_m", gripper_opening_m, "expected > 0");
   need(mixed_samples >= 1, "mixed.samples", mixed_samples, "expected >= 1");
@@ -127,6 +129,7 @@ PlannerParams loadPlannerParams(const core::ConfigReader& root) {
   if (r.has("unobserved_after"))
     p.unobserved_after = r.integer("unobserved_after", 0, 100000000);
   if (r.has("approach_m")) p.approach_m = r.number("approach_m", 0.0, 1.0);
+  if (r.has("max_edge_risk")) p.max_edge_risk = r.number("max_edge_risk", 0.0, 1.0);
   if (r.has("gripper")) {
     const auto g = r.child("gripper");
     if (g.has("finger_length_m")) p.finger_length_m = g.positive("finger_length_m");

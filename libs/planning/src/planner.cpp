@@ -228,15 +228,21 @@ std::string Planner::stateProblem(const core::ObjectPose& s) const {
   return "";
 }
 
-bool Planner::stateValid(const core::ObjectPose& s) const {
+bool Planner::insideTable(const core::ObjectPose& s) const {
   if (s.ori < 0 || s.ori >= 72 || !std::isfinite(s.x) || !std::isfinite(s.y)) return false;
   const double sx = problem_.table.size_x_m, sy = problem_.table.size_y_m, tol = 1e-9;
-  Quad q;
   for (int k = 0; k < 4; ++k) {
-    q[k] = corners_[s.ori][k] + Eigen::Vector2d(s.x, s.y);
-    if (q[k].x() < -tol || q[k].x() > sx + tol || q[k].y() < -tol || q[k].y() > sy + tol)
-      return false;
+    const Eigen::Vector2d q = corners_[s.ori][k] + Eigen::Vector2d(s.x, s.y);
+    if (q.x() < -tol || q.x() > sx + tol || q.y() < -tol || q.y() > sy + tol) return false;
   }
+  return true;
+}
+
+bool Planner::stateValid(const core::ObjectPose& s) const {
+  if (!insideTable(s)) return false;
+  if (obstacle_corners_.empty()) return true;
+  Quad q;
+  for (int k = 0; k < 4; ++k) q[k] = corners_[s.ori][k] + Eigen::Vector2d(s.x, s.y);
   for (const auto& o : obstacle_corners_)
     if (quadsOverlap(q, o)) return false;
   return true;
@@ -309,6 +315,7 @@ std::optional<GraspChoice> Planner::graspAt(const core::ObjectPose& s, int part,
   c.world_ori = g.grasp_world[roll];
   c.position_W = p;
   c.probability = problem_.grasp_model->probability(s.ori, part, roll);
+  c.observed = problem_.grasp_model->successes(core::canonicalOf(s.ori) / core::kYawSteps, part, roll) > 0;
   return c;
 }
 
@@ -319,7 +326,10 @@ std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s) const {
   for (int p = 0; p < parts_; ++p)
     for (int r = 0; r < 4; ++r) {
       const auto c = graspAt(s, p, r);
-      if (c && c->probability > best_p) best_p = c->probability, best = c;
+      // beyond the paper: its rule takes a grasp that never lifted the object in the trials
+      // (the prior's mass) when nothing better is graspable; the other rules never do
+      if (c && (c->observed || params_.rule == ActionRule::Paper) && c->probability > best_p)
+        best_p = c->probability, best = c;
     }
   return best;
 }
@@ -468,9 +478,18 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
         sel_score = score, sel_d = d, sel_part = p, sel_state = s2;
         sel_p = model.probability(cur.ori, p, cell, ori);
       };
+      // a push whose observed outcomes put the footprint off the table top with more than
+      // max_edge_risk probability is not taken: the executed push may land on any of them
       for (int p : cand) {
         if (allowed_[p] < 0) continue;
         const Support& sup = support_[c * parts_ + p];
+        double off = 0;
+        for (std::size_t k = 0; k < sup.p.size(); ++k)
+          if (!insideTable(core::applyLocalOutcome(cur, sup.cell[k], sup.ori[k], L_))) off += sup.p[k];
+        if (off > params_.max_edge_risk) {
+          allowed_[p] = -1;
+          continue;
+        }
         for (std::size_t k = 0; k < sup.p.size(); ++k)
           consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
       }
@@ -762,7 +781,29 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
   }
   const bool grasp_ok = grasp.has_value() && placed;
   const double grasp_cost = grasp_ok ? pre_cost + (1.0 - grasp->probability) + post_cost : -1;
+  const bool take_grasp = grasp_ok && (push_cost < 0 || grasp_cost < push_cost);
+  if (!take_grasp) return pushOnly(std::move(push), push_cost, grasp_cost, targets);
+  return assembleMixed(start, goal, seed, have_pre ? &pre : nullptr, hold, *grasp, place,
+                       have_post ? &post : nullptr, push_cost, grasp_cost, targets);
+}
 
+Plan Planner::pushOnly(Plan push, double push_cost, double grasp_cost, int targets) const {
+  push.mode = PlanMode::Mixed;
+  push.push_only_cost = push_cost;
+  push.grasp_path_cost = grasp_cost;
+  push.targets = targets;
+  if (push.status != PlanStatus::Solved && push.reason.empty())
+    push.reason = "neither a push path nor a grasp path was found";
+  else if (push.status != PlanStatus::Solved)
+    push.reason += "; no grasp path either";
+  return push;
+}
+
+Plan Planner::assembleMixed(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
+                            const Plan* pre, const core::ObjectPose& hold, const GraspChoice& grasp,
+                            const core::ObjectPose& place, const Plan* post, double push_cost,
+                            double grasp_cost, int targets) const {
+  // push -> grasp -> carry -> place -> push
   Plan plan;
   plan.seed = seed;
   plan.mode = PlanMode::Mixed;
@@ -770,40 +811,27 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
   plan.goal = goal;
   plan.push_only_cost = push_cost;
   plan.grasp_path_cost = grasp_cost;
-  const bool take_grasp = grasp_ok && (push_cost < 0 || grasp_cost < push_cost);
-  if (!take_grasp) {
-    push.mode = PlanMode::Mixed;
-    push.push_only_cost = push_cost;
-    push.grasp_path_cost = grasp_cost;
-    push.targets = targets;
-    if (push.status != PlanStatus::Solved && push.reason.empty())
-      push.reason = "neither a push path nor a grasp path was found";
-    else if (push.status != PlanStatus::Solved)
-      push.reason += "; no grasp path either";
-    return push;
-  }
-  // assemble push -> grasp -> carry -> place -> push
   auto append = [&](const Plan& p) {
     const int offset = static_cast<int>(plan.tree.size());
     for (const auto& n : p.tree) plan.tree.push_back({n.pose, n.parent < 0 ? -1 : n.parent + offset});
     for (int k : p.path_nodes) plan.path_nodes.push_back(k + offset);
     for (const auto& a : p.actions) plan.actions.push_back(a);
   };
-  if (have_pre) append(pre);
+  if (pre) append(*pre);
   else {
     plan.tree.push_back({start, -1});
     plan.path_nodes.push_back(0);
   }
-  plan.actions.push_back(graspAction(*grasp, hold));
-  PlanAction pl = graspAction(*grasp, hold);
+  plan.actions.push_back(graspAction(grasp, hold));
+  PlanAction pl = graspAction(grasp, hold);
   pl.kind = ActionKind::Place;
-  const auto at = graspAt(place, grasp->part, grasp->roll);
+  const auto at = graspAt(place, grasp.part, grasp.roll);
   pl.gripper_world_ori = at->world_ori;
   pl.gripper_position_W = at->position_W;
   pl.expected = place;
   pl.probability = 1.0;
   plan.actions.push_back(pl);
-  if (have_post) append(post);
+  if (post) append(*post);
   else {
     plan.tree.push_back({place, -1});
     plan.path_nodes.push_back(static_cast<int>(plan.tree.size()) - 1);
@@ -812,6 +840,119 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
   finishPlan(plan);
   plan.status = plan.distance <= params_.goal_threshold_m ? PlanStatus::Solved
                                                            : PlanStatus::Approximate;
+  return plan;
+}
+
+Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
+                                      std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed) {
+  // Beyond the paper (rules other than its own): the path push -> grasp -> carry -> place ->
+  // push that is most likely to succeed, against the push-only path's success probability.
+  // Holding poses are the start and poses near it reached by pushes (some in the goal's face
+  // family, so a topple can come before the carry); every graspable grasp of a hold counts, not
+  // only the most probable one, since the carry keeps it and the place must accept it.
+  const auto now_deadline = [&] {
+    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(params_.time_limit_s));
+  };
+  int targets = 0;
+  Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
+  targets += push.targets;
+  const double push_cost = push.status == PlanStatus::Solved ? push.cost : -1;
+  const double push_p = push.status == PlanStatus::Solved ? push.success_probability : 0;
+  const int goal_family = core::canonicalOf(goal.ori);
+
+  struct Hold {
+    std::optional<Plan> pre;
+    core::ObjectPose pose;
+    double p = 1;
+  };
+  std::vector<Hold> holds{{std::nullopt, start, 1.0}};
+  {
+    // every node of the push-only tree is a pose the pushes reach: the most probable one where
+    // a grasp can be placed at the goal directly is a hold
+    std::vector<double> node_p(nodes_.size(), 1.0);
+    int best_node = -1;
+    double best_node_p = 0;
+    for (std::size_t k = 1; k < nodes_.size(); ++k) {
+      const Node& n = nodes_[k];
+      double pk = node_p[static_cast<std::size_t>(n.parent)];
+      for (int a = n.action_begin; a < n.action_end; ++a) pk *= actions_[static_cast<std::size_t>(a)].probability;
+      node_p[k] = pk;
+      if (!(pk > best_node_p) || core::canonicalOf(n.pose.ori) != goal_family) continue;
+      for (int part = 0; part < parts_ && best_node != static_cast<int>(k); ++part)
+        for (int roll = 0; roll < 4; ++roll) {
+          const auto g = graspAt(n.pose, part, roll);
+          if (g && g->observed && placeable(goal, part, roll)) {
+            best_node = static_cast<int>(k), best_node_p = pk;
+            break;
+          }
+        }
+    }
+    if (best_node > 0) {
+      Plan pre;
+      pre.mode = PlanMode::Push;
+      pre.start = start;
+      pre.goal = nodes_[static_cast<std::size_t>(best_node)].pose;
+      appendPath(best_node, pre);
+      finishPlan(pre);
+      pre.status = PlanStatus::Solved;
+      const core::ObjectPose at = pre.final_pose;
+      holds.push_back({std::move(pre), at, best_node_p});
+    }
+  }
+  for (int i = 0; i < params_.mixed_samples; ++i) {
+    const double u = uniform01(rng);
+    const int ori = u < 1.0 / 3 ? start.ori
+                    : u < 2.0 / 3 ? goal_family + (uniform01(rng) < 0.5 ? core::yawStep(goal.ori) : uniformInt(rng, 12))
+                                  : uniformInt(rng, 72);
+    const double r = params_.mixed_radius_m * std::sqrt(uniform01(rng));
+    const double a = 2 * kPi * uniform01(rng);
+    const core::ObjectPose c{start.x + r * std::cos(a), start.y + r * std::sin(a), ori};
+    if (!stateValid(c) || !bestGrasp(c)) continue;
+    Plan p = solvePush(start, c, seed, rng, now_deadline(), params_.mixed_targets);
+    targets += p.targets;
+    if (p.status != PlanStatus::Solved || !(p.success_probability > 0)) continue;
+    const core::ObjectPose at = p.final_pose;
+    const double pp = p.success_probability;
+    holds.push_back({std::move(p), at, pp});
+  }
+
+  // best grasp path: a direct place at the goal, or a place near it and a push path
+  double best_p = 0;
+  const Hold* best_hold = nullptr;
+  GraspChoice best_grasp;
+  core::ObjectPose best_place;
+  std::optional<Plan> best_post;
+  for (const Hold& h : holds) {
+    if (core::canonicalOf(h.pose.ori) != goal_family) continue;
+    for (int part = 0; part < parts_; ++part)
+      for (int roll = 0; roll < 4; ++roll) {
+        const auto g = graspAt(h.pose, part, roll);
+        if (!g || !g->observed || !(h.p * g->probability > best_p) || !placeable(goal, part, roll)) continue;
+        best_p = h.p * g->probability, best_hold = &h, best_grasp = *g, best_place = goal, best_post.reset();
+      }
+  }
+  for (const Hold& h : holds) {
+    const auto g = bestGrasp(h.pose);
+    if (!g || !(h.p * g->probability > best_p)) continue;  // cannot beat the best so far
+    const int family = core::canonicalOf(h.pose.ori);
+    for (int i = 0; i < params_.mixed_samples; ++i) {
+      const int yaw = family == goal_family && uniform01(rng) < 0.5 ? core::yawStep(goal.ori) : uniformInt(rng, 12);
+      const double r = params_.mixed_radius_m * std::sqrt(uniform01(rng));
+      const double a = 2 * kPi * uniform01(rng);
+      const core::ObjectPose q{goal.x + r * std::cos(a), goal.y + r * std::sin(a), family + yaw};
+      if (!placeable(q, g->part, g->roll)) continue;
+      Plan p = solvePush(q, goal, seed, rng, now_deadline(), params_.mixed_targets);
+      targets += p.targets;
+      const double score = h.p * g->probability * p.success_probability;
+      if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
+      best_p = score, best_hold = &h, best_grasp = *g, best_place = q, best_post = std::move(p);
+    }
+  }
+  if (!best_hold || !(best_p > push_p)) return pushOnly(std::move(push), push_cost, best_hold ? 1.0 - best_p : -1, targets);
+  Plan plan = assembleMixed(start, goal, seed, best_hold->pre ? &*best_hold->pre : nullptr, best_hold->pose,
+                            best_grasp, best_place, best_post ? &*best_post : nullptr, push_cost, 0, targets);
+  plan.grasp_path_cost = plan.cost;
   return plan;
 }
 
@@ -850,7 +991,10 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   switch (mode) {
     case PlanMode::Push: plan = solvePush(start, goal, seed, rng, deadline, params_.max_targets); break;
     case PlanMode::Grasp: plan = solveGrasp(start, goal); break;
-    case PlanMode::Mixed: plan = solveMixed(start, goal, rng, deadline, seed); break;
+    case PlanMode::Mixed:
+      plan = params_.rule == ActionRule::Paper ? solveMixed(start, goal, rng, deadline, seed)
+                                               : solveMixedByProbability(start, goal, rng, deadline, seed);
+      break;
   }
   plan.seed = seed;
   plan.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -40,6 +40,8 @@ struct PlannerParams {
                                      // the goal may also use outcomes never observed (their
                                      // prior mass) where no observed one gets closer
   double approach_m = 0.03;          // pusher path checked from this far before the part
+  double max_edge_risk = 0.05;       // ours: a push is not taken when its observed outcomes put
+                                     // more than this probability mass off the table top
   // grasp (algorithm 6)
   double finger_length_m = 0.06;     // palm to finger tip
   double gripper_opening_m = 0.07;   // widest thumb-to-finger gap

@@ -53,6 +53,7 @@ struct GraspChoice {
   int world_ori = 0;   // eq. (4)
   Eigen::Vector3d position_W = Eigen::Vector3d::Zero();  // thumb point
   double probability = 0;
+  bool observed = true;  // the grasp trials saw it succeed at least once
 };
 
 class Planner {
@@ -75,6 +76,8 @@ class Planner {
   double distance(const core::ObjectPose& a, const core::ObjectPose& b) const;
   /// Footprint inside the table and clear of every obstacle (and a valid orientation).
   bool stateValid(const core::ObjectPose& s) const;
+  /// Footprint inside the table top (obstacles aside).
+  bool insideTable(const core::ObjectPose& s) const;
   /// Why a state is invalid ("" when valid).
   std::string stateProblem(const core::ObjectPose& s) const;
   /// The first admissible roll (0..3) whose gripper pose is pushable in the map for a push on
@@ -149,6 +152,14 @@ class Planner {
   Plan solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal);
   Plan solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
                   std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
+  Plan solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
+                               std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
+  // the push-only plan as the mixed planner's answer / a grasp path assembled from its stages
+  Plan pushOnly(Plan push, double push_cost, double grasp_cost, int targets) const;
+  Plan assembleMixed(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
+                     const Plan* pre, const core::ObjectPose& hold, const GraspChoice& grasp,
+                     const core::ObjectPose& place, const Plan* post, double push_cost, double grasp_cost,
+                     int targets) const;
   std::optional<GraspChoice> graspAt(const core::ObjectPose& s, int part, int roll) const;
 
   Problem problem_;
