@@ -3,6 +3,8 @@ executor:
   drift_tolerance_m: 0.03   # replan when the observed pose is farther than this from the plan's
                             # expected state (pose distance, ARCHITECTURE.md: 3 cm or 30 deg)
   max_replans: 30           # then the task fails
+  search_retries: 10        # a search that found nothing is tried again with new seeds, this
+                            # many times in a row (each counts as a replan)
   max_actions: 80           # a task never takes more actions than this
   plan_timeout_s: 5         # wait this long for each plan request (UDP can drop) ...
   plan_retries: 3           # ... sending it this many times in all

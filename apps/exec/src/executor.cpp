@@ -42,8 +42,6 @@ pushgrasp::object_state_t stateMsg(const TaskSpec& task, int action_index, const
   return m;
 }
 
-constexpr int kSearchRetries = 3;  // searches with new seeds after one that found nothing
-
 std::string fmtPose(const core::ObjectPose& p) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.3f, %.3f, %d", p.x, p.y, p.ori);
@@ -59,6 +57,7 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   const core::ConfigReader r = root.child("executor");
   if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.positive("drift_tolerance_m");
   if (r.has("max_replans")) s.max_replans = r.integer("max_replans", 0, 1000);
+  if (r.has("search_retries")) s.search_retries = r.integer("search_retries", 0, 1000);
   if (r.has("max_actions")) s.max_actions = r.integer("max_actions", 1, 10000);
   if (r.has("plan_timeout_s")) s.plan_timeout_s = r.number("plan_timeout_s", 0.01, 3600);
   if (r.has("plan_retries")) s.plan_retries = r.integer("plan_retries", 1, 100);
@@ -137,7 +136,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
   // replans are left (a replan's request id and seed follow from the replan count)
   const auto planWithRetries = [&](const std::string& state) -> std::optional<std::string> {
     std::optional<std::string> err = requestPlan(state);
-    for (int retry = 0; err && retry < kSearchRetries && task.replanning && result.replans < settings.max_replans &&
+    for (int retry = 0; err && retry < settings.search_retries && task.replanning && result.replans < settings.max_replans &&
                         plan.actions.empty() && plan.status == planning::PlanStatus::Failed && !result.plans.empty();
          ++retry) {
       ++result.replans;

@@ -23,6 +23,7 @@ namespace pushgrasp::exec {
 struct ExecSettings {
   double drift_tolerance_m = 0.03;  // pose distance from the expected state that triggers a replan
   int max_replans = 10;
+  int search_retries = 3;  // searches with new seeds after one that found nothing (each counts as a replan)
   int max_actions = 80;
   double plan_timeout_s = 10;       // wait this long for each plan request ...
   int plan_retries = 3;             // ... and send it this many times in all

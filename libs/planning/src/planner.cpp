@@ -149,11 +149,21 @@ Planner::Planner(Problem problem, PlannerParams params)
       g.facet_side = pm.pushable(ori, p);
     }
   }
+  // outcome displacements per yaw step and local cell (core::applyLocalOutcome without its
+  // trigonometry: the same arithmetic, once)
+  for (int yaw = 0; yaw < 12; ++yaw)
+    for (int cell = 0; cell < core::kGridCells; ++cell) {
+      const core::ObjectPose moved = core::applyLocalOutcome({0, 0, yaw}, cell, 0, L_);
+      outcome_offset_[static_cast<std::size_t>(yaw * core::kGridCells + cell)] = Eigen::Vector2d(moved.x, moved.y);
+    }
   // footprints, angles, candidates
   corners_.resize(72);
   for (int ori = 0; ori < 72; ++ori) {
     const auto fp = core::footprint(dims_, ori, 0, 0);
-    for (int k = 0; k < 4; ++k) corners_[ori][k] = fp[k];
+    for (int k = 0; k < 4; ++k) {
+      corners_[ori][k] = fp[k];
+      footprint_radius_ = std::max(footprint_radius_, fp[k].norm());
+    }
   }
   for (int a = 0; a < 72; ++a)
     for (int b = 0; b < 72; ++b)
@@ -207,6 +217,12 @@ Planner::Planner(Problem problem, PlannerParams params)
 
 // ---------------------------------------------------------------------------------------------
 // states, pushes, grasps
+
+core::ObjectPose Planner::outcomeState(const core::ObjectPose& cur, int cell, int ori) const {
+  const int steps = core::yawStep(cur.ori);
+  const Eigen::Vector2d& d = outcome_offset_[static_cast<std::size_t>(steps * core::kGridCells + cell)];
+  return {cur.x + d.x(), cur.y + d.y(), core::rotateYaw(ori, steps)};
+}
 
 double Planner::distance(const core::ObjectPose& a, const core::ObjectPose& b) const {
   const double dx = a.x - b.x, dy = a.y - b.y, w = angle_[a.ori * 72 + b.ori];
@@ -450,7 +466,7 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
         if (allowed_[p] < 0) continue;  // not pushable in the map
         const auto out = model.sample(cur.ori, p, rng);
         if (out.probability <= 0) continue;
-        const core::ObjectPose s2 = core::applyLocalOutcome(cur, out.cell, out.ori, L_);
+        const core::ObjectPose s2 = outcomeState(cur, out.cell, out.ori);
         const double d = distance(s2, target);
         if (d >= best) continue;
         if (!stateValid(s2) || !pushClear(cur, p, s2)) continue;
@@ -468,7 +484,7 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
       const int c = core::canonicalOf(cur.ori) / 12;
       double sel_score = -kInf, sel_d = kInf;
       auto consider = [&](int p, int cell, int ori, double q) {
-        const core::ObjectPose s2 = core::applyLocalOutcome(cur, cell, ori, L_);
+        const core::ObjectPose s2 = outcomeState(cur, cell, ori);
         const double d = distance(s2, target);
         if (d >= best) return;
         const double score = params_.rule == ActionRule::Progress ? q * (best - d) : q;
@@ -480,12 +496,16 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
       };
       // a push whose observed outcomes put the footprint off the table top with more than
       // max_edge_risk probability is not taken: the executed push may land on any of them
+      // (an outcome moves the centre by at most 1.5 L per axis: far from the edges, none can)
+      const double margin = 1.5 * L_ + footprint_radius_;
+      const bool near_edge = cur.x < margin || cur.y < margin || cur.x > problem_.table.size_x_m - margin ||
+                             cur.y > problem_.table.size_y_m - margin;
       for (int p : cand) {
         if (allowed_[p] < 0) continue;
         const Support& sup = support_[c * parts_ + p];
         double off = 0;
-        for (std::size_t k = 0; k < sup.p.size(); ++k)
-          if (!insideTable(core::applyLocalOutcome(cur, sup.cell[k], sup.ori[k], L_))) off += sup.p[k];
+        for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
+          if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
         if (off > params_.max_edge_risk) {
           allowed_[p] = -1;
           continue;

@@ -133,6 +133,8 @@ class Planner {
   using Clock = std::chrono::steady_clock;
 
   const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
+  // core::applyLocalOutcome(cur, cell, ori, L_) from the precomputed displacements
+  core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
   RrtResult rrt(const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
                 Clock::time_point deadline, std::mt19937_64& rng);
   // algorithm 4; returns whether the goal was reached on the way. `unobserved`: rules other
@@ -169,6 +171,8 @@ class Planner {
   double L_ = 0.03;  // push length = local cell size
   std::vector<Geom> geom_;
   std::vector<std::array<Eigen::Vector2d, 4>> corners_;  // footprint corners per ori, centre 0
+  double footprint_radius_ = 0;                          // farthest footprint corner, any ori
+  std::array<Eigen::Vector2d, 12 * 9> outcome_offset_{};  // [yaw step][local cell] displacement
   std::array<double, 72 * 72> angle_{};                  // orientation weight * geodesic angle
   std::vector<std::vector<int>> candidates_;             // per ori: side-facet observed parts
   std::vector<Support> support_;                         // per canonical row * parts
