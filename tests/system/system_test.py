@@ -369,7 +369,8 @@ def case_client(s):
     s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
     r = s.client("wait", "pushgrasp-plan", "pushgrasp-exec", "--timeout", "20")
     check(r.returncode == 0, f"client wait: {r.stderr}")
-    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "19", "--rule", "ours")
+    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "19", "--rule", "ours",
+                 "--mode", "mixed")
     check(r.returncode == 0, f"client task failed ({r.returncode}): {r.stdout}\n{r.stderr}")
     check("[reached" in r.stdout and "[executing" in r.stdout, f"client output:\n{r.stdout}")
     r = s.client("task", "--start", "0.1,nan,0", "--goal", CASE1[1])
