@@ -404,7 +404,13 @@ TEST_CASE("mixed mode chooses the cheaper of push-only and grasp paths", "[plann
   checkPlan(p1, pm, map);
 
   // near goal with poor grasps: one push (0.2) beats the grasp (0.8)
-  learning::GraspModel poor(ssl(), 0.03, 1.0, 4.0);  // 0.2
+  learning::GraspModel poor(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) {
+        poor.add(12 * c, p, r, true, 1);
+        poor.add(12 * c, p, r, false, 7);  // (1 + 1) / (2 + 8) = 0.2
+      }
   Planner planner2(problem(pm, map, &poor), params);
   planner2.params().goal_bias = 1.0;
   planner2.params().goal_threshold_m = 0.01;
@@ -462,5 +468,116 @@ TEST_CASE("ours reaches a goal that no observed push leads to, through prior mas
     planner.params().unobserved_after = planner.params().max_targets;
     const auto observed_only = planner.solve(start, goal, PlanMode::Push, 5);
     CHECK(observed_only.status != PlanStatus::Solved);
+  }
+}
+
+TEST_CASE("our rules never take a grasp that the trials never saw succeed", "[planning]") {
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  const ObjectPose start{0.05, 0.05, 0}, goal{0.25, 0.25, 0};
+  planning::PlannerParams paper;
+  planning::PlannerParams ours;
+  ours.rule = planning::ActionRule::Progress;
+  // some grasps succeeded once, the others failed once: both rules take a successful one
+  learning::GraspModel some(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) some.add(12 * c, p, r, (p + r) % 2 == 1, 1);
+  Planner a(problem(pm, map, &some), paper);
+  Planner b(problem(pm, map, &some), ours);
+  const auto ga = a.bestGrasp(start), gb = b.bestGrasp(start);
+  REQUIRE(ga);
+  REQUIRE(gb);
+  CHECK(ga->observed);
+  CHECK(gb->observed);
+  CHECK(ga->part == gb->part);
+  CHECK(ga->roll == gb->roll);
+  CHECK(gb->probability == Approx(2.0 / 3.0));
+  // no grasp ever succeeded: the paper's rule still grasps (algorithm 6 takes the best of the
+  // prior's 1/3), ours does not, and its mixed plan pushes only
+  learning::GraspModel never(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) never.add(12 * c, p, r, false, 1);
+  Planner c(problem(pm, map, &never), paper);
+  Planner d(problem(pm, map, &never), ours);
+  const auto gc = c.bestGrasp(start);
+  REQUIRE(gc);
+  CHECK_FALSE(gc->observed);
+  CHECK(gc->probability == Approx(1.0 / 3.0));
+  CHECK_FALSE(d.bestGrasp(start));
+  const auto plan = d.solve(start, goal, PlanMode::Mixed, 3);
+  REQUIRE(!plan.actions.empty());
+  for (const auto& act : plan.actions) CHECK(act.kind == ActionKind::Push);
+  CHECK(plan.grasp_path_cost < 0);
+}
+
+TEST_CASE("our rules refuse pushes whose observed outcomes leave the table", "[planning]") {
+  // a push along y moves the object one cell along it (p 0.6) or one cell along it and one in
+  // +x (0.4); pushes along x move it one cell (0.8) or not at all. A lying SSL (3 cm across in
+  // x) 3 cm from the x = 0.30 edge, to be moved 6 cm in +y: the likely outcome stays on the
+  // table, the other leaves it.
+  const auto parts = core::objectParts(ssl());
+  learning::PushModel pm(ssl(), 0.03, 0.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p) {
+      if (!pm.pushable(12 * c, p)) continue;
+      const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
+      if (std::abs(d.y()) > 0.5) {
+        const int ry = d.y() > 0 ? 0 : 2;
+        pm.add(12 * c, p, 3 * ry + 1, 12 * c, 6);
+        pm.add(12 * c, p, 3 * ry + 2, 12 * c, 4);
+      } else if (std::abs(d.x()) > 0.5) {
+        pm.add(12 * c, p, 3 + (d.x() > 0 ? 2 : 0), 12 * c, 8);
+        pm.add(12 * c, p, 4, 12 * c, 2);
+      }
+    }
+  const auto map = ubiquitous();
+  planning::PlannerParams ours;
+  ours.rule = planning::ActionRule::Progress;
+  ours.goal_bias = 1.0;
+  ours.max_targets = 50;
+  const ObjectPose start{0.27, 0.10, 12}, goal{0.27, 0.16, 12};
+  auto pushesAlongY = [&](double max_risk) {
+    ours.max_edge_risk = max_risk;
+    Planner planner(problem(pm, map), ours);
+    REQUIRE(planner.insideTable(start));
+    REQUIRE_FALSE(planner.insideTable({0.30, 0.13, 12}));  // the +x outcome from the start
+    int along_y = 0;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+      for (const auto& a : plan.actions) along_y += std::abs(a.push_direction_W.y()) > 0.5 && a.before.x > 0.26;
+    }
+    return along_y;
+  };
+  CHECK(pushesAlongY(0.05) == 0);  // 0.4 of the outcomes off the table: never taken there
+  CHECK(pushesAlongY(1.0) > 0);    // the same search without the limit takes them
+}
+
+TEST_CASE("mixed plans do not depend on what the planner solved before", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  learning::GraspModel gm(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) gm.add(12 * c, p, r, (p + r) % 3 != 0, 6);
+  for (auto rule : {planning::ActionRule::Paper, planning::ActionRule::Progress}) {
+    planning::PlannerParams params;
+    params.rule = rule;
+    Planner a(problem(pm, map, &gm), params);
+    Planner b(problem(pm, map, &gm), params);
+    for (std::uint64_t seed : {1ull, 7ull}) {
+      a.solve(kCase1Goal, kCase1Start, PlanMode::Mixed, seed + 11);
+      a.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed + 12);
+      const auto p = a.solve(kCase1Start, kCase1Goal, PlanMode::Mixed, seed);
+      const auto q = b.solve(kCase1Start, kCase1Goal, PlanMode::Mixed, seed);
+      REQUIRE(p.actions.size() == q.actions.size());
+      for (std::size_t i = 0; i < p.actions.size(); ++i) {
+        CHECK(p.actions[i].kind == q.actions[i].kind);
+        CHECK(p.actions[i].part == q.actions[i].part);
+        CHECK(p.actions[i].expected == q.actions[i].expected);
+      }
+      CHECK(p.final_pose == q.final_pose);
+    }
   }
 }
