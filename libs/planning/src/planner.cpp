@@ -354,6 +354,33 @@ bool Planner::placeable(const core::ObjectPose& s, int part, int roll) const {
   return stateValid(s) && graspAt(s, part, roll).has_value();
 }
 
+namespace {
+PlanAction graspAction(const GraspChoice& g, const core::ObjectPose& at) {
+  PlanAction a;
+  a.kind = ActionKind::Grasp;
+  a.part = g.part;
+  a.gripper_roll = g.roll;
+  a.gripper_ori = g.g;
+  a.gripper_world_ori = g.world_ori;
+  a.gripper_position_W = g.position_W;
+  a.before = at;
+  a.expected = at;  // held where it was grasped, then carried
+  a.probability = g.probability;
+  return a;
+}
+}  // namespace
+
+PlanAction Planner::placeAction(const GraspChoice& g, const core::ObjectPose& hold, const core::ObjectPose& place) const {
+  PlanAction a = graspAction(g, hold);
+  a.kind = ActionKind::Place;
+  const auto at = graspAt(place, g.part, g.roll);
+  a.gripper_world_ori = at->world_ori;
+  a.gripper_position_W = at->position_W;
+  a.expected = place;
+  a.probability = 1.0;  // placing a held object is taken as certain
+  return a;
+}
+
 PlanAction Planner::pushAction(const core::ObjectPose& before, int part, int roll,
                                const core::ObjectPose& after, double probability) const {
   const Geom& g = geom(before.ori, part);
@@ -458,6 +485,7 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
     int sel_part = -1;
     core::ObjectPose sel_state;
     double sel_p = 0;
+    std::optional<GraspChoice> sel_grasp;  // mixed RRT: a grasp, carry and place instead of a push
     if (params_.rule == ActionRule::Paper) {
       // algorithm 5: N random pushes, each outcome sampled from the model; keep the closest
       const int nc = static_cast<int>(cand.size());
@@ -513,7 +541,28 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
         for (std::size_t k = 0; k < sup.p.size(); ++k)
           consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
       }
-      if (sel_part < 0 && unobserved && model.priorAlpha() > 0) {
+      if (rrt_grasps_) {
+        // the mixed RRT (our rules): a grasp, carry and place towards the target competes with
+        // the pushes, scored the same way; the carry keeps the face, the place takes the yaw
+        // closest to the target's
+        const int fam = core::canonicalOf(cur.ori);
+        int yaw = 0;
+        for (int k = 1; k < core::kYawSteps; ++k)
+          if (angle_[(fam + k) * 72 + target.ori] < angle_[(fam + yaw) * 72 + target.ori]) yaw = k;
+        const core::ObjectPose q{target.x, target.y, fam + yaw};
+        const double d = distance(q, target);
+        if (d < best && stateValid(q)) {
+          for (int part = 0; part < parts_; ++part)
+            for (int roll = 0; roll < 4; ++roll) {
+              const auto g = graspAt(cur, part, roll);
+              if (!g || !g->observed) continue;
+              const double score = params_.rule == ActionRule::Progress ? g->probability * (best - d) : g->probability;
+              if (score <= sel_score + 1e-12 || !placeable(q, part, roll)) continue;
+              sel_score = score, sel_d = d, sel_part = part, sel_state = q, sel_p = g->probability, sel_grasp = g;
+            }
+        }
+      }
+      if (sel_part < 0 && unobserved && !rrt_grasps_ && model.priorAlpha() > 0) {
         for (int p : cand) {
           if (allowed_[p] < 0) continue;
           const Support& sup = support_[c * parts_ + p];
@@ -529,7 +578,12 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
       ++n_fail;
       continue;
     }
-    actions_.push_back(pushAction(cur, sel_part, allowed_[sel_part], sel_state, sel_p));
+    if (sel_grasp) {
+      actions_.push_back(graspAction(*sel_grasp, cur));
+      actions_.push_back(placeAction(*sel_grasp, cur, sel_state));
+    } else {
+      actions_.push_back(pushAction(cur, sel_part, allowed_[sel_part], sel_state, sel_p));
+    }
     cost += 1.0 - sel_p;
     cur = sel_state;
     ++n_iter;
@@ -654,21 +708,6 @@ Plan Planner::solvePush(const core::ObjectPose& start, const core::ObjectPose& g
 // ---------------------------------------------------------------------------------------------
 // grasp (algorithm 6) + carry + place
 
-namespace {
-PlanAction graspAction(const GraspChoice& g, const core::ObjectPose& at) {
-  PlanAction a;
-  a.kind = ActionKind::Grasp;
-  a.part = g.part;
-  a.gripper_roll = g.roll;
-  a.gripper_ori = g.g;
-  a.gripper_world_ori = g.world_ori;
-  a.gripper_position_W = g.position_W;
-  a.before = at;
-  a.expected = at;  // held where it was grasped, then carried
-  a.probability = g.probability;
-  return a;
-}
-}  // namespace
 
 Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal) {
   Plan plan;
@@ -710,15 +749,7 @@ Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& 
     finishPlan(plan);
     return plan;
   }
-  PlanAction a = graspAction(*g, start);
-  a.kind = ActionKind::Place;
-  const auto at = graspAt(place, g->part, g->roll);
-  a.gripper_world_ori = at->world_ori;
-  a.gripper_position_W = at->position_W;
-  a.before = start;
-  a.expected = place;
-  a.probability = 1.0;  // placing a held object is taken as certain
-  plan.actions.push_back(a);
+  plan.actions.push_back(placeAction(*g, start, place));
   plan.tree.push_back({place, 0});
   plan.path_nodes.push_back(1);
   finishPlan(plan);
@@ -843,14 +874,7 @@ Plan Planner::assembleMixed(const core::ObjectPose& start, const core::ObjectPos
     plan.path_nodes.push_back(0);
   }
   plan.actions.push_back(graspAction(grasp, hold));
-  PlanAction pl = graspAction(grasp, hold);
-  pl.kind = ActionKind::Place;
-  const auto at = graspAt(place, grasp.part, grasp.roll);
-  pl.gripper_world_ori = at->world_ori;
-  pl.gripper_position_W = at->position_W;
-  pl.expected = place;
-  pl.probability = 1.0;
-  plan.actions.push_back(pl);
+  plan.actions.push_back(placeAction(grasp, hold, place));
   if (post) append(*post);
   else {
     plan.tree.push_back({place, -1});
@@ -968,6 +992,20 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
       if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
       best_p = score, best_hold = &h, best_grasp = *g, best_place = q, best_post = std::move(p);
     }
+  }
+  // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
+  // topple, grasp, place that the staged path above cannot express)
+  rrt_grasps_ = true;
+  Plan tree_plan = solvePush(start, goal, seed, rng, now_deadline(), params_.max_targets);
+  rrt_grasps_ = false;
+  targets += tree_plan.targets;
+  const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;
+  if (tree_p > best_p && tree_p > push_p) {
+    tree_plan.mode = PlanMode::Mixed;
+    tree_plan.push_only_cost = push_cost;
+    tree_plan.grasp_path_cost = tree_plan.cost;
+    tree_plan.targets = targets;
+    return tree_plan;
   }
   if (!best_hold || !(best_p > push_p)) return pushOnly(std::move(push), push_cost, best_hold ? 1.0 - best_p : -1, targets);
   Plan plan = assembleMixed(start, goal, seed, best_hold->pre ? &*best_hold->pre : nullptr, best_hold->pose,

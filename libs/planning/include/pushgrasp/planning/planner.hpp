@@ -98,6 +98,8 @@ class Planner {
   /// (exact; ties to the lowest index). For tests and tools.
   int nearestInLastTree(const core::ObjectPose& target) const { return nearest(target); }
 
+  /// The place action of grasp `g` made at `hold`, putting the object down at `place`.
+  PlanAction placeAction(const GraspChoice& g, const core::ObjectPose& hold, const core::ObjectPose& place) const;
   /// Fills the PlanAction of a push on `part` with roll `roll` from `before` to `after`.
   PlanAction pushAction(const core::ObjectPose& before, int part, int roll,
                         const core::ObjectPose& after, double probability) const;
@@ -186,6 +188,7 @@ class Planner {
   int gx_ = 1, gy_ = 1;
   double gcell_ = 0.03;
   std::vector<int> allowed_;  // per part: roll or -1 (current local planner state)
+  bool rrt_grasps_ = false;   // the local planner may grasp and place (the mixed RRT)
 };
 
 }  // namespace pushgrasp::planning
