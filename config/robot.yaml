@@ -61,13 +61,22 @@ robot:
     step_m: 0.005                  # waypoints every 5 mm along the 3 cm push / lift
     max_joint_step_deg: 10         # smooth: no joint moves more than this between waypoints
     max_iterations: 30             # IK iterations per waypoint (seeded by the previous one)
+    nlopt_max_evaluations: 40      # NLopt SLSQP finish of a waypoint whose DLS stalls at a joint limit (0: off)
 
   reach:
     free_angle_deg: 30             # rotation tolerance about the push axis (section V-B)
     free_axis: [0, -1, 0]          # in G: the tip direction
     first_seeds: 2                 # neighbour seeds (nearest probe cells, previous orientation) per entry
     restarts: 1                    # random IK restarts per (cell, orientation) after those seeds
-    path_retries: 8                # other IK solutions (next seeds, then random) when a path fails
+    path_retries: 12               # other IK solutions (next seeds, then random) when a path fails
+    repair_rounds: 6               # a solution whose arm touches the table is repaired in the null space
+                                   # of the tool pose (kinematics::repairCollision) before a retry (0: off)
+    center_rounds: 3               # a solution whose path fails is moved off its joint limits in that null
+                                   # space and tried again (kinematics::centerPosture; 0: off)
+    reverse_paths: true            # a failed path is also searched from its far end back to the start
+    orientation_pass: true         # per cell, a backward pass re-solves an entry lacking a bit its yaw
+                                   # neighbours (+-30 deg) have, from their postures
+    pass_restarts: 2               # random restarts of that pass when the entry's IK failed
     probe_restarts: 20             # restarts at the 9 probe cells that provide the neighbour seeds
     lift_height_m: 0.03            # grasp check: lift 3 cm straight up (W z)
     seed: 1                        # base of the per-cell random streams (same seed -> same map)

@@ -15,6 +15,15 @@ double pointBoxDistance(const Eigen::Vector3d& p, const Box& box) {
 }  // namespace
 
 double segmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Box& box) {
+  double t = 0;
+  return segmentBoxDistance(a, b, box, t);
+}
+
+double capsuleReach(const Capsule& c, const CollisionModel& cm) {
+  return c.radius_m + (c.gripper ? -cm.contact_tolerance_m : cm.clearance_m);
+}
+
+double segmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Box& box, double& t) {
   // the distance to a convex set is convex along the segment: golden-section search
   constexpr double kInvPhi = 0.6180339887498949;
   double lo = 0, hi = 1;
@@ -34,9 +43,15 @@ double segmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, co
       t2 = lo + kInvPhi * (hi - lo);
       f2 = pointBoxDistance(a + t2 * (b - a), box);
     }
-    if (std::min(f1, f2) == 0.0) return 0.0;
+    if (std::min(f1, f2) == 0.0) {
+      t = f1 == 0.0 ? t1 : t2;
+      return 0.0;
+    }
   }
-  return std::min({f1, f2, pointBoxDistance(a, box), pointBoxDistance(b, box)});
+  const double fa = pointBoxDistance(a, box), fb = pointBoxDistance(b, box);
+  const double best = std::min({f1, f2, fa, fb});
+  t = best == f1 ? t1 : best == f2 ? t2 : best == fa ? 0.0 : 1.0;
+  return best;
 }
 
 void bindCapsules(const ChainModel& model, std::vector<Capsule>& capsules, const std::string& source) {
@@ -54,8 +69,7 @@ int firstCollision(const ChainModel& model, const ChainData& data, const Collisi
     const Capsule& c = cm.capsules[i];
     const Eigen::Isometry3d X_W_L = cm.X_W_B * linkPose(model, data, c.link_index);
     const Eigen::Vector3d a = X_W_L * c.from_L, b = X_W_L * c.to_L;
-    const double allowed = c.gripper ? -cm.contact_tolerance_m : cm.clearance_m;
-    const double reach = c.radius_m + allowed;  // collision when segment distance < reach
+    const double reach = capsuleReach(c, cm);  // collision when segment distance < reach
     // quick accept: the whole capsule is above the table top or clear of it sideways
     if (std::min(a.z(), b.z()) - cm.table.max_W.z() >= reach) continue;
     if (std::min(a.x(), b.x()) - cm.table.max_W.x() >= reach || cm.table.min_W.x() - std::max(a.x(), b.x()) >= reach) continue;

@@ -172,6 +172,7 @@ void runNlopt(Problem& P, Eigen::VectorXd& x, const Clock::time_point* deadline)
   solver.set_min_objective(nloptObjective, &ctx);
   solver.set_maxeval(P.opt.nlopt_max_evaluations);
   solver.set_ftol_abs(1e-16);
+  solver.set_ftol_rel(1e-2);  // stop a run that has stalled at a local minimum or a limit
   solver.set_xtol_rel(1e-12);
   std::vector<double> xs(x.data(), x.data() + P.n);
   double f = 0;
@@ -184,6 +185,41 @@ void runNlopt(Problem& P, Eigen::VectorXd& x, const Clock::time_point* deadline)
     x = ctx.best_x;
     clampTo(x, P.lo, P.hi);
   }
+}
+
+Problem makeProblem(const ChainModel& model, ChainData& data, const Eigen::Isometry3d& X_B_target,
+                    const IkOptions& opt) {
+  const int dof = model.dof();
+  Problem P{model, data, X_B_target, opt, opt.free_angle_rad > 0, dof + (opt.free_angle_rad > 0 ? 1 : 0),
+            Eigen::VectorXd(), Eigen::VectorXd(), opt.free_axis_G.normalized()};
+  P.lo.resize(P.n);
+  P.hi.resize(P.n);
+  P.lo.head(dof) = model.lowerLimits();
+  P.hi.head(dof) = model.upperLimits();
+  if (P.free) {
+    P.lo[P.n - 1] = -opt.free_angle_rad;
+    P.hi[P.n - 1] = opt.free_angle_rad;
+  }
+  return P;
+}
+
+// verify x by FK, never by a solver's return code; fills q, free angle, errors and status
+void verifyResult(Problem& P, const Eigen::VectorXd& x, IkResult& res) {
+  const ChainModel& model = P.model;
+  const int dof = model.dof();
+  res.q = x.head(dof);
+  res.free_angle_rad = P.free ? x[P.n - 1] : 0.0;
+  forwardKinematics(model, P.data, res.q);
+  Eigen::Matrix3d R_eff = P.data.X_B_G.linear();
+  if (P.free) R_eff = R_eff * axisRotation(P.axis, res.free_angle_rad);
+  res.position_error_m = (P.target.translation() - P.data.X_B_G.translation()).norm();
+  res.orientation_error_rad = rotationLog(P.target.linear() * R_eff.transpose()).norm();
+  const bool in_limits = (res.q.array() >= model.lowerLimits().array()).all() &&
+                         (res.q.array() <= model.upperLimits().array()).all();
+  res.status = (in_limits && res.position_error_m < P.opt.position_tolerance_m &&
+                res.orientation_error_rad < P.opt.orientation_tolerance_rad)
+                   ? IkStatus::Solved
+                   : IkStatus::NoSolution;
 }
 
 }  // namespace
@@ -250,16 +286,7 @@ IkResult solveIk(const ChainModel& model, ChainData& data, const Eigen::Isometry
 
   if (dof + 1 > kMaxVars)
     throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
-  Problem P{model, data, X_B_target, opt, opt.free_angle_rad > 0, dof + (opt.free_angle_rad > 0 ? 1 : 0),
-            Eigen::VectorXd(), Eigen::VectorXd(), opt.free_axis_G.normalized()};
-  P.lo.resize(P.n);
-  P.hi.resize(P.n);
-  P.lo.head(dof) = model.lowerLimits();
-  P.hi.head(dof) = model.upperLimits();
-  if (P.free) {
-    P.lo[P.n - 1] = -opt.free_angle_rad;
-    P.hi[P.n - 1] = opt.free_angle_rad;
-  }
+  Problem P = makeProblem(model, data, X_B_target, opt);
 
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd x(P.n), best_x(P.n);
@@ -302,20 +329,180 @@ IkResult solveIk(const ChainModel& model, ChainData& data, const Eigen::Isometry
     if (solved) break;
   }
 
-  // verify by FK, never by a solver's return code
-  res.q = best_x.head(dof);
-  res.free_angle_rad = P.free ? best_x[P.n - 1] : 0.0;
-  forwardKinematics(model, data, res.q);
-  Eigen::Matrix3d R_eff = data.X_B_G.linear();
-  if (P.free) R_eff = R_eff * axisRotation(P.axis, res.free_angle_rad);
-  res.position_error_m = (X_B_target.translation() - data.X_B_G.translation()).norm();
-  res.orientation_error_rad = rotationLog(X_B_target.linear() * R_eff.transpose()).norm();
-  const bool in_limits = (res.q.array() >= model.lowerLimits().array()).all() &&
-                         (res.q.array() <= model.upperLimits().array()).all();
-  res.status = (in_limits && res.position_error_m < opt.position_tolerance_m &&
-                res.orientation_error_rad < opt.orientation_tolerance_rad)
-                   ? IkStatus::Solved
-                   : IkStatus::NoSolution;
+  verifyResult(P, best_x, res);
+  return res;
+}
+
+IkResult repairCollision(const ChainModel& model, ChainData& data, const CollisionModel& cm,
+                         const Eigen::Isometry3d& X_B_target, const IkResult& start, const IkOptions& opt,
+                         const RepairOptions& ro) {
+  const int dof = model.dof();
+  if (start.q.size() != dof)
+    throw std::invalid_argument("collision repair: start has " + std::to_string(start.q.size()) +
+                                " joints, the chain has " + std::to_string(dof));
+  if (dof + 1 > kMaxVars)
+    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
+  Problem P = makeProblem(model, data, X_B_target, opt);
+  Eigen::VectorXd x(P.n);
+  x.head(dof) = start.q;
+  if (P.free) x[P.n - 1] = start.free_angle_rad;
+  clampTo(x, P.lo, P.hi);
+  IkResult res = start;
+  res.status = IkStatus::NoSolution;
+  const Eigen::Matrix3d R_BW = cm.X_W_B.linear().transpose();
+  MatJ Jx(6, P.n);
+  std::vector<Eigen::RowVectorXd> rows;
+  std::vector<double> deltas;
+  double last_worst = std::numeric_limits<double>::infinity();
+  for (int round = 0;; ++round) {
+    const Vector6d e = P.error(x, true, &Jx);  // FK and the task Jacobian at x
+    if (!P.converged(e)) break;
+    // constraints: every capsule nearer to the table than its reach plus the margin
+    rows.clear();
+    deltas.clear();
+    bool colliding = false;
+    for (const Capsule& c : cm.capsules) {
+      const Eigen::Isometry3d X_W_L = cm.X_W_B * linkPose(model, data, c.link_index);
+      const Eigen::Vector3d a = X_W_L * c.from_L, b = X_W_L * c.to_L;
+      const double reach = capsuleReach(c, cm);
+      double t = 0;
+      const double dist = segmentBoxDistance(a, b, cm.table, t);
+      if (dist >= reach + ro.margin_m) continue;
+      colliding = colliding || dist < reach;
+      Eigen::Vector3d p_W = a + t * (b - a), n_W = Eigen::Vector3d::UnitZ();
+      double delta = 0;
+      if (dist > 1e-9) {
+        const Eigen::Vector3d closest = p_W.cwiseMax(cm.table.min_W).cwiseMin(cm.table.max_W);
+        n_W = (p_W - closest) / dist;
+        delta = reach + ro.margin_m - dist;
+      } else {
+        // inside the slab: lift the capsule's lowest end above the table top
+        p_W = a.z() < b.z() ? a : b;
+        delta = cm.table.max_W.z() + reach + ro.margin_m - p_W.z();
+      }
+      // point Jacobian (linear rows) of p on its link: joints up to the link's joint move it
+      const int last = model.links[static_cast<std::size_t>(c.link_index)].joint;
+      const Eigen::Vector3d p_B = cm.X_W_B.inverse() * p_W, n_B = R_BW * n_W;
+      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(P.n);
+      for (int i = 0; i <= last; ++i) {
+        const Eigen::Vector3d z = data.X_B_J[i].linear() * model.joints[i].axis;
+        const Eigen::Vector3d v = model.joints[i].type == JointType::Revolute
+                                      ? Eigen::Vector3d(z.cross(p_B - data.X_B_J[i].translation()))
+                                      : z;
+        row[i] = n_B.dot(v);
+      }
+      rows.push_back(row);
+      deltas.push_back(delta);
+    }
+    if (!colliding) {
+      verifyResult(P, x, res);
+      forwardKinematics(model, data, res.q);
+      if (res.status == IkStatus::Solved && firstCollision(model, data, cm) >= 0) res.status = IkStatus::NoSolution;
+      return res;
+    }
+    if (round >= ro.max_rounds) break;
+    // give up when a round did not cut the worst penetration by a tenth: the arm is pinned
+    const double worst = *std::max_element(deltas.begin(), deltas.end());
+    if (round > 0 && worst > 0.9 * last_worst) break;
+    last_worst = worst;
+    // null space of the task: N = I - Jx^+ Jx (damped), then the least-norm step within it
+    const int m = static_cast<int>(rows.size());
+    Eigen::MatrixXd A(m, P.n);
+    Eigen::VectorXd d(m);
+    for (int k = 0; k < m; ++k) {
+      A.row(k) = rows[static_cast<std::size_t>(k)];
+      d[k] = deltas[static_cast<std::size_t>(k)];
+    }
+    // variables pinned at a limit that the step would push outward are locked (active set),
+    // so the step stays in the null space instead of being clamped out of it
+    Eigen::MatrixXd Jd = Jx;
+    Eigen::VectorXd dx(P.n);
+    for (int pass = 0; pass < 3; ++pass) {
+      Matrix6d JJt = Jd * Jd.transpose();
+      JJt.diagonal().array() += 1e-10;
+      Eigen::MatrixXd N = Eigen::MatrixXd::Identity(P.n, P.n) - Jd.transpose() * JJt.llt().solve(Jd);
+      for (int i = 0; i < P.n; ++i)
+        if (Jd.col(i).squaredNorm() == 0 && A.col(i).squaredNorm() == 0) {
+          N.row(i).setZero();
+          N.col(i).setZero();
+        }
+      Eigen::MatrixXd G = A * N * A.transpose();
+      G.diagonal().array() += 1e-6;
+      dx = N * A.transpose() * G.llt().solve(d);
+      bool changed = false;
+      for (int i = 0; i < P.n; ++i)
+        if (((x[i] <= P.lo[i] + 1e-12 && dx[i] < 0) || (x[i] >= P.hi[i] - 1e-12 && dx[i] > 0)) &&
+            (Jd.col(i).squaredNorm() > 0 || A.col(i).squaredNorm() > 0)) {
+          Jd.col(i).setZero();
+          A.col(i).setZero();
+          changed = true;
+        }
+      if (!changed) break;
+    }
+    const double big = dx.head(dof).cwiseAbs().maxCoeff();
+    if (!(big > 1e-9)) break;  // no null-space motion lifts the capsules
+    if (big > ro.max_step_rad) dx *= ro.max_step_rad / big;
+    Eigen::VectorXd xn = x + dx;
+    clampTo(xn, P.lo, P.hi);
+    bool solved = false;
+    runDls(P, xn, res.iterations, nullptr, solved);
+    if (!solved) break;
+    x = xn;
+  }
+  verifyResult(P, x, res);
+  res.status = IkStatus::NoSolution;
+  return res;
+}
+
+IkResult centerPosture(const ChainModel& model, ChainData& data, const Eigen::Isometry3d& X_B_target,
+                       const IkResult& start, const IkOptions& opt, int rounds, double fraction,
+                       double max_step_rad) {
+  const int dof = model.dof();
+  if (start.q.size() != dof)
+    throw std::invalid_argument("posture centering: start has " + std::to_string(start.q.size()) +
+                                " joints, the chain has " + std::to_string(dof));
+  if (dof + 1 > kMaxVars)
+    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
+  Problem P = makeProblem(model, data, X_B_target, opt);
+  Eigen::VectorXd x(P.n);
+  x.head(dof) = start.q;
+  if (P.free) x[P.n - 1] = start.free_angle_rad;
+  clampTo(x, P.lo, P.hi);
+  const Eigen::VectorXd mid = model.midLimits();
+  const Eigen::VectorXd range = (model.upperLimits() - model.lowerLimits()).cwiseMax(1e-9);
+  IkResult res = start;
+  MatJ Jx(6, P.n);
+  bool moved = false;
+  for (int round = 0; round < rounds; ++round) {
+    const Vector6d e = P.error(x, true, &Jx);
+    if (!P.converged(e)) break;
+    // desired step in normalized joint coordinates s = q / range: towards mid, then projected
+    // into the task null space in those coordinates (so wide and narrow joints count alike)
+    Eigen::VectorXd ds = Eigen::VectorXd::Zero(P.n);
+    ds.head(dof) = -fraction * (x.head(dof) - mid).cwiseQuotient(range);
+    Eigen::MatrixXd Js = Jx;
+    for (int i = 0; i < dof; ++i) Js.col(i) *= range[i];
+    Matrix6d JJt = Js * Js.transpose();
+    JJt.diagonal().array() += 1e-10;
+    const Eigen::VectorXd ns = ds - Js.transpose() * JJt.llt().solve(Js * ds);
+    Eigen::VectorXd dx = ns;
+    dx.head(dof) = ns.head(dof).cwiseProduct(range);
+    const double big = dx.head(dof).cwiseAbs().maxCoeff();
+    if (!(big > 1e-6)) break;
+    if (big > max_step_rad) dx *= max_step_rad / big;
+    Eigen::VectorXd xn = x + dx;
+    clampTo(xn, P.lo, P.hi);
+    bool solved = false;
+    runDls(P, xn, res.iterations, nullptr, solved);
+    if (!solved) break;
+    x = xn;
+    moved = true;
+  }
+  if (!moved) {
+    res.status = IkStatus::NoSolution;
+    return res;
+  }
+  verifyResult(P, x, res);
   return res;
 }
 

@@ -24,7 +24,9 @@ PathStatus checkCartesianPath(const ChainModel& model, const CollisionModel& col
   IkOptions wp = ik;  // each waypoint: the full pose, from the previous solution only
   wp.free_angle_rad = 0;
   wp.restarts = 0;
-  wp.method = IkMethod::Dls;
+  // DLS from the previous waypoint; when it stalls at a joint limit, NLopt's bounded SLSQP finishes
+  wp.method = path.nlopt_max_evaluations > 0 ? IkMethod::DlsThenNlopt : IkMethod::Dls;
+  wp.nlopt_max_evaluations = path.nlopt_max_evaluations;
   wp.max_iterations = path.max_iterations;
   wp.timeout_s = 0;
   Eigen::VectorXd q = q_start;
@@ -39,6 +41,24 @@ PathStatus checkCartesianPath(const ChainModel& model, const CollisionModel& col
     if (firstCollision(model, data, collision) >= 0) return PathStatus::Collision;
   }
   return PathStatus::Ok;
+}
+
+PathStatus checkCartesianPathFromEnd(const ChainModel& model, const CollisionModel& collision,
+                                     ChainData& data, const Eigen::VectorXd& q_start,
+                                     const Eigen::Vector3d& dir_B, const PathOptions& path,
+                                     const IkOptions& ik, std::mt19937_64& rng) {
+  forwardKinematics(model, data, q_start);
+  Eigen::Isometry3d X_end = data.X_B_G;
+  X_end.translation() += dir_B * path.length_m;
+  IkOptions end = ik;  // the full end pose, from the start posture only
+  end.free_angle_rad = 0;
+  end.restarts = 0;
+  end.timeout_s = 0;
+  const IkResult r = solveIk(model, data, X_end, std::span<const Eigen::VectorXd>(&q_start, 1), end, rng);
+  if (r.status != IkStatus::Solved) return PathStatus::IkFailed;
+  forwardKinematics(model, data, r.q);
+  if (firstCollision(model, data, collision) >= 0) return PathStatus::Collision;
+  return checkCartesianPath(model, collision, data, r.q, -dir_B, path, ik, rng);
 }
 
 }  // namespace pushgrasp::kinematics

@@ -147,6 +147,8 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
   robot.path.step_m = path.number("step_m", 1e-4, 0.1);
   robot.path.max_joint_step_rad = path.number("max_joint_step_deg", 0.01, 180) * kDeg;
   robot.path.max_iterations = path.integer("max_iterations", 1, 10000);
+  if (path.has("nlopt_max_evaluations"))
+    robot.path.nlopt_max_evaluations = path.integer("nlopt_max_evaluations", 0, 100000);
 
   const core::ConfigReader reach = r.child("reach");
   robot.reach.free_angle_rad = reach.number("free_angle_deg", 0, 180) * kDeg;
@@ -157,6 +159,11 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
   robot.reach.first_seeds = reach.integer("first_seeds", 1, 1000);
   robot.reach.probe_restarts = reach.integer("probe_restarts", 0, 10000);
   robot.reach.path_retries = reach.integer("path_retries", 0, 1000);
+  if (reach.has("repair_rounds")) robot.reach.repair_rounds = reach.integer("repair_rounds", 0, 1000);
+  if (reach.has("center_rounds")) robot.reach.center_rounds = reach.integer("center_rounds", 0, 1000);
+  if (reach.has("pass_restarts")) robot.reach.pass_restarts = reach.integer("pass_restarts", 0, 1000);
+  if (reach.has("reverse_paths")) robot.reach.reverse_paths = reach.boolean("reverse_paths");
+  if (reach.has("orientation_pass")) robot.reach.orientation_pass = reach.boolean("orientation_pass");
   robot.reach.seed = static_cast<std::uint64_t>(reach.integer("seed", 0, 2147483647));
   robot.reach.lift_height_m = reach.number("lift_height_m", 1e-3, 1.0);
   robot.reach.push_length_m = table.push_length_m;

@@ -1,6 +1,7 @@
 // Unit tests of libs/kinematics: FK against an analytic arm, the Jacobian against finite
 // differences on the iCub chain, IK round trips, early rejects, collision and paths, errors.
 #include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/kinematics/chain.hpp"
 #include "pushgrasp/kinematics/collision.hpp"
@@ -370,4 +371,102 @@ TEST_CASE("URDF errors name the problem", "[kinematics][errors]") {
   CHECK_THROWS_AS(parseChain(arm, "base", "tool", {{"torso_pitch", 0.0}}, "arm.urdf"), std::invalid_argument);
   CHECK_THROWS_AS(resolveUrdf("icub-models:noSuchRobot", kSource / "config"), std::invalid_argument);
   CHECK_THROWS_AS(resolveUrdf("no/such/file.urdf", kSource / "config"), std::invalid_argument);
+}
+
+TEST_CASE("iCub: collision repair lifts the arm off the table and keeps the tool pose", "[kinematics][collision][repair]") {
+  // IK solutions of low, reachable tool poses whose forearm or upper arm lies on the table (the
+  // postures the reach builder used to throw away) are repaired in the null space of the tool pose
+  const core::TableConfig table;
+  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  ChainData d(robot.chain);
+  std::mt19937_64 rng(11);
+  IkOptions opt = robot.ik;
+  opt.free_axis_G = robot.reach.free_axis_G;
+  opt.free_angle_rad = robot.reach.free_angle_rad;
+  opt.restarts = 0;
+  const Eigen::Isometry3d X_BW = robot.X_W_B.inverse();
+  int arm_collisions = 0, repaired = 0;
+  // the reach map's targets: table II orientations at cell centres of the two lowest levels
+  for (int k = 0; k < 1500 && arm_collisions < 40; ++k) {
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    X_WG.linear() = core::orientationRotation(static_cast<int>(rng() % core::kNumOrientations));
+    X_WG.translation() = Eigen::Vector3d(0.015 + 0.03 * static_cast<double>(rng() % 10),
+                                         0.015 + 0.03 * static_cast<double>(rng() % 10),
+                                         0.015 + 0.03 * static_cast<double>(rng() % 2));
+    const Eigen::Isometry3d X_BG = X_BW * X_WG;
+    const std::vector<Eigen::VectorXd> seeds{randomConfiguration(robot.chain, rng)};
+    const IkResult r = solveIk(robot.chain, d, X_BG, seeds, opt, rng);
+    if (r.status != IkStatus::Solved) continue;
+    forwardKinematics(robot.chain, d, r.q);
+    const int hit = firstCollision(robot.chain, d, robot.collision);
+    if (hit < 0 || robot.collision.capsules[static_cast<std::size_t>(hit)].gripper) continue;
+    ++arm_collisions;
+    const IkResult fixed = repairCollision(robot.chain, d, robot.collision, X_BG, r, opt);
+    if (fixed.status != IkStatus::Solved) continue;
+    ++repaired;
+    // verified independently: same tool pose (up to the free rotation), within limits, collision-free
+    const PoseError pe = poseError(robot.chain, d, fixed.q, X_BG, opt.free_axis_G, opt.free_angle_rad);
+    CHECK(pe.position_m < opt.position_tolerance_m);
+    CHECK(pe.orientation_rad < opt.orientation_tolerance_rad);
+    CHECK((fixed.q.array() >= robot.chain.lowerLimits().array()).all());
+    CHECK((fixed.q.array() <= robot.chain.upperLimits().array()).all());
+    forwardKinematics(robot.chain, d, fixed.q);
+    CHECK(firstCollision(robot.chain, d, robot.collision) == -1);
+    CHECK((fixed.q - r.q).norm() > 1e-3);  // the posture really moved
+  }
+  INFO("arm-on-table IK solutions " << arm_collisions << ", repaired " << repaired);
+  REQUIRE(arm_collisions >= 10);
+  CHECK(repaired >= arm_collisions / 8);
+}
+
+TEST_CASE("iCub: posture centering keeps the tool pose and moves away from the joint limits", "[kinematics][repair]") {
+  const core::TableConfig table;
+  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  ChainData d(robot.chain);
+  std::mt19937_64 rng(12);
+  IkOptions opt = robot.ik;
+  opt.free_axis_G = robot.reach.free_axis_G;
+  opt.free_angle_rad = robot.reach.free_angle_rad;
+  const Eigen::VectorXd mid = robot.chain.midLimits();
+  const Eigen::VectorXd range = robot.chain.upperLimits() - robot.chain.lowerLimits();
+  int centred = 0;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd q0 = randomConfiguration(robot.chain, rng);
+    forwardKinematics(robot.chain, d, q0);
+    const Eigen::Isometry3d X_BG = d.X_B_G;
+    IkResult start;
+    start.status = IkStatus::Solved;
+    start.q = q0;
+    const IkResult c = centerPosture(robot.chain, d, X_BG, start, opt, 3);
+    if (c.status != IkStatus::Solved) continue;
+    const PoseError pe = poseError(robot.chain, d, c.q, X_BG, opt.free_axis_G, opt.free_angle_rad);
+    CHECK(pe.position_m < opt.position_tolerance_m);
+    CHECK(pe.orientation_rad < opt.orientation_tolerance_rad);
+    const double before = (q0 - mid).cwiseQuotient(range).squaredNorm();
+    const double after = (c.q - mid).cwiseQuotient(range).squaredNorm();
+    CHECK(after < before);
+    ++centred;
+  }
+  CHECK(centred >= 15);
+}
+
+TEST_CASE("cartesian path from its far end: the same straight path, found backwards", "[kinematics][path]") {
+  const core::TableConfig table;
+  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  ChainData d(robot.chain);
+  std::mt19937_64 rng(8);
+  IkOptions opt = robot.ik;
+  opt.restarts = 50;
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  X_WG.linear().col(0) = Eigen::Vector3d::UnitY();  // palm down, fingers forward, thumb left
+  X_WG.linear().col(1) = Eigen::Vector3d::UnitZ();
+  X_WG.linear().col(2) = Eigen::Vector3d::UnitX();
+  X_WG.translation() = Eigen::Vector3d(0.06, 0.15, 0.015);
+  const Eigen::Isometry3d X_BW = robot.X_W_B.inverse();
+  const IkResult r = solveIk(robot.chain, d, X_BW * X_WG, robot.home_seeds, opt, rng);
+  REQUIRE(r.status == IkStatus::Solved);
+  const Eigen::Vector3d up_B = X_BW.linear() * Eigen::Vector3d::UnitZ();
+  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, up_B, robot.path, robot.ik, rng) == PathStatus::Ok);
+  // its far end 3 cm down is in the table
+  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, -up_B, robot.path, robot.ik, rng) == PathStatus::Collision);
 }

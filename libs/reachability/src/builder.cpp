@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -70,6 +71,9 @@ ReachMap emptyMapFor(const core::TableConfig& table) {
   return ReachMap::empty(table.nx(), table.ny(), table.nz(), table.cell_size_m, Eigen::Vector3d::Zero());
 }
 
+// two IK solutions this close (every joint, rad) count as the same posture for path retries
+constexpr double kSamePostureRad = 0.02;
+
 EntrySolver::EntrySolver(const kin::Robot& robot) : robot_(robot), data_(robot.chain) {}
 
 EntryResult EntrySolver::solve(const Eigen::Vector3d& p_W, int ori, std::span<const Eigen::VectorXd> seeds,
@@ -94,6 +98,7 @@ EntryResult EntrySolver::solve(const Eigen::Vector3d& p_W, int ori, std::span<co
   lift_path.length_m = robot_.reach.lift_height_m;
 
   EntryResult res;
+  tried_.clear();
   const int n_first = std::min<int>(first_seeds, static_cast<int>(seeds.size()));
   std::size_t next_seed = static_cast<std::size_t>(n_first);
   const int tries = 1 + (path_retries_ >= 0 ? path_retries_ : robot_.reach.path_retries);
@@ -111,28 +116,65 @@ EntryResult EntrySolver::solve(const Eigen::Vector3d& p_W, int ori, std::span<co
         opt.restarts = 1;
       }
     }
-    const kin::IkResult r = kin::solveIk(robot_.chain, data_, X_BG, s, opt, rng);
+    kin::IkResult r = kin::solveIk(robot_.chain, data_, X_BG, s, opt, rng);
     if (r.status != kin::IkStatus::Solved) {
       if (t == 0) break;  // unreachable with the full budget: give up on this entry
       continue;
     }
+    // a retry that converged to a posture already tried would fail the same way: skip it
+    const bool seen = std::any_of(tried_.begin(), tried_.end(), [&](const Eigen::VectorXd& q) {
+      return (q - r.q).cwiseAbs().maxCoeff() < kSamePostureRad;
+    });
+    if (seen) continue;
+    tried_.push_back(r.q);
     kin::forwardKinematics(robot_.chain, data_, r.q);
-    if (kin::firstCollision(robot_.chain, data_, robot_.collision) >= 0) continue;
+    if (kin::firstCollision(robot_.chain, data_, robot_.collision) >= 0) {
+      // the arm touches the table: repair the posture in the null space of the tool pose first
+      if (robot_.reach.repair_rounds <= 0) continue;
+      kin::RepairOptions ro;
+      ro.max_rounds = robot_.reach.repair_rounds;
+      const kin::IkResult fixed = kin::repairCollision(robot_.chain, data_, robot_.collision, X_BG, r, ik, ro);
+      if (fixed.status != kin::IkStatus::Solved) continue;
+      r = fixed;
+    }
     if (!res.reachable) {
       res.reachable = true;
       res.q = r.q;
     }
-    if (!res.push &&
-        kin::checkCartesianPath(robot_.chain, robot_.collision, data_, r.q, tip_B, push_path, robot_.ik, rng) ==
-            kin::PathStatus::Ok) {
-      res.push = true;
-      res.q = r.q;
-    }
-    if (!res.grasp &&
-        kin::checkCartesianPath(robot_.chain, robot_.collision, data_, r.q, up_B, lift_path, robot_.ik, rng) ==
-            kin::PathStatus::Ok) {
-      res.grasp = true;
-      if (!res.push) res.q = r.q;
+    // a path from s.q, else (reach.reverse_paths) the same path found from its far end
+    auto pathOk = [&](const kin::IkResult& s, const Eigen::Vector3d& dir, const kin::PathOptions& po) {
+      if (kin::checkCartesianPath(robot_.chain, robot_.collision, data_, s.q, dir, po, robot_.ik, rng) ==
+          kin::PathStatus::Ok)
+        return true;
+      return robot_.reach.reverse_paths &&
+             kin::checkCartesianPathFromEnd(robot_.chain, robot_.collision, data_, s.q, dir, po, robot_.ik, rng) ==
+                 kin::PathStatus::Ok;
+    };
+    auto checkPaths = [&](const kin::IkResult& s) {
+      if (!res.push && pathOk(s, tip_B, push_path)) {
+        res.push = true;
+        res.q = s.q;
+      }
+      if (!res.grasp && pathOk(s, up_B, lift_path)) {
+        res.grasp = true;
+        if (!res.push) res.q = s.q;
+      }
+    };
+    checkPaths(r);
+    if (!(res.push && res.grasp) && robot_.reach.center_rounds > 0) {
+      // a path failed: the same solution moved away from the joint limits in the null space of
+      // the tool pose often has room for it (before spending a retry on another solution)
+      kin::IkResult c = kin::centerPosture(robot_.chain, data_, X_BG, r, ik, robot_.reach.center_rounds);
+      if (c.status != kin::IkStatus::Solved) continue;
+      kin::forwardKinematics(robot_.chain, data_, c.q);
+      if (kin::firstCollision(robot_.chain, data_, robot_.collision) >= 0) {
+        if (robot_.reach.repair_rounds <= 0) continue;
+        kin::RepairOptions ro;
+        ro.max_rounds = robot_.reach.repair_rounds;
+        c = kin::repairCollision(robot_.chain, data_, robot_.collision, X_BG, c, ik, ro);
+        if (c.status != kin::IkStatus::Solved) continue;
+      }
+      checkPaths(c);
     }
   }
   return res;
@@ -174,6 +216,47 @@ ProbeSeeds solveProbes(const kin::Robot& robot, const ReachMap& grid, int restar
   return ps;
 }
 
+std::vector<EntryResult> solveCell(EntrySolver& solver, const kin::Robot& robot, const ProbeSeeds& probes,
+                                   const ReachMap& grid, int cell) {
+  const Eigen::Vector3d p_W = grid.cellCenter(cell);
+  std::vector<EntryResult> rs(static_cast<std::size_t>(grid.orientations));
+  solver.setPathRetries(-1);
+  // forward pass: nearest probe solution, the previous orientation's solution, the next probes
+  std::optional<Eigen::VectorXd> previous;
+  for (int o = 0; o < grid.orientations; ++o) {
+    std::vector<Eigen::VectorXd> seeds = probes.seedsFor(o, p_W);
+    if (previous) seeds.insert(seeds.begin() + std::min<std::ptrdiff_t>(1, static_cast<std::ptrdiff_t>(seeds.size())), *previous);
+    if (seeds.empty()) seeds = robot.home_seeds;
+    rs[static_cast<std::size_t>(o)] = solver.solve(p_W, o, seeds, robot.reach.first_seeds, robot.reach.restarts,
+                                                   entrySeed(robot.reach.seed, cell, o));
+    if (rs[static_cast<std::size_t>(o)].reachable) previous = rs[static_cast<std::size_t>(o)].q;
+  }
+  if (!robot.reach.orientation_pass || grid.orientations != core::kNumOrientations) return rs;
+  // backward pass: an entry lacking a bit that a yaw neighbour (+-30 deg about W z) has is
+  // re-solved from the neighbours' postures (the forward pass only saw the previous one)
+  solver.setPathRetries(0);
+  for (int o = grid.orientations - 1; o >= 0; --o) {
+    EntryResult& r = rs[static_cast<std::size_t>(o)];
+    if (r.push && r.grasp) continue;
+    std::vector<Eigen::VectorXd> seeds;
+    for (int step : {1, -1}) {
+      const EntryResult& nb = rs[static_cast<std::size_t>(core::rotateYaw(o, step))];
+      if (nb.reachable && ((nb.push && !r.push) || (nb.grasp && !r.grasp))) seeds.push_back(nb.q);
+    }
+    if (seeds.empty()) continue;
+    // not even IK-solved next to a solved neighbour: a few random restarts as well
+    const int more = r.reachable ? 0 : robot.reach.pass_restarts;
+    const EntryResult again = solver.solve(p_W, o, seeds, static_cast<int>(seeds.size()), more,
+                                           entrySeed(robot.reach.seed ^ 0x6261636bull, cell, o));
+    if (again.reachable && (!r.reachable || (again.push && !r.push))) r.q = again.q;
+    r.reachable = r.reachable || again.reachable;
+    r.push = r.push || again.push;
+    r.grasp = r.grasp || again.grasp;
+  }
+  solver.setPathRetries(-1);
+  return rs;
+}
+
 ReachMap buildReachMap(const kin::Robot& robot, const core::TableConfig& table, const BuildOptions& options) {
   if (options.shard_n < 1 || options.shard_k < 0 || options.shard_k >= options.shard_n)
     throw std::invalid_argument("shard " + std::to_string(options.shard_k) + "/" +
@@ -202,20 +285,12 @@ ReachMap buildReachMap(const kin::Robot& robot, const core::TableConfig& table, 
                           options.progress);
   parallelFor(static_cast<int>(cells.size()), static_cast<int>(solvers.size()), [&](int worker, int i) {
     const int cell = cells[i];
-    EntrySolver& solver = *solvers[worker];
-    const Eigen::Vector3d p_W = map.cellCenter(cell);
-    std::optional<Eigen::VectorXd> previous;  // the same cell's last solution (orientation neighbour)
+    const std::vector<EntryResult> rs = solveCell(*solvers[worker], robot, probes, map, cell);
     for (int o = 0; o < map.orientations; ++o) {
-      std::vector<Eigen::VectorXd> seeds = probes.seedsFor(o, p_W);
-      if (previous) seeds.insert(seeds.begin() + std::min<std::ptrdiff_t>(1, static_cast<std::ptrdiff_t>(seeds.size())), *previous);
-      if (seeds.empty()) seeds = robot.home_seeds;
-      const EntryResult r = solver.solve(p_W, o, seeds, robot.reach.first_seeds, robot.reach.restarts,
-                                         entrySeed(robot.reach.seed, cell, o));
-      if (r.reachable) previous = r.q;
-      map.push[map.entry(cell, o)] = r.push ? 1 : 0;
-      map.grasp[map.entry(cell, o)] = r.grasp ? 1 : 0;
-      progress.advance();
+      map.push[map.entry(cell, o)] = rs[static_cast<std::size_t>(o)].push ? 1 : 0;
+      map.grasp[map.entry(cell, o)] = rs[static_cast<std::size_t>(o)].grasp ? 1 : 0;
     }
+    progress.advance(map.orientations);
     map.done[static_cast<std::size_t>(cell)] = 1;
   });
   progress.finish();
@@ -328,26 +403,47 @@ VerifyResult verifyMap(const ReachMap& map, const kin::Robot& robot, int samples
     std::swap(all[i], all[j]);
   }
   threads = resolveThreads(threads);
-  // the thorough search is a superset of the builder's: the probe seeds (solved with `restarts`
-  // restarts), then many random restarts and path retries through every seed
+  // the thorough search is a superset of the builder's: first the builder's exact search of the
+  // sampled entry's cell (its probes, passes and random streams), then for an entry it left
+  // (partly) false, the thorough probe seeds (solved with `restarts` restarts), the home seeds and
+  // the builder's postures, many random restarts and path retries
+  const ProbeSeeds builder_probes = solveProbes(robot, map, robot.reach.probe_restarts, threads);
   const ProbeSeeds probes = solveProbes(robot, map, restarts, threads);
+  std::map<int, std::vector<int>> by_cell;  // cell -> sample indices
+  for (int i = 0; i < n; ++i) by_cell[all[static_cast<std::size_t>(i)].first].push_back(i);
+  std::vector<std::pair<int, std::vector<int>>> groups(by_cell.begin(), by_cell.end());
   std::vector<std::unique_ptr<EntrySolver>> solvers;
-  for (int t = 0; t < std::max(1, std::min(threads, n)); ++t) solvers.push_back(std::make_unique<EntrySolver>(robot));
+  for (int t = 0; t < std::max(1, std::min(threads, static_cast<int>(groups.size()))); ++t)
+    solvers.push_back(std::make_unique<EntrySolver>(robot));
   std::vector<int> verdict(static_cast<std::size_t>(n), 0);  // 0 agree, 1 map true/thorough false, 2 other way
   core::Progress progress("verify", n, progress_on);
-  parallelFor(n, static_cast<int>(solvers.size()), [&](int worker, int i) {
-    const auto [c, o] = all[static_cast<std::size_t>(i)];
+  parallelFor(static_cast<int>(groups.size()), static_cast<int>(solvers.size()), [&](int worker, int g) {
+    const int c = groups[static_cast<std::size_t>(g)].first;
+    EntrySolver& solver = *solvers[worker];
+    const std::vector<EntryResult> built = solveCell(solver, robot, builder_probes, map, c);
     const Eigen::Vector3d p_W = map.cellCenter(c);
-    std::vector<Eigen::VectorXd> seeds = probes.seedsFor(o, p_W);
-    seeds.insert(seeds.end(), robot.home_seeds.begin(), robot.home_seeds.end());
-    solvers[worker]->setPathRetries(path_retries + static_cast<int>(seeds.size()));
-    const EntryResult r = solvers[worker]->solve(p_W, o, seeds, std::min<int>(2, static_cast<int>(seeds.size())),
-                                                 restarts, entrySeed(seed + 1, c, o));
-    const bool mp = map.push[map.entry(c, o)] != 0, mg = map.grasp[map.entry(c, o)] != 0;
-    if (mp == r.push && mg == r.grasp) verdict[static_cast<std::size_t>(i)] = 0;
-    else if ((mp && !r.push) || (mg && !r.grasp)) verdict[static_cast<std::size_t>(i)] = 1;
-    else verdict[static_cast<std::size_t>(i)] = 2;
-    progress.advance();
+    for (int i : groups[static_cast<std::size_t>(g)].second) {
+      const int o = all[static_cast<std::size_t>(i)].second;
+      EntryResult r = built[static_cast<std::size_t>(o)];
+      if (!(r.push && r.grasp)) {
+        std::vector<Eigen::VectorXd> seeds = probes.seedsFor(o, p_W);
+        seeds.insert(seeds.end(), robot.home_seeds.begin(), robot.home_seeds.end());
+        for (int step : {0, -1, 1}) {
+          const EntryResult& nb = built[static_cast<std::size_t>(core::rotateYaw(o, step))];
+          if (nb.reachable) seeds.push_back(nb.q);
+        }
+        solver.setPathRetries(path_retries + static_cast<int>(seeds.size()));
+        const EntryResult t = solver.solve(p_W, o, seeds, std::min<int>(2, static_cast<int>(seeds.size())),
+                                           restarts, entrySeed(seed + 1, c, o));
+        r.push = r.push || t.push;
+        r.grasp = r.grasp || t.grasp;
+      }
+      const bool mp = map.push[map.entry(c, o)] != 0, mg = map.grasp[map.entry(c, o)] != 0;
+      if (mp == r.push && mg == r.grasp) verdict[static_cast<std::size_t>(i)] = 0;
+      else if ((mp && !r.push) || (mg && !r.grasp)) verdict[static_cast<std::size_t>(i)] = 1;
+      else verdict[static_cast<std::size_t>(i)] = 2;
+      progress.advance();
+    }
   });
   progress.finish();
   VerifyResult v;

@@ -36,6 +36,12 @@ struct CollisionModel {
 
 /// Distance from segment [a, b] to a box (0 when they intersect), m.
 double segmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Box& box);
+/// As segmentBoxDistance, also giving the segment parameter t in [0, 1] of a closest point
+/// a + t (b - a) (one of them when the segment runs inside the box).
+double segmentBoxDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Box& box, double& t);
+/// Reach of a capsule against the table: it collides when its segment is nearer than this, m
+/// (radius + clearance, or radius - contact tolerance for gripper capsules).
+double capsuleReach(const Capsule& c, const CollisionModel& cm);
 
 /// Attaches capsules to chain links (sets link_index). Throws std::invalid_argument naming a
 /// capsule whose link is not in the chain.

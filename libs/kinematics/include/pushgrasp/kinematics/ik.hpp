@@ -9,6 +9,7 @@
 // success at infeasible points and throw on roundoff while leaving its best x).
 
 #include "pushgrasp/kinematics/chain.hpp"
+#include "pushgrasp/kinematics/collision.hpp"
 
 #include <Eigen/Geometry>
 
@@ -79,5 +80,33 @@ struct PoseError {
 PoseError poseError(const ChainModel& model, ChainData& data, const Eigen::VectorXd& q,
                     const Eigen::Isometry3d& X_B_target, const Eigen::Vector3d& free_axis_G,
                     double free_angle_rad);
+
+/// Settings of the collision-aware posture repair.
+struct RepairOptions {
+  int max_rounds = 6;          // null-space lift + pose re-convergence rounds
+  double margin_m = 0.004;     // lift offending capsules this far beyond their allowed reach
+  double max_step_rad = 0.35;  // largest joint change of one null-space step
+};
+
+/// Posture repair of a solved IK result whose arm touches the table (section V-B: the table is a
+/// collision object): keeps the tool pose (up to the free rotation of `options`) and moves the
+/// arm in the null space of the 6xN task Jacobian (the free angle included) so that the lowest
+/// points of the offending capsules rise above the table top (their point Jacobians, projected
+/// into that null space), then re-converges the pose by damped least squares. Returns Solved with
+/// the repaired q when FK verifies the pose within tolerance and the arm is collision-free,
+/// NoSolution otherwise (q: the last posture tried). Deterministic (no random numbers).
+IkResult repairCollision(const ChainModel& model, ChainData& data, const CollisionModel& collision,
+                         const Eigen::Isometry3d& X_B_target, const IkResult& start, const IkOptions& options,
+                         const RepairOptions& repair = {});
+
+/// Joint-limit avoidance in the null space of the tool pose: moves a solved IK result's joints
+/// `fraction` of the way towards mid-limits (normalized by each joint's range) along the null space
+/// of the 6xN task Jacobian (free angle included), re-converging the pose by damped least
+/// squares, for `rounds` rounds. A posture away from the limits keeps room for the Cartesian path
+/// checks (section III-A1). Returns Solved with the new q when FK verifies the pose, NoSolution
+/// otherwise (q: the start). Not collision-checked. Deterministic.
+IkResult centerPosture(const ChainModel& model, ChainData& data, const Eigen::Isometry3d& X_B_target,
+                       const IkResult& start, const IkOptions& options, int rounds = 3, double fraction = 0.5,
+                       double max_step_rad = 0.35);
 
 }  // namespace pushgrasp::kinematics

@@ -17,6 +17,7 @@ struct PathOptions {
   double step_m = 0.005;            // waypoint spacing
   double max_joint_step_rad = 0.2;  // largest joint change between consecutive waypoints
   int max_iterations = 30;          // IK iterations per waypoint (solved from the previous one)
+  int nlopt_max_evaluations = 40;   // NLopt SLSQP finish of a waypoint DLS leaves unsolved (at a limit); 0: none
 };
 
 enum class PathStatus { Ok, IkFailed, JointJump, Collision };
@@ -28,5 +29,16 @@ PathStatus checkCartesianPath(const ChainModel& model, const CollisionModel& col
                               ChainData& data, const Eigen::VectorXd& q_start,
                               const Eigen::Vector3d& dir_B, const PathOptions& path,
                               const IkOptions& ik, std::mt19937_64& rng);
+
+/// The same straight path found from its far end: solves the end pose FK(q_start) + length * dir_B
+/// (orientation fixed) seeded by q_start, requires it collision-free, then checks the path back
+/// along -dir_B to the start pose. Ok means a smooth collision-free path between the two poses
+/// exists (run backwards it starts at the start pose, in a posture that may differ from q_start):
+/// a start posture pinned at a joint limit the forward walk cannot leave is not a verdict on the
+/// pose.
+PathStatus checkCartesianPathFromEnd(const ChainModel& model, const CollisionModel& collision,
+                                     ChainData& data, const Eigen::VectorXd& q_start,
+                                     const Eigen::Vector3d& dir_B, const PathOptions& path,
+                                     const IkOptions& ik, std::mt19937_64& rng);
 
 }  // namespace pushgrasp::kinematics

@@ -23,6 +23,11 @@ struct ReachSettings {
   int first_seeds = 2;    // neighbour seeds tried for the first solution (more for path retries)
   int probe_restarts = 20;  // restarts at the probe cells that provide the neighbour seeds
   int path_retries = 2;   // extra IK solutions tried when a path check fails
+  int repair_rounds = 6;  // collision repair rounds of an IK solution that touches the table (0: off)
+  int center_rounds = 3;  // null-space joint-limit avoidance rounds when a path check fails (0: off)
+  bool orientation_pass = true;  // second pass per cell seeded by the yaw neighbours' solutions
+  bool reverse_paths = true;  // a failed path is also searched from its far end back to the start
+  int pass_restarts = 2;  // random restarts of that pass for an entry whose IK failed next to a solved one
   std::uint64_t seed = 1; // base seed of the per-cell random streams
   double push_length_m = 0.03;  // push path along the tip (table.push_length_m)
   double lift_height_m = 0.03;  // grasp check: lift path straight up along W z

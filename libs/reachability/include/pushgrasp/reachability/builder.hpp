@@ -66,8 +66,16 @@ class EntrySolver {
   const kinematics::Robot& robot_;
   int path_retries_ = -1;
   kinematics::ChainData data_;
+  std::vector<Eigen::VectorXd> tried_;  // IK solutions of the entry being solved (retries skip repeats)
 };
 
+/// Evaluates every orientation of one cell exactly as buildReachMap does: a forward pass over
+/// the orientations seeded by the nearest probe solutions and the previous orientation's
+/// solution, then (reach.orientation_pass) a backward pass that re-solves an entry lacking a bit
+/// one of its yaw neighbours has, seeded by their postures. Depends only on the cell, the robot,
+/// the probes and reach.seed (so shards merged equal a one-shot build).
+std::vector<EntryResult> solveCell(EntrySolver& solver, const kinematics::Robot& robot, const ProbeSeeds& probes,
+                                   const ReachMap& grid, int cell);
 /// Seed of the random stream of entry (cell, ori) under base seed `seed` (splitmix64 mixing).
 std::uint64_t entrySeed(std::uint64_t seed, int cell, int ori);
 
@@ -106,7 +114,12 @@ struct VerifyResult {
   int map_false_thorough_true = 0;  // the thorough solver finds what the map missed
   double agreement = 0;
 };
-/// The thorough solver also tries `path_retries` further IK solutions when a path check fails.
+/// The check is a superset of the builder's search: each sampled entry's cell is first solved
+/// exactly as buildReachMap does (same probes, passes and random streams, so a map built with this
+/// robot config and reach.seed is reproduced), then an entry left (partly) false is searched again
+/// from the thorough probe seeds (solved with `restarts` restarts), the home seeds and the builder's
+/// postures of it and its yaw neighbours, with `restarts` random restarts and `path_retries`
+/// further IK solutions when a path check fails.
 VerifyResult verifyMap(const ReachMap& map, const kinematics::Robot& robot, int samples,
                        std::uint64_t seed, int restarts, int path_retries, int threads, bool progress);
 
