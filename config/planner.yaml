@@ -14,7 +14,7 @@ planner:
   max_iter: 3                           # MaxIter of algorithm 4
   max_fail: 3                           # MaxFail of algorithm 4
   rule: paper                           # selectAction: paper | progress | probability
-  unobserved_after: 100                 # progress/probability: after this many targets without
+  unobserved_after: 60                  # progress/probability: after this many targets without
                                         # getting closer to the goal, extensions towards the goal
                                         # may use never-observed outcomes (prior mass) where no
                                         # observed one gets closer (sparse models, iCub map)

@@ -16,3 +16,9 @@ foreach(case IN ITEMS task client learning replay kill silent garbage)
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data};PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
 endforeach()
+
+# pushgrasp-exec bench on the fixture: its JSON rows and the modes it compares
+add_test(NAME exec_bench COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_bench_test.py)
+set_tests_properties(exec_bench PROPERTIES
+  FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")

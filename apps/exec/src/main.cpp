@@ -287,8 +287,14 @@ int run(const Common& c, const RunArgs& a) {
 // --- bench -------------------------------------------------------------------------------------
 
 int bench(const Common& c, int runs, bool json, const std::string& map, const std::string& model, std::uint64_t seed,
-          bool verbose, const std::string& mode) {
-  planning::parseMode(mode);  // validates
+          bool verbose, const std::string& modes_arg) {
+  std::vector<std::string> modes;
+  for (std::size_t b = 0; b <= modes_arg.size();) {
+    const std::size_t e = std::min(modes_arg.find(',', b), modes_arg.size());
+    modes.push_back(modes_arg.substr(b, e - b));
+    planning::parseMode(modes.back());  // validates
+    b = e + 1;
+  }
   const core::Config cfg = core::loadConfig(c.config);
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
@@ -317,16 +323,17 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
   }
 
   nlohmann::json results = nlohmann::json::array();
-  if (!json) std::printf("%-9s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "rule", "replanning", "runs",
-                         "reached", "rate", "mean_actions", "mean_replans", "planned_p");
+  if (!json) std::printf("%-9s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "mode", "rule", "replanning",
+                         "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
   for (const std::string set : {"table4", "random50"}) {
     const std::vector<Case>& cases = set == "table4" ? table4 : random50;
     const int per_case = set == "table4" ? runs : 1;
+    for (const std::string& mode : modes)
     for (const std::string rule : {"paper", "ours"}) {
       for (bool replanning : {true, false}) {
         int total = 0, reached = 0;
         double actions = 0, replans = 0, planned = 0;
-        core::Progress progress(set + " " + rule + (replanning ? " replan" : " open-loop"),
+        core::Progress progress(set + " " + mode + " " + rule + (replanning ? " replan" : " open-loop"),
                                 static_cast<std::int64_t>(cases.size()) * per_case, !json);
         for (std::size_t ci = 0; ci < cases.size(); ++ci) {
           for (int k = 0; k < per_case; ++k) {
@@ -342,8 +349,8 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
             t.engine = physics::engineFromName(c.engine);
             const exec::TaskResult r = exec::runTask(t, settings, learner, cfg.table, source, {}, nullptr);
             if (!r.reached && verbose)
-              std::fprintf(stderr, "%s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", set.c_str(),
-                           rule.c_str(), replanning ? "replan" : "open-loop", static_cast<long long>(t.task_id),
+              std::fprintf(stderr, "%s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", set.c_str(),
+                           mode.c_str(), rule.c_str(), replanning ? "replan" : "open-loop", static_cast<long long>(t.task_id),
                            t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y, t.goal.ori, r.message.c_str());
             ++total;
             reached += r.reached;
@@ -355,11 +362,11 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
         }
         progress.finish();
         const double rate = total ? static_cast<double>(reached) / total : 0;
-        results.push_back({{"tasks", set}, {"rule", rule}, {"replanning", replanning}, {"runs", total},
+        results.push_back({{"tasks", set}, {"mode", mode}, {"rule", rule}, {"replanning", replanning}, {"runs", total},
                            {"reached", reached}, {"success_rate", rate}, {"mean_actions", actions / total},
                            {"mean_replans", replans / total}, {"mean_planned_probability", planned / total}});
         if (!json)
-          std::printf("%-9s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n", set.c_str(), rule.c_str(),
+          std::printf("%-9s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n", set.c_str(), mode.c_str(), rule.c_str(),
                       replanning ? "yes" : "no", total, reached, 100 * rate, actions / total, replans / total,
                       planned / total);
       }
@@ -420,8 +427,8 @@ int main(int argc, char** argv) {
     b->add_option("--seed", bseed, "seed")->capture_default_str();
     b->add_flag("--json", bjson, "print JSON");
     bool bverbose = false;
-    std::string bmode = "push";
-    b->add_option("--mode", bmode, "push, grasp or mixed (the planner's mode for every task)")->capture_default_str();
+    std::string bmode = "push,mixed";
+    b->add_option("--mode", bmode, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
     b->add_flag("--failures", bverbose, "print every task that did not reach its goal, with the reason");
 
     try {

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""pushgrasp-exec bench: the JSON its readers depend on, and the planner modes it compares.
+
+  exec_bench_test.py    (environment as for system_test.py: PUSHGRASP_BIN_DIR, PUSHGRASP_TEST_DATA)
+
+Runs the benchmark once on the ubiquitous map and the fixture's SSL model (one run per table IV
+case) and checks every row: keys, counts, rates in 0..1, and that with every push and grasp
+reachable our rule with replanning reaches the goals of most random tasks in mixed mode.
+"""
+import json
+import os
+import subprocess
+import sys
+
+BIN = os.environ["PUSHGRASP_BIN_DIR"]
+DATA = os.environ["PUSHGRASP_TEST_DATA"]
+
+
+def check(cond, msg):
+    if not cond:
+        raise AssertionError(msg)
+
+
+r = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--runs", "1", "--mode", "push,mixed", "--json",
+                    "--map", os.path.join(DATA, "reach.pgmap"), "--model", os.path.join(DATA, "SSL.pgmodel")],
+                   capture_output=True, text=True, timeout=900)
+check(r.returncode == 0, f"bench failed ({r.returncode}): {r.stderr[-2000:]}")
+rows = json.loads(r.stdout)["results"]
+keys = {"tasks", "mode", "rule", "replanning", "runs", "reached", "success_rate", "mean_actions", "mean_replans",
+        "mean_planned_probability"}
+seen = set()
+for row in rows:
+    check(set(row) == keys, f"keys {sorted(row)}")
+    check(row["tasks"] in ("table4", "random50") and row["mode"] in ("push", "mixed") and
+          row["rule"] in ("paper", "ours"), f"row {row}")
+    check(row["runs"] == (2 if row["tasks"] == "table4" else 50), f"runs {row}")
+    check(0 <= row["reached"] <= row["runs"], f"reached {row}")
+    check(abs(row["success_rate"] - row["reached"] / row["runs"]) < 1e-12, f"rate {row}")
+    check(0 <= row["mean_planned_probability"] <= 1, f"planned probability {row}")
+    if not row["replanning"]:
+        check(row["mean_replans"] == 0, f"open loop replanned: {row}")
+    seen.add((row["tasks"], row["mode"], row["rule"], row["replanning"]))
+check(len(seen) == 16, f"expected 2 task sets x 2 modes x 2 rules x replanning on/off, got {sorted(seen)}")
+best = next(r for r in rows if r["tasks"] == "random50" and r["mode"] == "mixed" and r["rule"] == "ours"
+            and r["replanning"])
+check(best["success_rate"] >= 0.9, f"mixed, ours, replanning on the ubiquitous map: {best}")
+
+bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--mode", "push,fly"], capture_output=True,
+                     text=True, timeout=60)
+check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1,
+      f"bad mode: {bad.returncode} {bad.stderr!r}")
+print("exec bench: ok")
