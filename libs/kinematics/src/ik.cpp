@@ -190,6 +190,8 @@ void runNlopt(Problem& P, Eigen::VectorXd& x, const Clock::time_point* deadline)
 Problem makeProblem(const ChainModel& model, ChainData& data, const Eigen::Isometry3d& X_B_target,
                     const IkOptions& opt) {
   const int dof = model.dof();
+  if (dof + 1 > kMaxVars)
+    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
   Problem P{model, data, X_B_target, opt, opt.free_angle_rad > 0, dof + (opt.free_angle_rad > 0 ? 1 : 0),
             Eigen::VectorXd(), Eigen::VectorXd(), opt.free_axis_G.normalized()};
   P.lo.resize(P.n);
@@ -284,8 +286,6 @@ IkResult solveIk(const ChainModel& model, ChainData& data, const Eigen::Isometry
     return res;
   }
 
-  if (dof + 1 > kMaxVars)
-    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
   Problem P = makeProblem(model, data, X_B_target, opt);
 
   double best = std::numeric_limits<double>::infinity();
@@ -333,20 +333,41 @@ IkResult solveIk(const ChainModel& model, ChainData& data, const Eigen::Isometry
   return res;
 }
 
-IkResult repairCollision(const ChainModel& model, ChainData& data, const CollisionModel& cm,
-                         const Eigen::Isometry3d& X_B_target, const IkResult& start, const IkOptions& opt,
-                         const RepairOptions& ro) {
-  const int dof = model.dof();
+namespace {
+// the extended vector (joints, free angle) of a solution to refine, clamped to the limits
+Eigen::VectorXd startVector(const Problem& P, const IkResult& start, const char* what) {
+  const int dof = P.model.dof();
   if (start.q.size() != dof)
-    throw std::invalid_argument("collision repair: start has " + std::to_string(start.q.size()) +
+    throw std::invalid_argument(std::string(what) + ": start has " + std::to_string(start.q.size()) +
                                 " joints, the chain has " + std::to_string(dof));
-  if (dof + 1 > kMaxVars)
-    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
-  Problem P = makeProblem(model, data, X_B_target, opt);
   Eigen::VectorXd x(P.n);
   x.head(dof) = start.q;
   if (P.free) x[P.n - 1] = start.free_angle_rad;
   clampTo(x, P.lo, P.hi);
+  return x;
+}
+// a null-space step dx (largest joint move capped at max_step, none when below min_step), then
+// the pose re-converged by DLS; x moves only when that succeeds
+bool stepAndReconverge(Problem& P, Eigen::VectorXd& x, Eigen::VectorXd dx, double min_step, double max_step,
+                       int& iterations) {
+  const double big = dx.head(P.model.dof()).cwiseAbs().maxCoeff();
+  if (!(big > min_step)) return false;
+  if (big > max_step) dx *= max_step / big;
+  Eigen::VectorXd xn = x + dx;
+  clampTo(xn, P.lo, P.hi);
+  bool solved = false;
+  runDls(P, xn, iterations, nullptr, solved);
+  if (!solved) return false;
+  x = xn;
+  return true;
+}
+}  // namespace
+
+IkResult repairCollision(const ChainModel& model, ChainData& data, const CollisionModel& cm,
+                         const Eigen::Isometry3d& X_B_target, const IkResult& start, const IkOptions& opt,
+                         const RepairOptions& ro) {
+  Problem P = makeProblem(model, data, X_B_target, opt);
+  Eigen::VectorXd x = startVector(P, start, "collision repair");
   IkResult res = start;
   res.status = IkStatus::NoSolution;
   const Eigen::Matrix3d R_BW = cm.X_W_B.linear().transpose();
@@ -439,15 +460,7 @@ IkResult repairCollision(const ChainModel& model, ChainData& data, const Collisi
         }
       if (!changed) break;
     }
-    const double big = dx.head(dof).cwiseAbs().maxCoeff();
-    if (!(big > 1e-9)) break;  // no null-space motion lifts the capsules
-    if (big > ro.max_step_rad) dx *= ro.max_step_rad / big;
-    Eigen::VectorXd xn = x + dx;
-    clampTo(xn, P.lo, P.hi);
-    bool solved = false;
-    runDls(P, xn, res.iterations, nullptr, solved);
-    if (!solved) break;
-    x = xn;
+    if (!stepAndReconverge(P, x, dx, 1e-9, ro.max_step_rad, res.iterations)) break;  // 1e-9: nothing lifts them
   }
   verifyResult(P, x, res);
   res.status = IkStatus::NoSolution;
@@ -458,16 +471,8 @@ IkResult centerPosture(const ChainModel& model, ChainData& data, const Eigen::Is
                        const IkResult& start, const IkOptions& opt, int rounds, double fraction,
                        double max_step_rad) {
   const int dof = model.dof();
-  if (start.q.size() != dof)
-    throw std::invalid_argument("posture centering: start has " + std::to_string(start.q.size()) +
-                                " joints, the chain has " + std::to_string(dof));
-  if (dof + 1 > kMaxVars)
-    throw std::invalid_argument("IK: chains of more than " + std::to_string(kMaxVars - 1) + " joints are not supported");
   Problem P = makeProblem(model, data, X_B_target, opt);
-  Eigen::VectorXd x(P.n);
-  x.head(dof) = start.q;
-  if (P.free) x[P.n - 1] = start.free_angle_rad;
-  clampTo(x, P.lo, P.hi);
+  Eigen::VectorXd x = startVector(P, start, "posture centering");
   const Eigen::VectorXd mid = model.midLimits();
   const Eigen::VectorXd range = (model.upperLimits() - model.lowerLimits()).cwiseMax(1e-9);
   IkResult res = start;
@@ -487,15 +492,7 @@ IkResult centerPosture(const ChainModel& model, ChainData& data, const Eigen::Is
     const Eigen::VectorXd ns = ds - Js.transpose() * JJt.llt().solve(Js * ds);
     Eigen::VectorXd dx = ns;
     dx.head(dof) = ns.head(dof).cwiseProduct(range);
-    const double big = dx.head(dof).cwiseAbs().maxCoeff();
-    if (!(big > 1e-6)) break;
-    if (big > max_step_rad) dx *= max_step_rad / big;
-    Eigen::VectorXd xn = x + dx;
-    clampTo(xn, P.lo, P.hi);
-    bool solved = false;
-    runDls(P, xn, res.iterations, nullptr, solved);
-    if (!solved) break;
-    x = xn;
+    if (!stepAndReconverge(P, x, dx, 1e-6, max_step_rad, res.iterations)) break;
     moved = true;
   }
   if (!moved) {

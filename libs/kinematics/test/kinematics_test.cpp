@@ -234,6 +234,21 @@ TEST_CASE("segment-box distance", "[kinematics][collision]") {
   CHECK(segmentBoxDistance({-0.1, -0.1, 0.1}, {0.5, 0.5, 0.1}, b) == Approx(0.1).margin(1e-6));
 }
 
+namespace {
+// the iCub of config/robot.yaml, loaded once, and the reach builder's IK options for it
+const Robot& icub() {
+  static const Robot robot = loadRobot(kSource / "config/robot.yaml", core::TableConfig{});
+  return robot;
+}
+IkOptions reachIk(const Robot& robot, int restarts) {
+  IkOptions opt = robot.ik;
+  opt.free_axis_G = robot.reach.free_axis_G;
+  opt.free_angle_rad = robot.reach.free_angle_rad;
+  opt.restarts = restarts;
+  return opt;
+}
+}  // namespace
+
 TEST_CASE("iCub robot config: tool frame is G1 on the palm, a pose below the table collides", "[kinematics][collision]") {
   const core::TableConfig table;
   const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
@@ -287,6 +302,10 @@ TEST_CASE("cartesian path: a free straight line is smooth, a line into the table
   REQUIRE(r.status == IkStatus::Solved);
   const Eigen::Vector3d up_B = X_BW.linear() * Eigen::Vector3d::UnitZ();
   CHECK(checkCartesianPath(robot.chain, robot.collision, d, r.q, up_B, robot.path, robot.ik, rng) == PathStatus::Ok);
+  // the same straight path found backwards from its far end; 3 cm down, that far end is in the table
+  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, up_B, robot.path, robot.ik, rng) == PathStatus::Ok);
+  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, -up_B, robot.path, robot.ik, rng) ==
+        PathStatus::Collision);
   // pushing 3 cm along the tip (down) drives the palm 1.5 cm into the table
   CHECK(checkCartesianPath(robot.chain, robot.collision, d, r.q, -up_B, robot.path, robot.ik, rng) == PathStatus::Collision);
 }
@@ -309,14 +328,10 @@ TEST_CASE("iCub: a push at the lowest level (z = 1.5 cm) with the fingertip pads
   // section V-B: a box lying on the table is pushed at z = 1.5 cm. The tool point is on the
   // fingertip pads, so with the fingers pointing down the tips stay above the table, the wrist and
   // forearm above them, and the 3 cm push along the palm normal is collision-free and smooth.
-  const core::TableConfig table;
-  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  const Robot& robot = icub();
   ChainData d(robot.chain);
   std::mt19937_64 rng(11);
-  IkOptions opt = robot.ik;
-  opt.restarts = 0;
-  opt.free_axis_G = robot.reach.free_axis_G;
-  opt.free_angle_rad = robot.reach.free_angle_rad;
+  IkOptions opt = reachIk(robot, 0);
   Eigen::Matrix3d R_WG;  // tip -Y_G along -y_W (to the robot's right), fingers Z_G down, thumb X_G -x_W
   R_WG.col(0) = -Eigen::Vector3d::UnitX();
   R_WG.col(1) = Eigen::Vector3d::UnitY();
@@ -376,14 +391,10 @@ TEST_CASE("URDF errors name the problem", "[kinematics][errors]") {
 TEST_CASE("iCub: collision repair lifts the arm off the table and keeps the tool pose", "[kinematics][collision][repair]") {
   // IK solutions of low, reachable tool poses whose forearm or upper arm lies on the table (the
   // postures the reach builder used to throw away) are repaired in the null space of the tool pose
-  const core::TableConfig table;
-  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  const Robot& robot = icub();
   ChainData d(robot.chain);
   std::mt19937_64 rng(11);
-  IkOptions opt = robot.ik;
-  opt.free_axis_G = robot.reach.free_axis_G;
-  opt.free_angle_rad = robot.reach.free_angle_rad;
-  opt.restarts = 0;
+  IkOptions opt = reachIk(robot, 0);
   const Eigen::Isometry3d X_BW = robot.X_W_B.inverse();
   int arm_collisions = 0, repaired = 0;
   // the reach map's targets: table II orientations at cell centres of the two lowest levels
@@ -420,13 +431,10 @@ TEST_CASE("iCub: collision repair lifts the arm off the table and keeps the tool
 }
 
 TEST_CASE("iCub: posture centering keeps the tool pose and moves away from the joint limits", "[kinematics][repair]") {
-  const core::TableConfig table;
-  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
+  const Robot& robot = icub();
   ChainData d(robot.chain);
   std::mt19937_64 rng(12);
-  IkOptions opt = robot.ik;
-  opt.free_axis_G = robot.reach.free_axis_G;
-  opt.free_angle_rad = robot.reach.free_angle_rad;
+  IkOptions opt = reachIk(robot, robot.ik.restarts);
   const Eigen::VectorXd mid = robot.chain.midLimits();
   const Eigen::VectorXd range = robot.chain.upperLimits() - robot.chain.lowerLimits();
   int centred = 0;
@@ -448,25 +456,4 @@ TEST_CASE("iCub: posture centering keeps the tool pose and moves away from the j
     ++centred;
   }
   CHECK(centred >= 15);
-}
-
-TEST_CASE("cartesian path from its far end: the same straight path, found backwards", "[kinematics][path]") {
-  const core::TableConfig table;
-  const Robot robot = loadRobot(kSource / "config/robot.yaml", table);
-  ChainData d(robot.chain);
-  std::mt19937_64 rng(8);
-  IkOptions opt = robot.ik;
-  opt.restarts = 50;
-  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
-  X_WG.linear().col(0) = Eigen::Vector3d::UnitY();  // palm down, fingers forward, thumb left
-  X_WG.linear().col(1) = Eigen::Vector3d::UnitZ();
-  X_WG.linear().col(2) = Eigen::Vector3d::UnitX();
-  X_WG.translation() = Eigen::Vector3d(0.06, 0.15, 0.015);
-  const Eigen::Isometry3d X_BW = robot.X_W_B.inverse();
-  const IkResult r = solveIk(robot.chain, d, X_BW * X_WG, robot.home_seeds, opt, rng);
-  REQUIRE(r.status == IkStatus::Solved);
-  const Eigen::Vector3d up_B = X_BW.linear() * Eigen::Vector3d::UnitZ();
-  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, up_B, robot.path, robot.ik, rng) == PathStatus::Ok);
-  // its far end 3 cm down is in the table
-  CHECK(checkCartesianPathFromEnd(robot.chain, robot.collision, d, r.q, -up_B, robot.path, robot.ik, rng) == PathStatus::Collision);
 }

@@ -763,12 +763,12 @@ Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& 
 // ---------------------------------------------------------------------------------------------
 // mixed (section IV-A3)
 
+Planner::Clock::time_point Planner::freshDeadline() const {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.time_limit_s));
+}
+
 Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
                          std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed) {
-  const auto now_deadline = [&] {
-    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(params_.time_limit_s));
-  };
   int targets = 0;
   // the push-only path
   Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
@@ -793,7 +793,7 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
       const int ori = uniform01(rng) < 0.5 ? start.ori : uniformInt(rng, 72);
       const core::ObjectPose c = around(start, ori);
       if (!stateValid(c) || !bestGrasp(c)) continue;
-      Plan p = solvePush(start, c, seed, rng, now_deadline(), params_.mixed_targets);
+      Plan p = solvePush(start, c, seed, rng, freshDeadline(), params_.mixed_targets);
       targets += p.targets;
       if (p.status != PlanStatus::Solved) continue;
       const auto g = bestGrasp(p.final_pose);
@@ -821,7 +821,7 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
                             : uniformInt(rng, 12);
         const core::ObjectPose q = around(goal, family + yaw);
         if (!placeable(q, grasp->part, grasp->roll)) continue;
-        Plan p = solvePush(q, goal, seed, rng, now_deadline(), params_.mixed_targets);
+        Plan p = solvePush(q, goal, seed, rng, freshDeadline(), params_.mixed_targets);
         targets += p.targets;
         if (p.status != PlanStatus::Solved) continue;
         if (p.cost < best) best = p.cost, post = std::move(p), place = q, have_post = true;
@@ -894,10 +894,6 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
   // Holding poses are the start and poses near it reached by pushes (some in the goal's face
   // family, so a topple can come before the carry); every graspable grasp of a hold counts, not
   // only the most probable one, since the carry keeps it and the place must accept it.
-  const auto now_deadline = [&] {
-    return Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(params_.time_limit_s));
-  };
   int targets = 0;
   Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
   targets += push.targets;
@@ -953,7 +949,7 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
     const double a = 2 * kPi * uniform01(rng);
     const core::ObjectPose c{start.x + r * std::cos(a), start.y + r * std::sin(a), ori};
     if (!stateValid(c) || !bestGrasp(c)) continue;
-    Plan p = solvePush(start, c, seed, rng, now_deadline(), params_.mixed_targets);
+    Plan p = solvePush(start, c, seed, rng, freshDeadline(), params_.mixed_targets);
     targets += p.targets;
     if (p.status != PlanStatus::Solved || !(p.success_probability > 0)) continue;
     const core::ObjectPose at = p.final_pose;
@@ -986,7 +982,7 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
       const double a = 2 * kPi * uniform01(rng);
       const core::ObjectPose q{goal.x + r * std::cos(a), goal.y + r * std::sin(a), family + yaw};
       if (!placeable(q, g->part, g->roll)) continue;
-      Plan p = solvePush(q, goal, seed, rng, now_deadline(), params_.mixed_targets);
+      Plan p = solvePush(q, goal, seed, rng, freshDeadline(), params_.mixed_targets);
       targets += p.targets;
       const double score = h.p * g->probability * p.success_probability;
       if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
@@ -996,7 +992,7 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
   // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
   // topple, grasp, place that the staged path above cannot express)
   rrt_grasps_ = true;
-  Plan tree_plan = solvePush(start, goal, seed, rng, now_deadline(), params_.max_targets);
+  Plan tree_plan = solvePush(start, goal, seed, rng, freshDeadline(), params_.max_targets);
   rrt_grasps_ = false;
   targets += tree_plan.targets;
   const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;

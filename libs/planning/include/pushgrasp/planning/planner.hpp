@@ -156,6 +156,7 @@ class Planner {
   Plan solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal);
   Plan solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
                   std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
+  Clock::time_point freshDeadline() const;  // a new time_limit_s from now (sub-searches)
   Plan solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
                                std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
   // the push-only plan as the mixed planner's answer / a grasp path assembled from its stages
