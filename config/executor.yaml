@@ -3,6 +3,7 @@ executor:
   drift_tolerance_m: 0.03   # replan when the observed pose is farther than this from the plan's
                             # expected state (pose distance, ARCHITECTURE.md: 3 cm or 30 deg)
   max_replans: 30           # then the task fails
+  plan_max_targets: 0       # the RRT's target budget asked of the planner (0: its own max_targets)
   search_retries: 10        # a search that found nothing is tried again with new seeds, this
                             # many times in a row (each counts as a replan)
   max_actions: 80           # a task never takes more actions than this

@@ -58,6 +58,7 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.positive("drift_tolerance_m");
   if (r.has("max_replans")) s.max_replans = r.integer("max_replans", 0, 1000);
   if (r.has("search_retries")) s.search_retries = r.integer("search_retries", 0, 1000);
+  if (r.has("plan_max_targets")) s.plan_max_targets = r.integer("plan_max_targets", 0, 1000000);
   if (r.has("max_actions")) s.max_actions = r.integer("max_actions", 1, 10000);
   if (r.has("plan_timeout_s")) s.plan_timeout_s = r.number("plan_timeout_s", 0.01, 3600);
   if (r.has("plan_retries")) s.plan_retries = r.integer("plan_retries", 1, 100);
@@ -67,7 +68,8 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   return s;
 }
 
-pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans) {
+pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,
+                                      int max_targets) {
   pushgrasp::plan_request_t r{};
   r.utime = messaging::nowUtime();
   // wraps (not UB) for a task id beyond 9.2e15: any 64-bit task id is valid on the wire
@@ -81,7 +83,7 @@ pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPo
   r.mode = task.mode;
   r.rule = task.rule;
   r.time_limit = 0;
-  r.max_targets = 0;
+  r.max_targets = max_targets;
   r.num_obstacles = 0;
   return r;
 }
@@ -120,7 +122,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
   const auto requestPlan = [&](const std::string& state) -> std::optional<std::string> {
     report(state, state == "planning" ? "asking the planner" : "the object drifted: replanning", 0, seen.pose);
     std::string why;
-    std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans), why);
+    std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans, settings.plan_max_targets), why);
     if (!p) return why.empty() ? std::string("no plan") : why;
     plan = std::move(*p);
     result.plans.push_back(plan);

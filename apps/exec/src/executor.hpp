@@ -23,6 +23,7 @@ namespace pushgrasp::exec {
 struct ExecSettings {
   double drift_tolerance_m = 0.03;  // pose distance from the expected state that triggers a replan
   int max_replans = 10;
+  int plan_max_targets = 0;  // the RRT's target budget asked of the planner (0: the planner's own)
   int search_retries = 3;  // searches with new seeds after one that found nothing (each counts as a replan)
   int max_actions = 80;
   double plan_timeout_s = 10;       // wait this long for each plan request ...
@@ -89,7 +90,8 @@ class ArmSolver {
 
 /// The request the executor sends for a task and a replan count (ids and seeds are derived
 /// from the task so that a replayed log gives the same requests).
-pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans);
+pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,
+                                      int max_targets = 0);
 
 TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const physics::LearnerConfig& learner,
                    const core::TableConfig& table, PlanSource& planner, const ExecEvents& events,

@@ -106,7 +106,8 @@ std::optional<planning::Plan> LocalPlanSource::plan(const pushgrasp::plan_reques
       it = planners_.emplace(object.cls, std::make_unique<planning::Planner>(problem, params_)).first;
     }
     planning::Planner& planner = *it->second;
-    planner.params().rule = ruleFromName(request.rule);
+    // the planner service's reading of a request (rule "ours", time limit, target budget)
+    planner.params() = planning::paramsForRequest(params_, request.rule, request.time_limit, request.max_targets);
     planning::Plan plan = planner.solve(messaging::fromMsg(request.start), messaging::fromMsg(request.goal),
                                         planning::parseMode(request.mode), static_cast<std::uint64_t>(request.seed));
     plan.request_id = request.request_id;

@@ -94,19 +94,7 @@ pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) 
       with_obstacles = std::make_unique<planning::Planner>(problem, params_);
     }
     planning::Planner& planner = with_obstacles ? *with_obstacles : *it->second;
-    planner.params() = params_;
-    if (request.rule == "ours") {
-      planner.params().rule = params_.rule == planning::ActionRule::Paper ? planning::ActionRule::Progress : params_.rule;
-      planner.params().goal_once = true;
-    } else if (!request.rule.empty()) {
-      planner.params().rule = planning::parseActionRule(request.rule);
-    }
-    if (request.time_limit < 0 || request.time_limit > 60 || !std::isfinite(request.time_limit))
-      throw std::invalid_argument("time_limit " + std::to_string(request.time_limit) + " s is outside 0..60");
-    if (request.time_limit > 0) planner.params().time_limit_s = request.time_limit;
-    if (request.max_targets < 0 || request.max_targets > 1000000)
-      throw std::invalid_argument("max_targets " + std::to_string(request.max_targets) + " is outside 0..1000000");
-    if (request.max_targets > 0) planner.params().max_targets = request.max_targets;
+    planner.params() = planning::paramsForRequest(params_, request.rule, request.time_limit, request.max_targets);
     planning::Plan plan = planner.solve(start, goal, mode, static_cast<std::uint64_t>(request.seed));
     plan.request_id = request.request_id;
     pushgrasp::plan_t msg = messaging::toMsg(plan);

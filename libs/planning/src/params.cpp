@@ -105,6 +105,24 @@ void PlannerParams::validate() const {
   need(place_step_m > 0, "place_step_m", place_step_m, "expected > 0");
 }
 
+PlannerParams paramsForRequest(const PlannerParams& base, const std::string& rule, double time_limit_s,
+                               long long max_targets) {
+  PlannerParams p = base;
+  if (rule == "ours") {
+    p.rule = base.rule == ActionRule::Paper ? ActionRule::Progress : base.rule;
+    p.goal_once = true;
+  } else if (!rule.empty()) {
+    p.rule = parseActionRule(rule);
+  }
+  if (!(time_limit_s >= 0 && time_limit_s <= 60))
+    throw std::invalid_argument("time_limit " + std::to_string(time_limit_s) + " s is outside 0..60");
+  if (time_limit_s > 0) p.time_limit_s = time_limit_s;
+  if (max_targets < 0 || max_targets > 1000000)
+    throw std::invalid_argument("max_targets " + std::to_string(max_targets) + " is outside 0..1000000");
+  if (max_targets > 0) p.max_targets = static_cast<int>(max_targets);
+  return p;
+}
+
 PlannerParams loadPlannerParams(const core::ConfigReader& root) {
   PlannerParams p;
   const core::ConfigReader r = root.child("planner");

@@ -58,6 +58,14 @@ struct PlannerParams {
   void validate() const;
 };
 
+/// The parameters of one plan request (plan_request_t): `rule` "" keeps the base rule, "ours" is
+/// the base rule when it is not the paper's (else progress) with goal_once on, any other name
+/// is parsed; `time_limit_s` / `max_targets` > 0 replace the base values. Throws
+/// std::invalid_argument for an unknown rule, a time limit outside 0..60 s (or NaN) or
+/// max_targets outside 0..10^6.
+PlannerParams paramsForRequest(const PlannerParams& base, const std::string& rule, double time_limit_s,
+                               long long max_targets);
+
 /// Reads the `planner:` section of config/planner.yaml (every key optional, defaults above).
 PlannerParams loadPlannerParams(const core::ConfigReader& file_root);
 PlannerParams loadPlannerParams(const std::filesystem::path& file);
