@@ -581,3 +581,28 @@ TEST_CASE("mixed plans do not depend on what the planner solved before", "[plann
     }
   }
 }
+
+TEST_CASE("a plan request's rule, time limit and target budget", "[planning]") {
+  planning::PlannerParams base;
+  base.time_limit_s = 1.0;
+  base.max_targets = 1000;
+  const auto same = planning::paramsForRequest(base, "", 0, 0);
+  CHECK(same.rule == planning::ActionRule::Paper);
+  CHECK_FALSE(same.goal_once);
+  CHECK(same.time_limit_s == 1.0);
+  CHECK(same.max_targets == 1000);
+  const auto ours = planning::paramsForRequest(base, "ours", 0.5, 2000);
+  CHECK(ours.rule == planning::ActionRule::Progress);  // the base rule is the paper's
+  CHECK(ours.goal_once);
+  CHECK(ours.time_limit_s == 0.5);
+  CHECK(ours.max_targets == 2000);
+  base.rule = planning::ActionRule::Probability;
+  CHECK(planning::paramsForRequest(base, "ours", 0, 0).rule == planning::ActionRule::Probability);
+  CHECK(planning::paramsForRequest(base, "paper", 0, 0).rule == planning::ActionRule::Paper);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "best", 0, 0), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", std::nan(""), 0), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", 61, 0), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", -1, 0), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", 0, -1), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", 0, 1000001), std::invalid_argument);
+}
