@@ -889,11 +889,12 @@ Plan Planner::assembleMixed(const core::ObjectPose& start, const core::ObjectPos
 
 Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
                                       std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed) {
-  // Beyond the paper (rules other than its own): the path push -> grasp -> carry -> place ->
-  // push that is most likely to succeed, against the push-only path's success probability.
-  // Holding poses are the start and poses near it reached by pushes (some in the goal's face
-  // family, so a topple can come before the carry); every graspable grasp of a hold counts, not
-  // only the most probable one, since the carry keeps it and the place must accept it.
+  // Beyond the paper (rules other than its own): the most probable of the push-only path, the
+  // staged paths push -> grasp -> carry -> place -> push and the mixed RRT. Staged holding poses
+  // are the start, the push tree's most probable node from which a grasp can be placed at the
+  // goal, and poses near the start reached by pushes (some in the goal's face family, so a
+  // topple can come before the carry); every graspable grasp of a hold counts, not only the most
+  // probable one, since the carry keeps it and the place must accept it.
   int targets = 0;
   Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
   targets += push.targets;
@@ -991,9 +992,15 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
   }
   // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
   // topple, grasp, place that the staged path above cannot express)
-  rrt_grasps_ = true;
-  Plan tree_plan = solvePush(start, goal, seed, rng, freshDeadline(), params_.max_targets);
-  rrt_grasps_ = false;
+  Plan tree_plan;
+  {
+    struct GraspsInTree {  // the flag is reset however the search ends
+      bool& flag;
+      explicit GraspsInTree(bool& f) : flag(f) { flag = true; }
+      ~GraspsInTree() { flag = false; }
+    } on(rrt_grasps_);
+    tree_plan = solvePush(start, goal, seed, rng, freshDeadline(), params_.max_targets);
+  }
   targets += tree_plan.targets;
   const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;
   if (tree_p > best_p && tree_p > push_p) {
