@@ -385,7 +385,10 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  pushgrasp-exec serve                       # take tasks on PUSHGRASP_TASK, plan over LCM\n"
         "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local\n"
-        "  pushgrasp-exec bench --runs 20 --json      # executed success rate, table IV + 50 random tasks\n"
+        "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
+        "                                             # pushes and grasps: what reaches case 1 on the iCub\n"
+        "  pushgrasp-exec bench --runs 20 --json      # executed success rate, table IV + 50 random tasks,\n"
+        "                                             # push-only and mixed, both rules, with and without replanning\n"
         "Poses are X,Y,ORI: metres in the table frame (origin at a table corner) and an orientation\n"
         "index 0..71 or alpha:beta:gamma in degrees (paper table II).");
     Common c;
