@@ -566,6 +566,7 @@ TEST_CASE("mixed plans do not depend on what the planner solved before", "[plann
     params.rule = rule;
     Planner a(problem(pm, map, &gm), params);
     Planner b(problem(pm, map, &gm), params);
+    int grasps = 0;
     for (std::uint64_t seed : {1ull, 7ull}) {
       a.solve(kCase1Goal, kCase1Start, PlanMode::Mixed, seed + 11);
       a.solve(kCase1Start, kCase1Goal, PlanMode::Push, seed + 12);
@@ -578,7 +579,21 @@ TEST_CASE("mixed plans do not depend on what the planner solved before", "[plann
         CHECK(p.actions[i].expected == q.actions[i].expected);
       }
       CHECK(p.final_pose == q.final_pose);
+      // a chain of expected states; every grasp is followed by its place, which is placeable
+      checkPlan(p, pm, map);
+      for (std::size_t i = 0; i < p.actions.size(); ++i) {
+        if (p.actions[i].kind != ActionKind::Grasp) continue;
+        ++grasps;
+        REQUIRE(i + 1 < p.actions.size());
+        const auto& place = p.actions[i + 1];
+        CHECK(place.kind == ActionKind::Place);
+        CHECK(place.part == p.actions[i].part);
+        CHECK(place.gripper_roll == p.actions[i].gripper_roll);
+        CHECK(core::canonicalOf(place.expected.ori) == core::canonicalOf(p.actions[i].before.ori));
+        CHECK(a.placeable(place.expected, place.part, place.gripper_roll));
+      }
     }
+    CHECK(grasps > 0);  // case 1 changes the face: every mixed plan here carries the box
   }
 }
 
