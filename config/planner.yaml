@@ -18,6 +18,8 @@ planner:
                                         # getting closer to the goal, extensions towards the goal
                                         # may use never-observed outcomes (prior mass) where no
                                         # observed one gets closer (sparse models, iCub map)
+  max_edge_risk: 0.05                   # progress/probability: a push whose observed outcomes put more
+                                        # than this probability mass off the table top is not taken
   approach_m: 0.03                      # pusher path checked from this far before the part
   gripper:                              # grippability (algorithm 6)
     finger_length_m: 0.06               # palm to finger tips: how deep a part may lie

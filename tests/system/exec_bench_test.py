@@ -5,14 +5,19 @@
 
 Runs the benchmark once on the ubiquitous map and the fixture's SSL model (one run per table IV
 case) and checks every row: keys, counts, rates in 0..1, and that with every push and grasp
-reachable our rule with replanning reaches the goals of most random tasks in mixed mode.
+reachable our rule with replanning reaches the goals of most random tasks in mixed mode. Then a bad
+--mode and out-of-range executor settings (config/executor.yaml) must each give one `error:` line
+naming the key, exit 2.
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 
 BIN = os.environ["PUSHGRASP_BIN_DIR"]
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.environ["PUSHGRASP_TEST_DATA"]
 
 
@@ -49,4 +54,18 @@ bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--mode", "p
                      text=True, timeout=60)
 check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1,
       f"bad mode: {bad.returncode} {bad.stderr!r}")
+# executor settings out of range: one line naming the file and the key, exit 2
+with tempfile.TemporaryDirectory() as tmp:
+    cfg = os.path.join(tmp, "config")
+    shutil.copytree(os.path.join(SOURCE, "config"), cfg)
+    original = open(os.path.join(cfg, "executor.yaml")).read()
+    for key, value in (("search_retries", "-1"), ("plan_max_targets", "2000000"), ("max_replans", "lots")):
+        lines = [f"  {key}: {value}" if line.strip().startswith(key + ":") else line for line in original.splitlines()]
+        check(any(line == f"  {key}: {value}" for line in lines), f"{key} is not in config/executor.yaml")
+        with open(os.path.join(cfg, "executor.yaml"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "--config", os.path.join(cfg, "pushgrasp.yaml"),
+                              "bench", "--runs", "1"], capture_output=True, text=True, timeout=60)
+        check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1 and
+              f"executor.{key}" in bad.stderr, f"{key}: {value}: {bad.returncode} {bad.stderr!r}")
 print("exec bench: ok")

@@ -11,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -365,6 +366,43 @@ TEST_CASE("iCub: a push at the lowest level (z = 1.5 cm) with the fingertip pads
   }
   CHECK(pushable >= 3);
   CHECK(robot.collision.contact_tolerance_m <= 0.005);  // a few mm of pad compliance, not a capsule radius
+}
+
+TEST_CASE("robot.yaml: the repair and path settings are read and bad values refused", "[kinematics][errors]") {
+  const std::string text = core::readFile(kSource / "config/robot.yaml");
+  const Robot& robot = icub();
+  CHECK(robot.reach.repair_rounds == 6);
+  CHECK(robot.reach.center_rounds == 3);
+  CHECK(robot.reach.pass_restarts == 2);
+  CHECK(robot.reach.reverse_paths);
+  CHECK(robot.reach.orientation_pass);
+  CHECK(robot.path.nlopt_max_evaluations == 40);
+  const std::string urdf = core::readFile(robot.urdf_file);
+  // one setting replaced: the section must be refused with a message naming the key
+  auto withSetting = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    const core::ConfigReader top = core::ConfigReader::parse(t, "robot.yaml");
+    return makeRobot(top.child("robot"), urdf, robot.urdf_file.string(), core::TableConfig{});
+  };
+  CHECK(withSetting("repair_rounds: 6", "repair_rounds: 0").reach.repair_rounds == 0);
+  for (const auto& [from, to, key] : std::vector<std::array<std::string, 3>>{
+           {"repair_rounds: 6", "repair_rounds: -1", "repair_rounds"},
+           {"center_rounds: 3", "center_rounds: 1001", "center_rounds"},
+           {"pass_restarts: 2", "pass_restarts: two", "pass_restarts"},
+           {"reverse_paths: true", "reverse_paths: 3", "reverse_paths"},
+           {"orientation_pass: true", "orientation_pass: maybe", "orientation_pass"},
+           {"nlopt_max_evaluations: 40 ", "nlopt_max_evaluations: -5 ", "nlopt_max_evaluations"}}) {
+    INFO(to);
+    try {
+      withSetting(from, to);
+      FAIL("accepted " << to);
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find(key) != std::string::npos);
+    }
+  }
 }
 
 TEST_CASE("URDF errors name the problem", "[kinematics][errors]") {

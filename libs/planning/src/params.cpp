@@ -53,6 +53,14 @@ ActionRule parseActionRule(const std::string& name) {
 }
 
 void PlannerParams::set(const std::string& name, const std::string& value) {
+  // on a copy: a refused value leaves these parameters as they were
+  PlannerParams next = *this;
+  next.assign(name, value);
+  next.validate();
+  *this = next;
+}
+
+void PlannerParams::assign(const std::string& name, const std::string& value) {
   if (name == "goal_bias") goal_bias = toNumber(name, value);
   else if (name == "max_targets") max_targets = toInt(name, value);
   else if (name == "goal_threshold_m") goal_threshold_m = toNumber(name, value);
@@ -80,7 +88,6 @@ void PlannerParams::set(const std::string& name, const std::string& value) {
   else if (name == "place_step_m") place_step_m = toNumber(name, value);
   else
     throw std::invalid_argument("unknown planner parameter '" + name + "'");
-  validate();
 }
 
 void PlannerParams::validate() const {

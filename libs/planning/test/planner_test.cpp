@@ -122,7 +122,17 @@ TEST_CASE("planner parameters: section V defaults from config/planner.yaml", "[p
   q.set("rule", "ours");
   CHECK(q.rule == planning::ActionRule::Progress);
   CHECK_THROWS_AS(q.set("goal_bias", "1.5"), std::invalid_argument);
+  CHECK(q.goal_bias == Approx(0.1));  // a refused value changes nothing
   CHECK_THROWS_AS(q.set("nonsense", "1"), std::invalid_argument);
+  CHECK(p.max_edge_risk == Approx(0.05));
+  CHECK(p.unobserved_after == 60);
+  q.set("max_edge_risk", "0.2");
+  CHECK(q.max_edge_risk == Approx(0.2));
+  CHECK_THROWS_AS(q.set("max_edge_risk", "1.5"), std::invalid_argument);
+  CHECK_THROWS_AS(q.set("max_edge_risk", "nan"), std::invalid_argument);
+  CHECK_THROWS_AS(planning::loadPlannerParams(core::ConfigReader::parse(
+                      "planner:\n  max_edge_risk: -0.1\n", "test.yaml")),
+                  std::invalid_argument);
   CHECK_THROWS_AS(planning::loadPlannerParams(core::ConfigReader::parse(
                       "planner:\n  pushes_per_step: 0\n", "test.yaml")),
                   std::invalid_argument);

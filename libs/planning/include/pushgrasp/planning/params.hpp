@@ -52,10 +52,14 @@ struct PlannerParams {
   double place_step_m = 0.01;        // grid step of the place-pose search in grasp mode
 
   /// Sets one parameter by its YAML name ("goal_bias", "pushes_per_step", "rule", ...).
-  /// Throws std::invalid_argument for an unknown name or a value out of range.
+  /// Throws std::invalid_argument for an unknown name or a value out of range, and then leaves
+  /// every parameter as it was.
   void set(const std::string& name, const std::string& value);
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
+
+ private:
+  void assign(const std::string& name, const std::string& value);  // set() without the checks
 };
 
 /// The parameters of one plan request (plan_request_t): `rule` "" keeps the base rule, "ours" is
