@@ -16,6 +16,14 @@ option(PUSHGRASP_SANITIZE "Build everything with AddressSanitizer and UndefinedB
 option(PUSHGRASP_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(PUSHGRASP_VENV "${CMAKE_SOURCE_DIR}/.venv" CACHE PATH "Python virtual environment made by tools/bootstrap")
 
+# ccache when present: paths below the source folder are hashed relative to it, so separate
+# checkouts of the tree share one cache
+find_program(PUSHGRASP_CCACHE ccache)
+if(PUSHGRASP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${PUSHGRASP_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${PUSHGRASP_CCACHE})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/tools/cmake)
 
