@@ -84,7 +84,9 @@ std::vector<SolverStats> benchIk(const kin::Robot& robot, int samples, std::uint
 
   // ours
   {
-    SolverStats s{"pushgrasp"};
+    SolverStats s;
+    s.name = "pushgrasp";
+    s.protocol = "mid-limits seed, then random restarts until our FK check (1e-5) passes within joint limits, or the budget";
     kin::IkOptions opt = robot.ik;
     opt.position_tolerance_m = opt.orientation_tolerance_rad = tol;
     opt.timeout_s = timeout_s;
@@ -98,7 +100,10 @@ std::vector<SolverStats> benchIk(const kin::Robot& robot, int samples, std::uint
       const kin::IkResult r = kin::solveIk(m, d, t, std::span<const Eigen::VectorXd>(&mid, 1), opt, solver_rng);
       const double dt = cpuMs() - t0;
       ms.push_back(dt);
-      if (r.status == kin::IkStatus::Solved && dt <= timeout_s * 1e3 * 1.05 && withinTolerance(m, d, r.q, t, tol)) ++s.solved;
+      if (r.status == kin::IkStatus::Solved && dt <= timeout_s * 1e3 * 1.05 && withinTolerance(m, d, r.q, t, tol)) {
+        ++s.solved;
+        ++s.fk_checked;
+      }
     }
     finish(s, ms);
     out.push_back(s);
@@ -106,12 +111,14 @@ std::vector<SolverStats> benchIk(const kin::Robot& robot, int samples, std::uint
 
 #if PUSHGRASP_HAVE_KDL
   if (with_kdl) {
+    // KDL's own best protocol (TRAC-IK's benchmark): the mid-limits seed first, then random seeds
+    // within the limits, until the solver's own convergence test passes (CartToJnt >= 0) with
+    // the joints inside their limits (LMA ignores limits), or the budget is spent
     const KDL::Chain chain = toKdlChain(m);
     KDL::JntArray qmin(m.dof()), qmax(m.dof()), q0(m.dof()), q(m.dof());
     for (int i = 0; i < m.dof(); ++i) {
       qmin(i) = m.joints[i].lower;
       qmax(i) = m.joints[i].upper;
-      q0(i) = mid[i];
     }
     Eigen::Matrix<double, 6, 1> L;
     L << 1, 1, 1, 1, 1, 1;
@@ -120,23 +127,36 @@ std::vector<SolverStats> benchIk(const kin::Robot& robot, int samples, std::uint
     KDL::ChainIkSolverVel_pinv vel(chain);
     KDL::ChainIkSolverPos_NR_JL nrjl(chain, qmin, qmax, fk, vel, 500, tol);
     auto run = [&](const std::string& name, auto&& solve) {
-      SolverStats s{name};
+      SolverStats s;
+      s.name = name;
+      s.protocol = "mid-limits seed, then random restarts until its own convergence test (CartToJnt >= 0) "
+                   "within joint limits, or the budget";
       std::vector<double> ms;
+      std::mt19937_64 seed_rng(seed + 2);
       for (const auto& t : targets) {
         const KDL::Frame f = toKdl(t);
         const double t0 = cpuMs();
-        solve(f);
+        bool converged = false;
+        for (int attempt = 0; !converged && cpuMs() - t0 < timeout_s * 1e3; ++attempt) {
+          const Eigen::VectorXd start = attempt == 0 ? mid : kin::randomConfiguration(m, seed_rng);
+          for (int i = 0; i < m.dof(); ++i) q0(i) = start[i];
+          converged = solve(f) >= 0;
+          for (int i = 0; converged && i < m.dof(); ++i) converged = q(i) >= qmin(i) && q(i) <= qmax(i);
+        }
         const double dt = cpuMs() - t0;
         ms.push_back(dt);
-        Eigen::VectorXd qe(m.dof());
-        for (int i = 0; i < m.dof(); ++i) qe[i] = q(i);
-        if (dt <= timeout_s * 1e3 && withinTolerance(m, d, qe, t, tol)) ++s.solved;
+        if (converged && dt <= timeout_s * 1e3 * 1.05) {
+          ++s.solved;
+          Eigen::VectorXd qe(m.dof());
+          for (int i = 0; i < m.dof(); ++i) qe[i] = q(i);
+          if (withinTolerance(m, d, qe, t, tol)) ++s.fk_checked;
+        }
       }
       finish(s, ms);
       out.push_back(s);
     };
-    run("kdl_lma", [&](const KDL::Frame& f) { lma.CartToJnt(q0, f, q); });
-    run("kdl_nr_jl", [&](const KDL::Frame& f) { nrjl.CartToJnt(q0, f, q); });
+    run("kdl_lma", [&](const KDL::Frame& f) { return lma.CartToJnt(q0, f, q); });
+    run("kdl_nr_jl", [&](const KDL::Frame& f) { return nrjl.CartToJnt(q0, f, q); });
   }
 #else
   (void)with_kdl;

@@ -190,7 +190,9 @@ int main(int argc, char** argv) {
     bik->add_option("--samples", samples, "random reachable poses")->capture_default_str();
     bik->add_option("--timeout-ms", timeout_ms, "per-solve timeout")->capture_default_str();
     bik->footer("Example: pushgrasp-reach bench-ik --samples 10000 --json\n"
-                "Targets: >= 99.9 % success, mean <= 0.1 ms (tolerance 1e-5, mid-limits seed).");
+                "Each solver gets its own best protocol: the mid-limits seed, then random restarts until its\n"
+                "own convergence test passes within the joint limits or the budget (--timeout-ms) is spent.\n"
+                "Targets: >= 99.9 % success, mean <= 0.1 ms (tolerance 1e-5).");
 
     // bench-build
     auto* bbuild = app.add_subcommand("bench-build", "time the default 600-cell x 72 push+grasp build");
@@ -401,15 +403,19 @@ int main(int argc, char** argv) {
         json s = json::array();
         for (const auto& st : stats)
           s.push_back({{"name", st.name}, {"success_rate", st.success_rate()}, {"mean_ms", st.mean_ms},
-                       {"median_ms", st.median_ms}});
+                       {"median_ms", st.median_ms}, {"fk_checked_rate", samples ? double(st.fk_checked) / samples : 0.0},
+                       {"protocol", st.protocol}});
         std::cout << json{{"samples", samples}, {"dof", l.robot.chain.dof()}, {"solvers", s}}.dump() << "\n";
       } else {
-        std::printf("IK of %d random reachable poses of %s (%d joints), mid-limits seed, tolerance 1e-5, timeout %.1f ms\n"
+        std::printf("IK of %d random reachable poses of %s (%d joints), tolerance 1e-5, budget %.1f ms per pose\n"
                     "(times: CPU time of the solving thread)\n",
                     samples, l.robot.name.c_str(), l.robot.chain.dof(), timeout_ms);
-        std::printf("  %-10s  %9s  %9s  %9s\n", "solver", "success", "mean ms", "median ms");
+        std::printf("  %-10s  %9s  %10s  %9s  %9s\n", "solver", "success", "FK-checked", "mean ms", "median ms");
         for (const auto& st : stats)
-          std::printf("  %-10s  %8.3f%%  %9.4f  %9.4f\n", st.name.c_str(), 100 * st.success_rate(), st.mean_ms, st.median_ms);
+          std::printf("  %-10s  %8.3f%%  %9.3f%%  %9.4f  %9.4f\n", st.name.c_str(), 100 * st.success_rate(),
+                      samples ? 100.0 * st.fk_checked / samples : 0.0, st.mean_ms, st.median_ms);
+        std::printf("protocols:\n");
+        for (const auto& st : stats) std::printf("  %-10s  %s\n", st.name.c_str(), st.protocol.c_str());
       }
       return 0;
     }
