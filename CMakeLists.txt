@@ -62,7 +62,7 @@ include(Catch)
 add_subdirectory(lcmtypes)
 
 # libraries in dependency order
-foreach(lib IN ITEMS core kinematics reachability physics learning planning render messaging)
+foreach(lib IN ITEMS core kinematics reachability physics learning planning render messaging execution)
   if(EXISTS ${CMAKE_SOURCE_DIR}/libs/${lib}/CMakeLists.txt)
     add_subdirectory(libs/${lib})
   endif()

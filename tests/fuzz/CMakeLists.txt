@@ -7,7 +7,6 @@
 
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(plan_src ${CMAKE_SOURCE_DIR}/apps/plan/src)
-set(exec_src ${CMAKE_SOURCE_DIR}/apps/exec/src)
 set(learn_src ${CMAKE_SOURCE_DIR}/apps/learn)
 
 # what each target links: the libraries, plus the app sources holding its handler
@@ -23,7 +22,7 @@ set(fuzz_msg_plan_request_libs pushgrasp_fuzz_plan_service)
 set(fuzz_msg_reach_map_libs pushgrasp_fuzz_plan_service)
 set(fuzz_msg_model_libs pushgrasp_fuzz_plan_service)
 set(fuzz_msg_action_outcome_libs pushgrasp_learn_app)
-set(fuzz_msg_task_libs pushgrasp_fuzz_exec)
+set(fuzz_msg_task_libs pushgrasp::execution)
 set(fuzz_targets pgmap pgmodel pgplan pose config urdf msg_heartbeat msg_plan msg_plan_request
     msg_reach_map msg_model msg_action_outcome msg_task)
 
@@ -40,12 +39,7 @@ endif()
 add_library(pushgrasp_fuzz_plan_service STATIC ${plan_src}/serve.cpp)
 target_include_directories(pushgrasp_fuzz_plan_service PUBLIC ${plan_src})
 target_link_libraries(pushgrasp_fuzz_plan_service PUBLIC pushgrasp::planning pushgrasp::messaging spdlog::spdlog)
-add_library(pushgrasp_fuzz_exec STATIC ${exec_src}/executor.cpp ${exec_src}/sim_robot.cpp
-  ${exec_src}/plan_source.cpp ${exec_src}/arm.cpp)
-target_include_directories(pushgrasp_fuzz_exec PUBLIC ${exec_src})
-target_link_libraries(pushgrasp_fuzz_exec PUBLIC pushgrasp::messaging pushgrasp::physics pushgrasp::planning
-  pushgrasp::kinematics spdlog::spdlog)
-foreach(t IN ITEMS pushgrasp_fuzz_plan_service pushgrasp_fuzz_exec)
+foreach(t IN ITEMS pushgrasp_fuzz_plan_service)
   target_compile_options(${t} PRIVATE ${PUSHGRASP_WARNINGS})
   set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL ON)
 endforeach()

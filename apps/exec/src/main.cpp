@@ -1,8 +1,9 @@
-// pushgrasp-exec: the physics-simulated robot. Takes tasks, asks the planner, executes every
-// action in Bullet or ODE, observes, replans when the object drifts, reports everything on LCM.
-#include "arm.hpp"
-#include "executor.hpp"
-#include "plan_source.hpp"
+// pushgrasp-exec: the executor. Takes tasks, asks the planner, executes every action in a world
+// (libs/execution), observes, replans when the object drifts, reports everything on LCM.
+#include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/kinematic_arm.hpp"
+#include "pushgrasp/execution/plan_source.hpp"
+#include "pushgrasp/execution/point_world.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/util.hpp"
@@ -174,7 +175,8 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
     bus.publish(messaging::kChannelJointTrajectory, t);
   };
 
-  spdlog::info("pushgrasp-exec serving on {} (engine {})", bus.url(), c.engine);
+  exec::PointWorld world(cfg.table, learner, settings.noise);
+  spdlog::info("pushgrasp-exec serving on {} (world {}, engine {})", bus.url(), world.name(), c.engine);
   while (!messaging::stopRequested()) {
     heartbeat.tick("idle");
     bus.handle(100);
@@ -183,7 +185,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
       queue.pop_front();
       current_task = t.task_id;
       try {
-        exec::runTask(t, settings, learner, cfg.table, planner, events, arm.get());
+        exec::runTask(t, settings, world, planner, events, arm.get());
       } catch (const std::exception& e) {
         spdlog::warn("task {} failed: {}", t.task_id, e.what());
         pushgrasp::exec_status_t s{};
@@ -279,7 +281,8 @@ int run(const Common& c, const RunArgs& a) {
     };
   }
   auto arm = makeArm(cfg, a.arm && !a.local);
-  const exec::TaskResult r = exec::runTask(t, settings, learner, cfg.table, *source, events, arm.get());
+  exec::PointWorld world(cfg.table, learner, settings.noise);
+  const exec::TaskResult r = exec::runTask(t, settings, world, *source, events, arm.get());
   if (a.json) std::cout << resultJson(r).dump(2) << "\n";
   return r.reached ? 0 : 1;
 }
@@ -301,6 +304,7 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
   const core::ObjectSpec ssl = cfg.object(core::ObjectClass::SSL);
   LocalModels local = loadLocal(cfg, map, model, ssl.cls);
   exec::LocalPlanSource source(cfg, local.map, local.push, local.grasp, planning::loadPlannerParams(cfg.planner_file));
+  exec::PointWorld world(cfg.table, learner, settings.noise);
 
   // table IV's two cases, and 50 random tasks with a fixed seed
   struct Case {
@@ -347,7 +351,7 @@ int bench(const Common& c, int runs, bool json, const std::string& map, const st
             t.mode = mode;
             t.replanning = replanning;
             t.engine = physics::engineFromName(c.engine);
-            const exec::TaskResult r = exec::runTask(t, settings, learner, cfg.table, source, {}, nullptr);
+            const exec::TaskResult r = exec::runTask(t, settings, world, source, {}, nullptr);
             if (!r.reached && verbose)
               std::fprintf(stderr, "%s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", set.c_str(),
                            mode.c_str(), rule.c_str(), replanning ? "replan" : "open-loop", static_cast<long long>(t.task_id),

@@ -2,7 +2,7 @@
 // on-table check -> the first plan request the executor would send.
 #include "../fuzz_common.hpp"
 
-#include "executor.hpp"
+#include "pushgrasp/execution/executor.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/task_t.hpp"

@@ -2,7 +2,7 @@
 // Plan sources for the executor: the planner service over LCM (timeouts, retries, a watch on the
 // planner's heartbeat) and an in-process planner for benchmarks and offline runs.
 
-#include "executor.hpp"
+#include "pushgrasp/execution/executor.hpp"
 
 #include "pushgrasp/messaging/bus.hpp"
 #include "pushgrasp/planning/planner.hpp"
@@ -11,7 +11,7 @@
 #include <map>
 #include <memory>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 
 class LcmPlanSource : public PlanSource {
  public:
@@ -54,4 +54,4 @@ class LocalPlanSource : public PlanSource {
 /// "paper" -> the paper's rule; "ours" -> expected progress; any name planning knows.
 planning::ActionRule ruleFromName(const std::string& name);
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

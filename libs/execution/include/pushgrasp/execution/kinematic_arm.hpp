@@ -2,11 +2,11 @@
 // The arm's joint trajectory for a gripper motion, solved with libs/kinematics along the
 // Cartesian path (what a bridge to the real robot would consume on PUSHGRASP_JOINT_TRAJECTORY).
 
-#include "executor.hpp"
+#include "pushgrasp/execution/executor.hpp"
 
 #include "pushgrasp/kinematics/robot.hpp"
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 
 class KinematicArm : public ArmSolver {
  public:
@@ -22,4 +22,4 @@ class KinematicArm : public ArmSolver {
   Eigen::VectorXd last_;
 };
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

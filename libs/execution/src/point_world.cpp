@@ -1,13 +1,14 @@
-#include "sim_robot.hpp"
+#include "pushgrasp/execution/point_world.hpp"
 
 #include "pushgrasp/core/object.hpp"
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/transforms.hpp"
 #include "pushgrasp/physics/trials.hpp"
 
+#include <chrono>
 #include <cmath>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 namespace {
 
 physics::EngineSettings tableSized(physics::EngineSettings s, const core::TableConfig& table) {
@@ -19,37 +20,44 @@ physics::EngineSettings tableSized(physics::EngineSettings s, const core::TableC
 
 }  // namespace
 
-SimRobot::SimRobot(physics::Engine engine, const core::TableConfig& table, const core::ObjectSpec& object,
-                   const physics::LearnerConfig& learner, SensingNoise noise, std::uint64_t seed)
-    : table_(table), object_(object), learner_(learner), noise_(noise), rng_(physics::trialRng(seed, 0x5e5e)),
-      centre_(0.5 * table.size_x_m, 0.5 * table.size_y_m, 0.0) {
+PointWorld::PointWorld(const core::TableConfig& table, const physics::LearnerConfig& learner, SensingNoise noise)
+    : table_(table), learner_(learner), noise_(noise), centre_(0.5 * table.size_x_m, 0.5 * table.size_y_m, 0.0) {
   learner_.engine_settings = tableSized(learner.engine_settings, table);
-  scene_ = physics::makeScene(engine, physics::makeSceneSpec(object, learner_), learner_.engine_settings);
 }
 
-double SimRobot::gauss() {
+std::string PointWorld::engine() const { return scene_ ? physics::engineName(scene_->engine()) : std::string(); }
+
+WorldStatus PointWorld::reset(const TaskSpec& task, std::string& /*why*/) {
+  object_ = task.object;
+  rng_ = physics::trialRng(task.seed, 0x5e5e);
+  scene_ = physics::makeScene(task.engine, physics::makeSceneSpec(object_, learner_), learner_.engine_settings);
+  place(task.start);
+  return WorldStatus::Done;
+}
+
+double PointWorld::gauss() {
   // Box-Muller on the project's bit-reproducible uniform
   const double u1 = std::max(physics::uniform01(rng_), 1e-300);
   const double u2 = physics::uniform01(rng_);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-void SimRobot::place(const core::ObjectPose& pose) {
+void PointWorld::place(const core::ObjectPose& pose) {
   Eigen::Isometry3d X_WO = core::objectInWorld(pose, object_.dims);
   X_WO.translation() = toScene(X_WO.translation()) + Eigen::Vector3d(0, 0, 1e-4);
   scene_->reset(X_WO);
   settle();
 }
 
-Eigen::Isometry3d SimRobot::truePose() const {
+Eigen::Isometry3d PointWorld::truePose() const {
   Eigen::Isometry3d X = scene_->state(physics::Body::Object).X_WB;
   X.translation() = toWorld(X.translation());
   return X;
 }
 
-Observation SimRobot::observe() {
+WorldStatus PointWorld::observe(Observation& o, std::string& /*why*/) {
   const Eigen::Isometry3d X = truePose();
-  Observation o;
+  o = Observation{};
   o.position_W = X.translation() + Eigen::Vector3d(noise_.position_m * gauss(), noise_.position_m * gauss(), 0);
   const double dyaw = noise_.yaw_rad * gauss();
   o.q_WO = Eigen::Quaterniond(Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()) * X.rotation());
@@ -58,10 +66,10 @@ Observation SimRobot::observe() {
   // off the table: the centre left the table top's area or dropped below it
   o.on_table = X.translation().z() > -0.005 && X.translation().x() >= 0 && X.translation().y() >= 0 &&
                X.translation().x() <= table_.size_x_m && X.translation().y() <= table_.size_y_m;
-  return o;
+  return WorldStatus::Done;
 }
 
-void SimRobot::settle() {
+void PointWorld::settle() {
   const physics::PushSettings& s = learner_.push;
   const int max_steps = static_cast<int>(s.settle_max_s / scene_->timestep());
   int quiet = 0;
@@ -72,26 +80,19 @@ void SimRobot::settle() {
   }
 }
 
-SimRobot::PushMotion SimRobot::push(const Observation& seen, int part, double push_length_m) {
-  const std::vector<core::Part> parts = core::objectParts(object_.dims);
-  const core::Part& p = parts.at(static_cast<std::size_t>(part));
-  const Eigen::Matrix3d R = seen.q_WO.toRotationMatrix();
-  // the push goes along the inward facet normal, kept horizontal (the hand pushes over the table)
-  Eigen::Vector3d dir = -(R * p.normal);
-  dir.z() = 0;
-  if (dir.norm() < 1e-6) dir = Eigen::Vector3d::UnitX();
-  dir.normalize();
-  const Eigen::Vector3d contact_W = seen.position_W + R * p.center;
+ActionReport PointWorld::push(const Observation& /*seen*/, const PushCommand& cmd) {
+  const auto wall = std::chrono::steady_clock::now();
+  const Eigen::Vector3d& dir = cmd.direction_W;
+  const double push_length_m = cmd.length_m;
   const physics::PushSettings& s = learner_.push;
   const double r = s.pusher_radius_m;
-  PushMotion m;
-  m.direction_W = dir;
-  m.start_W = contact_W - dir * (r + s.contact_gap_m);
-  m.start_W.z() = std::max(m.start_W.z(), r + 1e-3);  // the sphere stays above the table top
-  m.end_W = m.start_W + dir * (push_length_m + s.contact_gap_m);
+  ActionReport m;
+  m.tool_start_W = cmd.contact_W - dir * (r + s.contact_gap_m);
+  m.tool_start_W.z() = std::max(m.tool_start_W.z(), r + 1e-3);  // the sphere stays above the table top
+  m.tool_end_W = m.tool_start_W + dir * (push_length_m + s.contact_gap_m);
 
   Eigen::Isometry3d X_SP = Eigen::Isometry3d::Identity();
-  X_SP.translation() = toScene(m.start_W);
+  X_SP.translation() = toScene(m.tool_start_W);
   scene_->enable(physics::Body::Pusher, X_SP);
   const int steps = static_cast<int>(std::ceil((push_length_m + s.contact_gap_m) / (s.speed_m_s * scene_->timestep())));
   for (int i = 0; i < steps; ++i) {
@@ -100,10 +101,16 @@ SimRobot::PushMotion SimRobot::push(const Observation& seen, int part, double pu
   }
   scene_->disable(physics::Body::Pusher);
   settle();
+  m.sim_time_s = steps * scene_->timestep();
+  m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   return m;
 }
 
-bool SimRobot::graspAndPlace(const Observation& seen, int part, int roll, const core::ObjectPose& place_pose) {
+ActionReport PointWorld::graspAndPlace(const Observation& seen, const GraspCommand& cmd) {
+  const auto wall = std::chrono::steady_clock::now();
+  const int part = cmd.part, roll = cmd.roll;
+  const core::ObjectPose& place_pose = cmd.place;
+  ActionReport rep;
   // the grasp itself runs in a second scene of the same engine with the object as it rests now
   // (its yaw does not change a grasp); the thumb lands where the observation put the part, so
   // sensing error becomes a thumb offset on the facet
@@ -121,13 +128,15 @@ bool SimRobot::graspAndPlace(const Observation& seen, int part, int roll, const 
                                         learner_.engine_settings);
   const physics::GraspResult g =
       physics::runGraspTrial(*grasp_scene, object_.dims, parts, trial, learner_.grasp);
-  if (!g.success()) {
+  rep.grasped = g.success();
+  if (!rep.grasped) {
     // a failed lift leaves the object where it was, disturbed by the fingers at most
     settle();
-    return false;
+  } else {
+    place(place_pose);
   }
-  place(place_pose);
-  return true;
+  rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  return rep;
 }
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

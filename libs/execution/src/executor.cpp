@@ -1,5 +1,9 @@
-#include "executor.hpp"
-#include "plan_source.hpp"
+#include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/motion.hpp"
+#include "pushgrasp/execution/plan_source.hpp"
+#include "pushgrasp/execution/point_world.hpp"
+
+#include "pushgrasp/core/object.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -7,7 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 namespace {
 
 pushgrasp::exec_status_t statusMsg(const TaskSpec& task, const std::string& state, const std::string& message,
@@ -48,7 +52,50 @@ std::string fmtPose(const core::ObjectPose& p) {
   return buf;
 }
 
+/// The contact point of part `part` on the object as seen, and the push direction: the inward
+/// facet normal kept horizontal (the hand pushes over the table).
+void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int part, Eigen::Vector3d& contact_W,
+                  Eigen::Vector3d& dir_W) {
+  const std::vector<core::Part> parts = core::objectParts(object.dims);
+  const core::Part& p = parts.at(static_cast<std::size_t>(part));
+  const Eigen::Matrix3d R = seen.q_WO.toRotationMatrix();
+  dir_W = -(R * p.normal);
+  dir_W.z() = 0;
+  if (dir_W.norm() < 1e-6) dir_W = Eigen::Vector3d::UnitX();
+  dir_W.normalize();
+  contact_W = seen.position_W + R * p.center;
+}
+
 }  // namespace
+
+std::string jointPathKindName(JointPath::Kind k) {
+  switch (k) {
+    case JointPath::Kind::Approach: return "approach";
+    case JointPath::Kind::Contact: return "contact";
+    case JointPath::Kind::Retreat: return "retreat";
+    case JointPath::Kind::Lift: return "lift";
+    case JointPath::Kind::Carry: return "carry";
+    case JointPath::Kind::Place: return "place";
+    case JointPath::Kind::Release: return "release";
+  }
+  return "?";
+}
+
+WorldKind worldFromName(const std::string& name) {
+  if (name == "point") return WorldKind::Point;
+  if (name == "arm") return WorldKind::Arm;
+  if (name == "lcm") return WorldKind::Lcm;
+  throw std::invalid_argument("unknown world '" + name + "' (point, arm or lcm)");
+}
+
+std::string worldName(WorldKind k) {
+  switch (k) {
+    case WorldKind::Point: return "point";
+    case WorldKind::Arm: return "arm";
+    case WorldKind::Lcm: return "lcm";
+  }
+  return "?";
+}
 
 ExecSettings loadExecSettings(const std::filesystem::path& file) {
   ExecSettings s;
@@ -91,6 +138,14 @@ pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPo
 TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const physics::LearnerConfig& learner,
                    const core::TableConfig& table, PlanSource& planner, const ExecEvents& events,
                    ArmSolver* arm) {
+  PointWorld world(table, learner, settings.noise);
+  return runTask(task, settings, world, planner, events, arm, nullptr);
+}
+
+TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& world, PlanSource& planner,
+                   const ExecEvents& events, ArmSolver* arm, MotionPlanner* motions) {
+  if (world.needsArmMotions() && !motions)
+    throw std::invalid_argument("the " + world.name() + " world needs a motion planner for the arm");
   TaskResult result;
   const auto dist = [&](const core::ObjectPose& a, const core::ObjectPose& b) {
     return core::poseDistance(a, b, settings.orientation_weight);
@@ -102,12 +157,8 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
                               dist(pose, task.goal), result.planned_probability));
   };
 
-  SimRobot robot(task.engine, table, task.object, learner, settings.noise, task.seed);
-  robot.place(task.start);
-  Observation seen = robot.observe();
-  if (events.state) events.state(stateMsg(task, 0, seen));
-  report("accepted", "object placed at the start", 0, seen.pose);
-
+  Observation seen;
+  seen.pose = task.start;
   const auto finish = [&](bool reached, const std::string& message) {
     result.reached = reached;
     result.message = message;
@@ -116,6 +167,17 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
     report(reached ? "reached" : "failed", message, 0, seen.pose);
     return result;
   };
+  const auto worldFailed = [&](const std::string& why) {
+    result.world_failed = true;
+    return finish(false, "the " + world.name() + " world: " + why);
+  };
+  {
+    std::string why;
+    if (world.reset(task, why) != WorldStatus::Done) return worldFailed(why);
+    if (world.observe(seen, why) != WorldStatus::Done) return worldFailed(why);
+  }
+  if (events.state) events.state(stateMsg(task, 0, seen));
+  report("accepted", "object placed at the start", 0, seen.pose);
 
   // plan (or replan) from what the robot sees now
   planning::Plan plan;
@@ -182,11 +244,18 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
                             std::to_string(a.part),
            static_cast<int>(plan.actions.size()), seen.pose);
     core::ObjectPose expected = a.expected;
+    ActionReport done;
     if (a.kind == planning::ActionKind::Push) {
-      const SimRobot::PushMotion m = robot.push(before, a.part, settings.push_length_m);
-      if (arm && events.trajectory) {
-        pushgrasp::joint_trajectory_t t = arm->solve({m.start_W - 0.03 * m.direction_W, m.start_W, m.end_W},
-                                                     a.gripper_world_ori, 0.1);
+      PushCommand cmd;
+      cmd.part = a.part;
+      cmd.length_m = settings.push_length_m;
+      cmd.gripper_world_ori = a.gripper_world_ori;
+      pushGeometry(task.object, before, a.part, cmd.contact_W, cmd.direction_W);
+      if (world.needsArmMotions()) cmd.arm = motions->push(world.armPosture(), before, task.object, cmd);
+      done = world.push(before, cmd);
+      if (arm && events.trajectory && done.status == WorldStatus::Done) {
+        pushgrasp::joint_trajectory_t t = arm->solve(
+            {done.tool_start_W - 0.03 * cmd.direction_W, done.tool_start_W, done.tool_end_W}, a.gripper_world_ori, 0.1);
         t.task_id = task.task_id;
         t.action_index = result.actions;
         events.trajectory(t);
@@ -201,8 +270,16 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
       }
       expected = place;
       out.kind = 1;
-      out.success = robot.graspAndPlace(before, a.part, a.gripper_roll, place);
-      if (arm && events.trajectory) {
+      GraspCommand cmd;
+      cmd.part = a.part;
+      cmd.roll = a.gripper_roll;
+      cmd.place = place;
+      cmd.contact_W = a.gripper_position_W;
+      cmd.gripper_world_ori = a.gripper_world_ori;
+      if (world.needsArmMotions()) cmd.arm = motions->graspAndPlace(world.armPosture(), before, task.object, cmd);
+      done = world.graspAndPlace(before, cmd);
+      out.success = done.grasped;
+      if (arm && events.trajectory && done.status == WorldStatus::Done) {
         const Eigen::Vector3d lift(0, 0, 0.03);
         const Eigen::Vector3d place_W = a.gripper_position_W + Eigen::Vector3d(place.x - a.before.x, place.y - a.before.y, 0);
         pushgrasp::joint_trajectory_t t = arm->solve(
@@ -213,9 +290,21 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
         events.trajectory(t);
       }
     }
+    if (done.status != WorldStatus::Done) return worldFailed(done.reason);
+    result.arm_contact = result.arm_contact || done.arm_contact;
+    result.table_contact = result.table_contact || done.table_contact;
+    if (world.needsArmMotions()) {
+      result.tracking_error_sum_m += done.mean_tracking_error_m;
+      ++result.tracked_actions;
+    }
+    result.sim_time_s += done.sim_time_s;
+    result.wall_time_s += done.wall_time_s;
     ++result.actions;
     ++next;
-    seen = robot.observe();
+    {
+      std::string why;
+      if (world.observe(seen, why) != WorldStatus::Done) return worldFailed(why);
+    }
     out.utime = messaging::nowUtime();
     out.before = messaging::toMsg(before.pose);
     out.after = messaging::toMsg(seen.pose);
@@ -261,4 +350,4 @@ TaskSpec taskFromMsg(const pushgrasp::task_t& m) {
   return t;
 }
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

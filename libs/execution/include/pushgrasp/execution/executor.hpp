@@ -1,9 +1,11 @@
 #pragma once
-// The executor's task loop: plan, execute each action on the simulated robot, observe, compare
-// with the plan's expected state, replan when the object drifted, stop at the goal, after the
-// replan limit, or when the object fell off the table.
+// The executor's task loop: plan, execute each action in a world (world.hpp: the point pusher,
+// the arm in-process, or the sim process over LCM), observe, compare with the plan's expected
+// state, replan when the object drifted, stop at the goal, after the replan limit, when the
+// object fell off the table, or when the world stopped answering.
 
-#include "sim_robot.hpp"
+#include "pushgrasp/execution/world.hpp"
+#include "pushgrasp/physics/settings.hpp"
 
 #include "pushgrasp/action_outcome_t.hpp"
 #include "pushgrasp/exec_status_t.hpp"
@@ -18,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 
 struct ExecSettings {
   double drift_tolerance_m = 0.03;  // pose distance from the expected state that triggers a replan
@@ -37,17 +39,6 @@ struct ExecSettings {
 /// config/executor.yaml (`executor:` section; every key optional).
 ExecSettings loadExecSettings(const std::filesystem::path& file);
 
-struct TaskSpec {
-  std::int64_t task_id = 1;
-  std::uint64_t seed = 1;
-  core::ObjectSpec object;
-  core::ObjectPose start, goal;
-  std::string mode = "push";
-  std::string rule = "paper";
-  bool replanning = true;
-  physics::Engine engine = physics::Engine::Bullet;
-};
-
 /// A task from PUSHGRASP_TASK, decoded and validated (object, poses, mode, rule, engine; empty
 /// mode/rule/engine take push/paper/bullet). Throws std::invalid_argument naming the bad field.
 TaskSpec taskFromMsg(const pushgrasp::task_t& m);
@@ -61,6 +52,14 @@ struct TaskResult {
   double distance = 0;
   double planned_probability = 0;  // of the first plan
   std::vector<planning::Plan> plans;
+  // what the world reported over the task's actions
+  bool world_failed = false;      // the world did not answer or refused (message says why)
+  bool arm_contact = false;       // some link other than the pads / pushing surface touched the object
+  bool table_contact = false;     // some link of the arm touched the table
+  double tracking_error_sum_m = 0;  // sum over actions of the mean tool tracking error
+  int tracked_actions = 0;        // actions that reported a tracking error
+  double sim_time_s = 0;          // simulated time of all actions
+  double wall_time_s = 0;         // wall-clock time the world took for them
 };
 
 /// Where plans come from: the planner service over LCM, or an in-process planner.
@@ -93,8 +92,18 @@ class ArmSolver {
 pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,
                                       int max_targets = 0);
 
+class MotionPlanner;
+
+/// Runs one task in `world`: resets it to the task's start, plans, executes, replans. `motions`
+/// plans the arm's joint paths for worlds that need them (World::needsArmMotions; required
+/// there); `arm` solves the published joint trajectory of the point world's gripper path
+/// (optional, for a bridge that follows PUSHGRASP_JOINT_TRAJECTORY).
+TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& world, PlanSource& planner,
+                   const ExecEvents& events, ArmSolver* arm = nullptr, MotionPlanner* motions = nullptr);
+
+/// The same in the point world (the learning scene) of this table and learner configuration.
 TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const physics::LearnerConfig& learner,
                    const core::TableConfig& table, PlanSource& planner, const ExecEvents& events,
                    ArmSolver* arm = nullptr);
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

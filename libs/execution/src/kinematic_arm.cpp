@@ -1,11 +1,11 @@
-#include "arm.hpp"
+#include "pushgrasp/execution/kinematic_arm.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 
 #include <cmath>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 
 KinematicArm::KinematicArm(kinematics::Robot robot, double step_m)
     : robot_(std::move(robot)), data_(robot_.chain), step_m_(step_m), last_(robot_.chain.midLimits()) {}
@@ -52,4 +52,4 @@ pushgrasp::joint_trajectory_t KinematicArm::solve(const std::vector<Eigen::Vecto
   return t;
 }
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

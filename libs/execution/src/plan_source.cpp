@@ -1,4 +1,4 @@
-#include "plan_source.hpp"
+#include "pushgrasp/execution/plan_source.hpp"
 
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace pushgrasp::exec {
+namespace pushgrasp::execution {
 
 planning::ActionRule ruleFromName(const std::string& name) {
   if (name == "ours" || name.empty()) return name.empty() ? planning::ActionRule::Paper : planning::ActionRule::Progress;
@@ -118,4 +118,4 @@ std::optional<planning::Plan> LocalPlanSource::plan(const pushgrasp::plan_reques
   }
 }
 
-}  // namespace pushgrasp::exec
+}  // namespace pushgrasp::execution

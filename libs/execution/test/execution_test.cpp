@@ -1,0 +1,145 @@
+// libs/execution: the executor loop over the World interface, and the point world.
+#include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/point_world.hpp"
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/util.hpp"
+#include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/physics/settings.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace pushgrasp;
+
+namespace {
+
+struct Fixture {
+  core::Config cfg = core::loadConfig(PUSHGRASP_SOURCE_DIR "/config/pushgrasp.yaml");
+  physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
+  execution::ExecSettings settings;
+  execution::TaskSpec task() const {
+    execution::TaskSpec t;
+    t.task_id = 7;
+    t.seed = 11;
+    t.object = cfg.object(core::ObjectClass::SSL);
+    t.start = {0.15, 0.15, core::parseOrientation("90:0:0")};
+    t.goal = {0.10, 0.15, core::parseOrientation("90:0:0")};
+    t.replanning = false;
+    return t;
+  }
+};
+
+/// Answers every request with the same plan: `pushes` pushes of part `part`.
+class ScriptedPlans : public execution::PlanSource {
+ public:
+  ScriptedPlans(int part, int pushes) : part_(part), pushes_(pushes) {}
+  std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string&) override {
+    planning::Plan p;
+    p.request_id = request.request_id;
+    p.status = planning::PlanStatus::Approximate;
+    p.success_probability = 0.5;
+    for (int i = 0; i < pushes_; ++i) {
+      planning::PlanAction a;
+      a.kind = planning::ActionKind::Push;
+      a.part = part_;
+      a.expected = messaging::fromMsg(request.goal);
+      p.actions.push_back(a);
+    }
+    ++requests;
+    return p;
+  }
+  int requests = 0;
+
+ private:
+  int part_, pushes_;
+};
+
+/// A point world that stops answering after `answers` observations.
+class FailingWorld : public execution::PointWorld {
+ public:
+  FailingWorld(const Fixture& f, int answers) : PointWorld(f.cfg.table, f.learner, f.settings.noise), answers_(answers) {}
+  execution::WorldStatus observe(execution::Observation& seen, std::string& why) override {
+    if (answers_-- <= 0) {
+      why = "no object state for 2.0 s";
+      return execution::WorldStatus::Failed;
+    }
+    return PointWorld::observe(seen, why);
+  }
+
+ private:
+  int answers_;
+};
+
+}  // namespace
+
+TEST_CASE("the point world places the object at the task's start and observes it with seeded noise", "[execution]") {
+  Fixture f;
+  execution::PointWorld a(f.cfg.table, f.learner, f.settings.noise), b(f.cfg.table, f.learner, f.settings.noise);
+  std::string why;
+  const execution::TaskSpec t = f.task();
+  REQUIRE(a.reset(t, why) == execution::WorldStatus::Done);
+  REQUIRE(b.reset(t, why) == execution::WorldStatus::Done);
+  CHECK(a.name() == "point");
+  CHECK(a.engine() == "bullet");
+  execution::Observation oa, ob;
+  REQUIRE(a.observe(oa, why) == execution::WorldStatus::Done);
+  REQUIRE(b.observe(ob, why) == execution::WorldStatus::Done);
+  CHECK(oa.position_W == ob.position_W);  // same seed, same noise
+  CHECK(oa.on_table);
+  CHECK(std::abs(oa.position_W.x() - 0.15) < 0.01);
+  CHECK(std::abs(a.truePose().translation().y() - 0.15) < 1e-3);
+  CHECK(oa.pose.ori == t.start.ori);
+}
+
+TEST_CASE("a push in the point world moves the object along the push; the same seed gives the same run", "[execution]") {
+  Fixture f;
+  const execution::TaskSpec t = f.task();
+  ScriptedPlans plans(0, 1);  // part 0: on facet X+, pushed towards -x
+  execution::PointWorld w(f.cfg.table, f.learner, f.settings.noise);
+  const execution::TaskResult r1 = execution::runTask(t, f.settings, w, plans, {});
+  const execution::TaskResult r2 = execution::runTask(t, f.settings, f.learner, f.cfg.table, plans, {});
+  REQUIRE(r1.actions == 1);
+  CHECK_FALSE(r1.world_failed);
+  CHECK(r1.final_pose.x < t.start.x - 0.01);  // pushed into the X+ facet: the box went towards -x
+  CHECK(r1.final_pose.x == r2.final_pose.x);   // the legacy call is the point world
+  CHECK(r1.final_pose.y == r2.final_pose.y);
+  CHECK(r1.final_pose.ori == r2.final_pose.ori);
+  CHECK(r1.message == r2.message);
+  CHECK(r1.sim_time_s > 0);
+}
+
+TEST_CASE("a world that stops answering ends the task failed with its reason", "[execution]") {
+  Fixture f;
+  const execution::TaskSpec t = f.task();
+  ScriptedPlans plans(0, 3);
+  SECTION("silent from the start") {
+    FailingWorld w(f, 0);
+    const execution::TaskResult r = execution::runTask(t, f.settings, w, plans, {});
+    CHECK_FALSE(r.reached);
+    CHECK(r.world_failed);
+    CHECK(r.actions == 0);
+    CHECK(plans.requests == 0);
+    CHECK(r.message == "the point world: no object state for 2.0 s");
+  }
+  SECTION("silent after the first action") {
+    FailingWorld w(f, 1);
+    std::vector<std::string> states;
+    execution::ExecEvents ev;
+    ev.status = [&](const pushgrasp::exec_status_t& s) { states.push_back(s.state); };
+    const execution::TaskResult r = execution::runTask(t, f.settings, w, plans, ev);
+    CHECK(r.world_failed);
+    CHECK(r.actions == 1);
+    REQUIRE_FALSE(states.empty());
+    CHECK(states.back() == "failed");
+  }
+}
+
+TEST_CASE("world names", "[execution]") {
+  CHECK(execution::worldFromName("point") == execution::WorldKind::Point);
+  CHECK(execution::worldFromName("arm") == execution::WorldKind::Arm);
+  CHECK(execution::worldName(execution::worldFromName("lcm")) == "lcm");
+  CHECK_THROWS_AS(execution::worldFromName("gazebo"), std::invalid_argument);
+}
