@@ -4,6 +4,7 @@
 #include "pushgrasp/execution/point_world.hpp"
 
 #include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/transforms.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -64,6 +65,15 @@ void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int p
   if (dir_W.norm() < 1e-6) dir_W = Eigen::Vector3d::UnitX();
   dir_W.normalize();
   contact_W = seen.position_W + R * p.center;
+}
+
+/// The tool pose at part `part` of the seen object with table III row `g` (eq. 5).
+Eigen::Isometry3d toolAtPart(const core::ObjectSpec& object, const Observation& seen, int part, int g) {
+  const std::vector<core::Part> parts = core::objectParts(object.dims);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = seen.q_WO.toRotationMatrix();
+  X_WO.translation() = seen.position_W;
+  return X_WO * core::gripperInObject(parts.at(static_cast<std::size_t>(part)), g);
 }
 
 }  // namespace
@@ -251,6 +261,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       cmd.length_m = settings.push_length_m;
       cmd.gripper_world_ori = a.gripper_world_ori;
       pushGeometry(task.object, before, a.part, cmd.contact_W, cmd.direction_W);
+      cmd.X_WG = toolAtPart(task.object, before, a.part, a.gripper_ori);
       if (world.needsArmMotions()) cmd.arm = motions->push(world.armPosture(), before, task.object, cmd);
       done = world.push(before, cmd);
       if (arm && events.trajectory && done.status == WorldStatus::Done) {
@@ -274,8 +285,9 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       cmd.part = a.part;
       cmd.roll = a.gripper_roll;
       cmd.place = place;
-      cmd.contact_W = a.gripper_position_W;
       cmd.gripper_world_ori = a.gripper_world_ori;
+      cmd.X_WG = toolAtPart(task.object, before, a.part, a.gripper_ori);
+      cmd.contact_W = cmd.X_WG.translation();
       if (world.needsArmMotions()) cmd.arm = motions->graspAndPlace(world.armPosture(), before, task.object, cmd);
       done = world.graspAndPlace(before, cmd);
       out.success = done.grasped;

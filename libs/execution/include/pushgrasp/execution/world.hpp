@@ -67,6 +67,9 @@ struct PushCommand {
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
   double length_m = 0.03;
   int gripper_world_ori = 0;  // gripper orientation index in W (table III composed with the object)
+  /// The tool at the contact: the seen object's pose composed with the plan's table III row
+  /// (eq. 5 on the observed, not the discretized, pose).
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
   std::vector<JointPath> arm;
 };
 
@@ -78,6 +81,7 @@ struct GraspCommand {
   core::ObjectPose place;
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();
   int gripper_world_ori = 0;
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // the tool at the part (as PushCommand's)
   std::vector<JointPath> arm;
 };
 

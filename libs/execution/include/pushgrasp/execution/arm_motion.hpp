@@ -1,0 +1,101 @@
+#pragma once
+// The arm's joint motions for each action (issue 13), planned on the robot of config/robot.yaml
+// (libs/kinematics: chain, IK, collision capsules):
+//  - approach: a joint-space path from the arm's posture to the pre-contact pose that is free of
+//    the table, the object (its observed box) and the arm itself. Tried in order: the straight
+//    joint-space line; retreat-lift-transfer-descend (up to a safe height, across, down); OMPL's
+//    geometric RRTConnect over the arm's joints. Found by none: the straight line, marked
+//    infeasible.
+//  - push: the contact motion (the tool `standoff_m` behind the contact point, then the standoff
+//    and the map's push length along the push direction, orientation fixed), then a retreat
+//    (back and up).
+//  - grasp: approach to `standoff_m` outside the facet, in to the part with the pads open, close,
+//    the map's lift straight up, carry at that height to the place pose (the tool keeps its pose
+//    on the object), down, open, back off and up.
+// Cartesian segments are solved every `step_m` by IK seeded with the previous point (a point
+// whose IK fails, or a joint jump above the path limit, marks the segment infeasible).
+//
+// Frames: W the table frame, B the chain base (robot.X_W_B), G the tool frame (table III).
+
+#include "pushgrasp/execution/motion.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
+
+#include <array>
+#include <random>
+
+namespace pushgrasp::execution {
+
+struct MotionSettings {
+  double standoff_m = 0.02;        // pre-contact: the tool this far from the contact point
+  double safe_height_m = 0.10;     // retreat-lift-transfer-descend: transfer at this tool height over the table
+  double retreat_m = 0.03;         // back off after a contact, and up as much
+  double lift_m = 0.03;            // grasp lift (the map's lift height)
+  double tool_speed_m_s = 0.05;    // Cartesian segments
+  double joint_speed_rad_s = 0.8;  // joint-space segments: the fastest joint moves at this speed
+  double step_m = 0.005;           // Cartesian waypoint spacing
+  double check_step_rad = 0.02;    // joint-space collision checks at least this dense
+  double object_margin_m = 0.005;  // the object's box grown by this in the approach checks
+  double rrt_time_s = 1.0;         // RRTConnect's time budget per approach
+  bool lift_transfer_descend = true;  // false: straight line, else RRTConnect (tests, comparisons)
+  double max_joint_step_rad = 0.2; // Cartesian segment: larger jumps between waypoints mark it infeasible
+};
+
+/// How an approach was found.
+enum class TransitMethod { Direct, LiftTransferDescend, Rrt, None };
+std::string transitMethodName(TransitMethod m);  // "direct", "lift_transfer_descend", "rrt", "none"
+
+/// The obstacle the approach avoids: the object's box (half extents, m) at a pose in W.
+struct ObjectObstacle {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
+};
+
+class ArmMotionPlanner : public MotionPlanner {
+ public:
+  /// `seed` seeds IK restarts and RRTConnect (same seed and inputs: same motions).
+  ArmMotionPlanner(kinematics::Robot robot, MotionSettings settings = {}, std::uint64_t seed = 1);
+
+  std::vector<JointPath> push(const Eigen::VectorXd& q_now, const Observation& seen, const core::ObjectSpec& object,
+                              const PushCommand& cmd) override;
+  std::vector<JointPath> graspAndPlace(const Eigen::VectorXd& q_now, const Observation& seen,
+                                       const core::ObjectSpec& object, const GraspCommand& cmd) override;
+
+  /// A collision-free joint path from q_from to q_to (see the header comment); `method` says
+  /// which way was found (None: the straight line, feasible = false).
+  JointPath approach(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to, const ObjectObstacle* object,
+                     TransitMethod& method);
+  /// Whether posture q is free of the table, the object (when given) and the arm itself.
+  bool collisionFree(const Eigen::VectorXd& q, const ObjectObstacle* object);
+  /// Whether the straight joint-space line is collision-free, checked every check_step_rad.
+  bool segmentFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object);
+  /// IK of tool pose X_WG seeded by `seed` (then the robot's home seeds and random restarts);
+  /// when `object` is given the posture must also be collision-free. False when none was found.
+  bool solve(const Eigen::Isometry3d& X_WG, const Eigen::VectorXd& seed, const ObjectObstacle* object,
+             Eigen::VectorXd& q);
+  /// The tool pose in W at q.
+  Eigen::Isometry3d toolPose(const Eigen::VectorXd& q);
+
+  const kinematics::Robot& robot() const { return robot_; }
+  const MotionSettings& settings() const { return settings_; }
+  /// The arm's rest posture (the robot's first home seed: mid-limits unless configured).
+  Eigen::VectorXd home() const;
+  /// Approaches planned so far by each method (index: TransitMethod).
+  const std::array<int, 4>& transitCounts() const { return transit_counts_; }
+
+ private:
+  JointPath cartesian(JointPath::Kind kind, const Eigen::VectorXd& q_start, const std::vector<Eigen::Isometry3d>& poses_W,
+                      bool closed);
+  JointPath jointLine(JointPath::Kind kind, const std::vector<Eigen::VectorXd>& points, bool closed) const;
+  bool rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object,
+           std::vector<Eigen::VectorXd>& path);
+
+  kinematics::Robot robot_;
+  MotionSettings settings_;
+  kinematics::ChainData data_;
+  std::mt19937_64 rng_;
+  std::uint64_t seed_;
+  std::array<int, 4> transit_counts_{};
+  std::vector<std::pair<int, int>> self_pairs_;  // capsule index pairs checked for self-collision
+};
+
+}  // namespace pushgrasp::execution

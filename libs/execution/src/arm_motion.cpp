@@ -1,0 +1,362 @@
+#include "pushgrasp/execution/arm_motion.hpp"
+
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/transforms.hpp"
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pushgrasp::execution {
+namespace {
+
+/// Distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection 5.1.9).
+double segmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                              const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  constexpr double eps = 1e-12;
+  if (a <= eps && e <= eps) return r.norm();
+  if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
+}
+
+Eigen::Isometry3d translated(const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W) {
+  Eigen::Isometry3d Y = X;
+  Y.translation() += d_W;
+  return Y;
+}
+
+}  // namespace
+
+std::string transitMethodName(TransitMethod m) {
+  switch (m) {
+    case TransitMethod::Direct: return "direct";
+    case TransitMethod::LiftTransferDescend: return "lift_transfer_descend";
+    case TransitMethod::Rrt: return "rrt";
+    case TransitMethod::None: return "none";
+  }
+  return "?";
+}
+
+ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings settings, std::uint64_t seed)
+    : robot_(std::move(robot)), settings_(settings), data_(robot_.chain), rng_(seed), seed_(seed) {
+  // self-collision: capsules on links that are not neighbours among the capsule-carrying links
+  // (the chest and the upper arm touch at the shoulder, the upper arm and the forearm at the
+  // elbow, the forearm and the hand at the wrist)
+  std::vector<int> links;
+  for (const kinematics::Capsule& c : robot_.collision.capsules) links.push_back(c.link_index);
+  std::vector<int> order = links;
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end()), order.end());
+  const auto rank = [&](int link) { return static_cast<int>(std::lower_bound(order.begin(), order.end(), link) - order.begin()); };
+  for (std::size_t i = 0; i < links.size(); ++i)
+    for (std::size_t j = i + 1; j < links.size(); ++j)
+      if (std::abs(rank(links[i]) - rank(links[j])) >= 2) self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+}
+
+Eigen::VectorXd ArmMotionPlanner::home() const {
+  return robot_.home_seeds.empty() ? robot_.chain.midLimits() : robot_.home_seeds.front();
+}
+
+Eigen::Isometry3d ArmMotionPlanner::toolPose(const Eigen::VectorXd& q) {
+  kinematics::forwardKinematics(robot_.chain, data_, q);
+  return robot_.X_W_B * data_.X_B_G;
+}
+
+bool ArmMotionPlanner::collisionFree(const Eigen::VectorXd& q, const ObjectObstacle* object) {
+  const kinematics::CollisionModel& cm = robot_.collision;
+  kinematics::forwardKinematics(robot_.chain, data_, q);
+  if (kinematics::firstCollision(robot_.chain, data_, cm) >= 0) return false;
+  // capsule segments in W
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> seg;
+  seg.reserve(cm.capsules.size());
+  for (const kinematics::Capsule& c : cm.capsules) {
+    const Eigen::Isometry3d X_W_L = cm.X_W_B * kinematics::linkPose(robot_.chain, data_, c.link_index);
+    seg.emplace_back(X_W_L * c.from_L, X_W_L * c.to_L);
+  }
+  if (object) {
+    kinematics::Box box;
+    box.min_W = -object->half_extents - Eigen::Vector3d::Constant(settings_.object_margin_m);
+    box.max_W = -box.min_W;
+    const Eigen::Isometry3d X_OW = object->X_WO.inverse();
+    for (std::size_t i = 0; i < seg.size(); ++i)
+      if (kinematics::segmentBoxDistance(X_OW * seg[i].first, X_OW * seg[i].second, box) < cm.capsules[i].radius_m)
+        return false;
+  }
+  for (const auto& [i, j] : self_pairs_) {
+    const double d = segmentSegmentDistance(seg[static_cast<std::size_t>(i)].first, seg[static_cast<std::size_t>(i)].second,
+                                            seg[static_cast<std::size_t>(j)].first, seg[static_cast<std::size_t>(j)].second);
+    if (d < cm.capsules[static_cast<std::size_t>(i)].radius_m + cm.capsules[static_cast<std::size_t>(j)].radius_m) return false;
+  }
+  return true;
+}
+
+bool ArmMotionPlanner::segmentFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object) {
+  const double span = (b - a).cwiseAbs().maxCoeff();
+  const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.check_step_rad)));
+  for (int k = 0; k <= n; ++k)
+    if (!collisionFree(a + (b - a) * (static_cast<double>(k) / n), object)) return false;
+  return true;
+}
+
+bool ArmMotionPlanner::solve(const Eigen::Isometry3d& X_WG, const Eigen::VectorXd& seed, const ObjectObstacle* object,
+                             Eigen::VectorXd& q) {
+  kinematics::IkOptions options = robot_.ik;
+  options.free_axis_G = robot_.reach.free_axis_G;
+  options.free_angle_rad = robot_.reach.free_angle_rad;
+  const Eigen::Isometry3d X_BG = robot_.X_W_B.inverse() * X_WG;
+  std::vector<Eigen::VectorXd> seeds{seed};
+  for (const Eigen::VectorXd& s : robot_.home_seeds) seeds.push_back(s);
+  // the seeds first, then random restarts; the first solution that is collision-free wins
+  for (int round = 0; round < 4; ++round) {
+    kinematics::IkOptions o = options;
+    if (round > 0) seeds.clear();
+    o.restarts = round == 0 ? 0 : options.restarts;
+    if (seeds.empty()) seeds.push_back(kinematics::randomConfiguration(robot_.chain, rng_));
+    const kinematics::IkResult r = kinematics::solveIk(robot_.chain, data_, X_BG, seeds, o, rng_);
+    if (r.status != kinematics::IkStatus::Solved) continue;
+    if (!object || collisionFree(r.q, object)) {
+      q = r.q;
+      return true;
+    }
+    // keep the pose, move the arm off the table in the null space (kinematics::repairCollision)
+    const kinematics::IkResult fixed = kinematics::repairCollision(robot_.chain, data_, robot_.collision, X_BG, r, o);
+    if (fixed.status == kinematics::IkStatus::Solved && collisionFree(fixed.q, object)) {
+      q = fixed.q;
+      return true;
+    }
+  }
+  return false;
+}
+
+JointPath ArmMotionPlanner::jointLine(JointPath::Kind kind, const std::vector<Eigen::VectorXd>& points, bool closed) const {
+  JointPath p;
+  p.kind = kind;
+  p.gripper_closed = closed;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double dt = i == 0 ? 0.0 : (points[i] - points[i - 1]).cwiseAbs().maxCoeff() / settings_.joint_speed_rad_s;
+    p.time_s.push_back(i == 0 ? 0.0 : p.time_s.back() + std::max(dt, 1e-3));
+    p.q.push_back(points[i]);
+  }
+  return p;
+}
+
+JointPath ArmMotionPlanner::cartesian(JointPath::Kind kind, const Eigen::VectorXd& q_start,
+                                      const std::vector<Eigen::Isometry3d>& poses_W, bool closed) {
+  JointPath p;
+  p.kind = kind;
+  p.gripper_closed = closed;
+  p.q.push_back(q_start);
+  p.time_s.push_back(0.0);
+  kinematics::IkOptions options = robot_.ik;
+  options.free_axis_G = robot_.reach.free_axis_G;
+  options.free_angle_rad = robot_.reach.free_angle_rad;
+  options.restarts = 0;
+  options.max_iterations = robot_.path.max_iterations;
+  Eigen::Isometry3d from = toolPose(q_start);
+  Eigen::VectorXd last = q_start;
+  for (const Eigen::Isometry3d& to : poses_W) {
+    const Eigen::Vector3d d = to.translation() - from.translation();
+    const Eigen::Quaterniond qa(from.rotation()), qb(to.rotation());
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / settings_.step_m)));
+    for (int k = 1; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear() = qa.slerp(s, qb).toRotationMatrix();
+      X.translation() = from.translation() + s * d;
+      const std::vector<Eigen::VectorXd> seeds{last};
+      const kinematics::IkResult r =
+          kinematics::solveIk(robot_.chain, data_, robot_.X_W_B.inverse() * X, seeds, options, rng_);
+      if (r.status != kinematics::IkStatus::Solved) p.feasible = false;
+      if (r.q.size() == robot_.chain.dof()) {
+        if ((r.q - last).cwiseAbs().maxCoeff() > settings_.max_joint_step_rad) p.feasible = false;
+        last = r.q;
+      }
+      p.q.push_back(last);
+      p.time_s.push_back(p.time_s.back() + std::max(d.norm() / n / settings_.tool_speed_m_s, 1e-3));
+    }
+    from = to;
+  }
+  return p;
+}
+
+bool ArmMotionPlanner::rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object,
+                           std::vector<Eigen::VectorXd>& path) {
+  namespace ob = ompl::base;
+  namespace og = ompl::geometric;
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  // OMPL draws from one process-wide generator: seed it per query so a run repeats
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed_ ^ rng_()) | 1u);
+  const int n = robot_.chain.dof();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(static_cast<unsigned>(i), robot_.chain.joints[static_cast<std::size_t>(i)].lower);
+    bounds.setHigh(static_cast<unsigned>(i), robot_.chain.joints[static_cast<std::size_t>(i)].upper);
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  const auto toEigen = [n](const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) q[i] = v->values[i];
+    return q;
+  };
+  ss.setStateValidityChecker([&](const ob::State* s) { return collisionFree(toEigen(s), object); });
+  // motion checks every check_step_rad along the largest joint change
+  const double extent = space->getMaximumExtent();
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(
+      std::clamp(settings_.check_step_rad / std::max(extent, 1e-9), 1e-4, 0.05));
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < n; ++i) {
+    start[static_cast<unsigned>(i)] = a[i];
+    goal[static_cast<unsigned>(i)] = b[i];
+  }
+  ss.setStartAndGoalStates(start, goal);
+  ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
+  ss.setup();
+  if (ss.solve(settings_.rrt_time_s) != ob::PlannerStatus::EXACT_SOLUTION) return false;
+  ss.simplifySolution(0.2 * settings_.rrt_time_s);
+  og::PathGeometric& p = ss.getSolutionPath();
+  path.clear();
+  for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(toEigen(p.getState(i)));
+  // densify so that consecutive points differ by at most check_step_rad (the worlds interpolate
+  // linearly between points; the checks above hold for those lines)
+  std::vector<Eigen::VectorXd> dense{path.front()};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const int k = std::max(1, static_cast<int>(std::ceil((path[i] - path[i - 1]).cwiseAbs().maxCoeff() / 0.1)));
+    for (int j = 1; j <= k; ++j) dense.push_back(path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(j) / k));
+  }
+  path = std::move(dense);
+  return true;
+}
+
+JointPath ArmMotionPlanner::approach(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to,
+                                     const ObjectObstacle* object, TransitMethod& method) {
+  // 1. the straight joint-space line
+  if (segmentFree(q_from, q_to, object)) {
+    method = TransitMethod::Direct;
+    ++transit_counts_[static_cast<std::size_t>(method)];
+    return jointLine(JointPath::Kind::Approach, {q_from, q_to}, false);
+  }
+  // 2. retreat-lift-transfer-descend: up to the safe height, across above the target, down
+  const Eigen::Isometry3d X_from = toolPose(q_from), X_to = toolPose(q_to);
+  const double h = settings_.safe_height_m;
+  Eigen::Isometry3d X_up = X_from, X_over = X_to;
+  X_up.translation().z() = std::max(h, X_from.translation().z());
+  X_over.translation().z() = std::max(h, X_to.translation().z());
+  Eigen::VectorXd q_up, q_over;
+  if (settings_.lift_transfer_descend && solve(X_up, q_from, object, q_up) && solve(X_over, q_to, object, q_over) && segmentFree(q_from, q_up, object) &&
+      segmentFree(q_up, q_over, object) && segmentFree(q_over, q_to, object)) {
+    method = TransitMethod::LiftTransferDescend;
+    ++transit_counts_[static_cast<std::size_t>(method)];
+    return jointLine(JointPath::Kind::Approach, {q_from, q_up, q_over, q_to}, false);
+  }
+  // 3. RRTConnect over the joints
+  std::vector<Eigen::VectorXd> path;
+  if (collisionFree(q_from, object) && collisionFree(q_to, object) && rrt(q_from, q_to, object, path)) {
+    method = TransitMethod::Rrt;
+    ++transit_counts_[static_cast<std::size_t>(method)];
+    return jointLine(JointPath::Kind::Approach, path, false);
+  }
+  method = TransitMethod::None;
+  ++transit_counts_[static_cast<std::size_t>(method)];
+  JointPath p = jointLine(JointPath::Kind::Approach, {q_from, q_to}, false);
+  p.feasible = false;
+  return p;
+}
+
+std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, const Observation& seen,
+                                              const core::ObjectSpec& object, const PushCommand& cmd) {
+  ObjectObstacle obstacle;
+  obstacle.X_WO = Eigen::Isometry3d::Identity();
+  obstacle.X_WO.linear() = seen.q_WO.toRotationMatrix();
+  obstacle.X_WO.translation() = seen.position_W;
+  obstacle.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
+  const Eigen::VectorXd q0 = q_now.size() == robot_.chain.dof() ? q_now : home();
+
+  // the tool at the contact point, tip (-Y_G) into the facet
+  const Eigen::Isometry3d& X_contact = cmd.X_WG;
+  const Eigen::Isometry3d X_pre = translated(X_contact, -settings_.standoff_m * cmd.direction_W);
+  std::vector<JointPath> out;
+  Eigen::VectorXd q_pre;
+  const bool reached = solve(X_pre, q0, &obstacle, q_pre);
+  if (!reached && !solve(X_pre, q0, nullptr, q_pre)) q_pre = q0;
+  TransitMethod method = TransitMethod::None;
+  out.push_back(approach(q0, q_pre, &obstacle, method));
+  if (!reached) out.back().feasible = false;
+  // contact: the standoff and the push length along the push direction
+  const Eigen::Isometry3d X_end = translated(X_contact, cmd.length_m * cmd.direction_W);
+  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_end}, false));
+  // retreat: back and up
+  const Eigen::Isometry3d X_back =
+      translated(X_end, -settings_.retreat_m * cmd.direction_W + Eigen::Vector3d(0, 0, settings_.retreat_m));
+  out.push_back(cartesian(JointPath::Kind::Retreat, out.back().q.back(), {X_back}, false));
+  return out;
+}
+
+std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_now, const Observation& seen,
+                                                       const core::ObjectSpec& object, const GraspCommand& cmd) {
+  ObjectObstacle obstacle;
+  obstacle.X_WO = Eigen::Isometry3d::Identity();
+  obstacle.X_WO.linear() = seen.q_WO.toRotationMatrix();
+  obstacle.X_WO.translation() = seen.position_W;
+  obstacle.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
+  const Eigen::VectorXd q0 = q_now.size() == robot_.chain.dof() ? q_now : home();
+  const std::vector<core::Part> parts = core::objectParts(object.dims);
+  const core::Part& part = parts.at(static_cast<std::size_t>(cmd.part));
+  const Eigen::Vector3d n_W = obstacle.X_WO.linear() * part.normal;  // out of the facet
+
+  // the grasp pose: the tool at the part, as the map checked it
+  const Eigen::Isometry3d& X_grasp = cmd.X_WG;
+  const Eigen::Isometry3d X_pre = translated(X_grasp, settings_.standoff_m * n_W);
+  std::vector<JointPath> out;
+  Eigen::VectorXd q_pre;
+  const bool reached = solve(X_pre, q0, &obstacle, q_pre);
+  if (!reached && !solve(X_pre, q0, nullptr, q_pre)) q_pre = q0;
+  TransitMethod method = TransitMethod::None;
+  out.push_back(approach(q0, q_pre, &obstacle, method));
+  if (!reached) out.back().feasible = false;
+  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_grasp}, false));
+  // closed from here: lift, carry (the tool keeps its pose on the object), place
+  const Eigen::Vector3d up(0, 0, settings_.lift_m);
+  out.push_back(cartesian(JointPath::Kind::Lift, out.back().q.back(), {translated(X_grasp, up)}, true));
+  const Eigen::Isometry3d X_WO_place = core::objectInWorld(cmd.place, object.dims);
+  const Eigen::Isometry3d X_place = X_WO_place * obstacle.X_WO.inverse() * X_grasp;
+  out.push_back(cartesian(JointPath::Kind::Carry, out.back().q.back(), {translated(X_place, up)}, true));
+  out.push_back(cartesian(JointPath::Kind::Place, out.back().q.back(), {X_place}, true));
+  // open, back off the facet and up
+  const Eigen::Vector3d n_place = X_WO_place.linear() * part.normal;
+  out.push_back(cartesian(JointPath::Kind::Release, out.back().q.back(),
+                          {translated(X_place, settings_.retreat_m * n_place + up)}, false));
+  return out;
+}
+
+}  // namespace pushgrasp::execution

@@ -1,0 +1,150 @@
+// libs/execution: the arm's motions on the iCub (config/robot.yaml): approaches free of the table,
+// the object and the arm itself; contact motions that follow the push and the lift.
+#include "pushgrasp/execution/arm_motion.hpp"
+
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/transforms.hpp"
+#include "pushgrasp/core/util.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <set>
+
+using namespace pushgrasp;
+
+namespace {
+
+struct ArmFixture {
+  core::Config cfg = core::loadConfig(PUSHGRASP_SOURCE_DIR "/config/pushgrasp.yaml");
+  kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
+  core::ObjectSpec object = cfg.object(core::ObjectClass::SSL);
+  core::ObjectPose pose{0.15, 0.12, core::parseOrientation("90:0:0")};
+
+  execution::Observation seen() const {
+    const Eigen::Isometry3d X = core::objectInWorld(pose, object.dims);
+    execution::Observation o;
+    o.position_W = X.translation();
+    o.q_WO = Eigen::Quaterniond(X.rotation());
+    o.pose = pose;
+    return o;
+  }
+  execution::ObjectObstacle obstacle() const {
+    execution::ObjectObstacle ob;
+    ob.X_WO = core::objectInWorld(pose, object.dims);
+    ob.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
+    return ob;
+  }
+  /// Collision-free pre-contact postures of pushes on the seen object: (part, g, q).
+  struct Pre {
+    int part, g;
+    Eigen::VectorXd q;
+    Eigen::Isometry3d X_WG;
+  };
+  std::vector<Pre> prePushes(execution::ArmMotionPlanner& planner, int want) const {
+    std::vector<Pre> out;
+    const std::vector<core::Part> parts = core::objectParts(object.dims);
+    const execution::ObjectObstacle ob = obstacle();
+    for (std::size_t p = 0; p < parts.size() && static_cast<int>(out.size()) < want; ++p) {
+      if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;  // pushes go over the table
+      for (int g : core::admissibleGripperOrientations(core::ActionType::Push, parts[p].facet)) {
+        const Eigen::Isometry3d X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
+        Eigen::Isometry3d X_pre = X_WG;
+        X_pre.translation() -= planner.settings().standoff_m * (ob.X_WO.linear() * -parts[p].normal);
+        Eigen::VectorXd q;
+        if (planner.solve(X_pre, planner.home(), &ob, q)) {
+          out.push_back({static_cast<int>(p), g, q, X_WG});
+          break;
+        }
+      }
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("an approach is collision-free against the table, the object and the arm, checked finer", "[execution][arm]") {
+  ArmFixture f;
+  execution::ArmMotionPlanner planner(f.robot, {}, 3);
+  execution::MotionSettings fine;
+  fine.check_step_rad = 0.005;
+  execution::ArmMotionPlanner checker(f.robot, fine, 3);
+  const execution::ObjectObstacle ob = f.obstacle();
+  const std::vector<ArmFixture::Pre> pre = f.prePushes(planner, 6);
+  REQUIRE(pre.size() >= 2);
+  REQUIRE(planner.collisionFree(planner.home(), &ob));
+  std::set<std::string> methods;
+  for (std::size_t i = 0; i < pre.size(); ++i) {
+    for (const Eigen::VectorXd& from : {planner.home(), pre[(i + 1) % pre.size()].q}) {
+      execution::TransitMethod m = execution::TransitMethod::None;
+      const execution::JointPath path = planner.approach(from, pre[i].q, &ob, m);
+      methods.insert(execution::transitMethodName(m));
+      INFO("approach to part " << pre[i].part << " by " << execution::transitMethodName(m));
+      REQUIRE(m != execution::TransitMethod::None);
+      CHECK(path.feasible);
+      CHECK((path.q.front() - from).norm() < 1e-12);
+      CHECK((path.q.back() - pre[i].q).norm() < 1e-12);
+      for (std::size_t k = 1; k < path.q.size(); ++k) {
+        CHECK(path.time_s[k] > path.time_s[k - 1]);
+        CHECK(checker.segmentFree(path.q[k - 1], path.q[k], &ob));
+      }
+    }
+  }
+  WARN("methods used: " << [&] { std::string s; for (const auto& m : methods) s += m + " "; return s; }());
+  CHECK(methods.size() >= 2);
+}
+
+TEST_CASE("the straight line through the object is refused and an RRTConnect path goes around it", "[execution][arm]") {
+  ArmFixture f;
+  execution::MotionSettings s;
+  s.lift_transfer_descend = false;
+  execution::ArmMotionPlanner planner(f.robot, s, 5);
+  const execution::ObjectObstacle ob = f.obstacle();
+  const std::vector<ArmFixture::Pre> pre = f.prePushes(planner, 6);
+  REQUIRE(pre.size() >= 2);
+  // some pair of pre-contact postures whose straight joint line hits the object or the table
+  bool found = false;
+  for (std::size_t i = 0; i < pre.size() && !found; ++i)
+    for (std::size_t j = 0; j < pre.size() && !found; ++j) {
+      if (i == j || planner.segmentFree(pre[i].q, pre[j].q, &ob)) continue;
+      found = true;
+      execution::TransitMethod m = execution::TransitMethod::None;
+      const execution::JointPath path = planner.approach(pre[i].q, pre[j].q, &ob, m);
+      INFO(execution::transitMethodName(m));
+      CHECK(m == execution::TransitMethod::Rrt);
+      CHECK(path.feasible);
+      for (std::size_t k = 1; k < path.q.size(); ++k) CHECK(planner.segmentFree(path.q[k - 1], path.q[k], &ob));
+    }
+  CHECK(found);
+}
+
+TEST_CASE("a push's motions: approach, contact along the push, retreat", "[execution][arm]") {
+  ArmFixture f;
+  execution::ArmMotionPlanner planner(f.robot, {}, 7);
+  const std::vector<ArmFixture::Pre> pre = f.prePushes(planner, 1);
+  REQUIRE(pre.size() == 1);
+  const std::vector<core::Part> parts = core::objectParts(f.object.dims);
+  execution::PushCommand cmd;
+  cmd.part = pre[0].part;
+  cmd.X_WG = pre[0].X_WG;
+  cmd.contact_W = pre[0].X_WG.translation();
+  cmd.direction_W = f.obstacle().X_WO.linear() * -parts[static_cast<std::size_t>(cmd.part)].normal;
+  cmd.length_m = 0.03;
+  const std::vector<execution::JointPath> m = planner.push(planner.home(), f.seen(), f.object, cmd);
+  REQUIRE(m.size() == 3);
+  CHECK(m[0].kind == execution::JointPath::Kind::Approach);
+  CHECK(m[1].kind == execution::JointPath::Kind::Contact);
+  CHECK(m[2].kind == execution::JointPath::Kind::Retreat);
+  CHECK(m[0].feasible);
+  CHECK(m[1].feasible);
+  // the contact motion starts at the standoff and ends the push length past the contact point
+  const Eigen::Vector3d start = planner.toolPose(m[1].q.front()).translation();
+  const Eigen::Vector3d end = planner.toolPose(m[1].q.back()).translation();
+  CHECK((start - (cmd.contact_W - 0.02 * cmd.direction_W)).norm() < 1e-3);
+  CHECK((end - (cmd.contact_W + 0.03 * cmd.direction_W)).norm() < 1e-3);
+  // segments join
+  CHECK((m[1].q.front() - m[0].q.back()).norm() < 1e-12);
+  CHECK((m[2].q.front() - m[1].q.back()).norm() < 1e-12);
+  CHECK(planner.toolPose(m[2].q.back()).translation().z() > end.z() + 0.02);
+}
