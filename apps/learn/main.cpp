@@ -91,9 +91,7 @@ pg::physics::RunOptions runOptions(const Common& common, const LearnArgs& a) {
   return o;
 }
 
-std::int64_t nowUtime() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+std::int64_t nowUtime() { return pg::core::creationUtime(); }
 
 std::string engineOf(const Loaded& l, const LearnArgs& a) { return a.engine.empty() ? l.learner.engine : a.engine; }
 

@@ -231,11 +231,15 @@ int main(int argc, char** argv) {
         const core::TableConfig& t = cfg.table;
         map = reachability::ReachMap::ubiquitous(t.nx(), t.ny(), t.nz(), t.cell_size_m, Eigen::Vector3d::Zero());
         map.provenance.config_hash = core::hashHex("ubiquitous");
-        map.provenance.created_utime = std::chrono::duration_cast<std::chrono::microseconds>(
-                                           std::chrono::system_clock::now().time_since_epoch()).count();
+        map.provenance.created_utime = core::creationUtime();
       } else {
         kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
-        if (common.seed) robot.reach.seed = *common.seed;
+        if (common.seed && *common.seed != robot.reach.seed) {
+          // a seed other than robot.yaml's makes another map: its config hash says so, and merge
+          // refuses to join shards built with different seeds
+          robot.reach.seed = *common.seed;
+          robot.config_hash = core::hashHex(robot.config_hash + "\nreach.seed " + std::to_string(*common.seed));
+        }
         reachability::BuildOptions opt;
         opt.threads = threads;
         opt.shard_k = shard.k;

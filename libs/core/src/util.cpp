@@ -15,6 +15,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -320,6 +321,20 @@ std::string hashHex(std::string_view bytes) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+std::int64_t creationUtime() {
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+    std::int64_t s = 0;
+    const char* end = epoch + std::strlen(epoch);
+    const auto [p, ec] = std::from_chars(epoch, end, s);
+    // seconds since the epoch, up to the year 9999
+    if (ec != std::errc() || p != end || s < 0 || s > 253402300799)
+      throw std::invalid_argument(std::string("SOURCE_DATE_EPOCH: expected seconds since the epoch, got '") + epoch + "'");
+    return s * 1000000;
+  }
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 }  // namespace pushgrasp::core

@@ -10,6 +10,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -138,6 +140,26 @@ TEST_CASE("parseShard: K/N with 0 <= K < N", "[util]") {
     CHECK_THROWS_AS(parseShard(bad), std::invalid_argument);
   }
   CHECK_THROWS_WITH(parseShard("4/4"), Catch::Contains("'4/4'"));
+}
+
+TEST_CASE("creationUtime: now, or SOURCE_DATE_EPOCH seconds when set", "[util]") {
+  const char* old = std::getenv("SOURCE_DATE_EPOCH");
+  const std::string saved = old ? old : "";
+  ::unsetenv("SOURCE_DATE_EPOCH");
+  const auto now = std::chrono::duration_cast<std::chrono::microseconds>(
+                       std::chrono::system_clock::now().time_since_epoch()).count();
+  CHECK(std::llabs(creationUtime() - now) < 60 * 1000000LL);
+  ::setenv("SOURCE_DATE_EPOCH", "1765000000", 1);
+  CHECK(creationUtime() == 1765000000LL * 1000000);
+  ::setenv("SOURCE_DATE_EPOCH", "0", 1);
+  CHECK(creationUtime() == 0);
+  for (const char* bad : {"soon", "-5", "1.5", "12x", " 12", "253402300800", "99999999999999999999"}) {
+    INFO(bad);
+    ::setenv("SOURCE_DATE_EPOCH", bad, 1);
+    CHECK_THROWS_WITH(creationUtime(), Catch::Contains("SOURCE_DATE_EPOCH") && Catch::Contains(bad));
+  }
+  if (old) ::setenv("SOURCE_DATE_EPOCH", saved.c_str(), 1);
+  else ::unsetenv("SOURCE_DATE_EPOCH");
 }
 
 TEST_CASE("guardedMain: exactly one error line and exit code 2", "[util]") {

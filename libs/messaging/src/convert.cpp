@@ -1,6 +1,7 @@
 #include "pushgrasp/messaging/convert.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/util.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -193,7 +194,7 @@ pushgrasp::transition_model_t toMsg(const learning::PushModel* push, const learn
   pushgrasp::transition_model_t m{};
   const core::ObjectDims dims = push ? push->dims() : grasp->dims();
   const learning::ModelProvenance& prov = push ? push->provenance : grasp->provenance;
-  m.utime = prov.created_utime ? prov.created_utime : nowUtime();
+  m.utime = prov.created_utime ? prov.created_utime : core::creationUtime();
   m.class_name = core::className(core::classify(dims));
   m.dims[0] = dims.x;
   m.dims[1] = dims.y;

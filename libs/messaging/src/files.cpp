@@ -62,7 +62,7 @@ void writeMessageFile(const fs::path& file, const std::string& channel, const st
     if (!log.good()) throw std::runtime_error("cannot write " + tmp.string());
     lcm::LogEvent ev{};
     ev.eventnum = 0;
-    ev.timestamp = nowUtime();
+    ev.timestamp = core::creationUtime();
     ev.channel = channel;
     ev.datalen = static_cast<int32_t>(encoded.size());
     ev.data = const_cast<char*>(encoded.data());

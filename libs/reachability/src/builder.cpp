@@ -267,11 +267,7 @@ ReachMap buildReachMap(const kin::Robot& robot, const core::TableConfig& table, 
   map.provenance.config_hash = robot.config_hash;
   map.provenance.shard_k = options.shard_k;
   map.provenance.shard_n = options.shard_n;
-  map.provenance.created_utime =
-      options.created_utime ? options.created_utime
-                            : std::chrono::duration_cast<std::chrono::microseconds>(
-                                  std::chrono::system_clock::now().time_since_epoch())
-                                  .count();
+  map.provenance.created_utime = options.created_utime ? options.created_utime : core::creationUtime();
   std::vector<int> cells;
   for (int c = 0; c < map.cells(); ++c)
     if (c % options.shard_n == options.shard_k) cells.push_back(c);

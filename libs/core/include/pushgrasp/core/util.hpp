@@ -59,6 +59,12 @@ class Progress {
 /// "error: <what>" on stderr and exit code 2. The body returns 0 (done) or 1 (task failed).
 int guardedMain(const std::function<int()>& body);
 
+/// The creation time stamped into written files and their provenance, in microseconds since
+/// the epoch: now, or $SOURCE_DATE_EPOCH (seconds; the reproducible-builds convention) when it is
+/// set, so that shards made on many machines and a one-machine run write the same bytes.
+/// Throws std::invalid_argument when SOURCE_DATE_EPOCH is not a number of seconds.
+std::int64_t creationUtime();
+
 /// FNV-1a 64 hash of bytes as 16 hex digits (provenance of configs and URDFs).
 std::string hashHex(std::string_view bytes);
 
