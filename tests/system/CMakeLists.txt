@@ -22,3 +22,9 @@ add_test(NAME exec_bench COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SO
 set_tests_properties(exec_bench PROPERTIES
   FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
   ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
+
+# bench --shard K/N + merge: the merged result equals one run
+add_test(NAME exec_bench_shard COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_bench_shard_test.py)
+set_tests_properties(exec_bench_shard PROPERTIES
+  FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")

@@ -1,5 +1,7 @@
 // pushgrasp-exec: the executor. Takes tasks, asks the planner, executes every action in a world
 // (libs/execution), observes, replans when the object drifts, reports everything on LCM.
+#include "bench.hpp"
+
 #include "pushgrasp/execution/executor.hpp"
 #include "pushgrasp/execution/kinematic_arm.hpp"
 #include "pushgrasp/execution/plan_source.hpp"
@@ -287,96 +289,60 @@ int run(const Common& c, const RunArgs& a) {
   return r.reached ? 0 : 1;
 }
 
-// --- bench -------------------------------------------------------------------------------------
+// --- bench (bench.cpp: the task list, shards, merge) -------------------------------------------
 
-int bench(const Common& c, int runs, bool json, const std::string& map, const std::string& model, std::uint64_t seed,
-          bool verbose, const std::string& modes_arg) {
-  std::vector<std::string> modes;
-  for (std::size_t b = 0; b <= modes_arg.size();) {
-    const std::size_t e = std::min(modes_arg.find(',', b), modes_arg.size());
-    modes.push_back(modes_arg.substr(b, e - b));
-    planning::parseMode(modes.back());  // validates
-    b = e + 1;
-  }
+struct BenchArgs {
+  int runs = 20, random = 50;
+  bool json = false, failures = false;
+  std::string map, model, modes = "push,mixed", shard = "0/1", out;
+  std::uint64_t seed = 1;
+};
+
+void writeBenchOutput(const std::string& out, const nlohmann::json& j) {
+  if (!out.empty()) core::writeFileAtomic(out, j.dump(2) + "\n");
+}
+
+int bench(const Common& c, const BenchArgs& a) {
+  exec_app::BenchParams p;
+  p.runs = a.runs;
+  p.random_tasks = a.random;
+  p.modes = exec_app::parseModes(a.modes);
+  p.seed = a.seed;
+  p.engine = c.engine;
+  const core::Shard shard = core::parseShard(a.shard);
+  if (shard.n > 1 && a.out.empty()) throw std::invalid_argument("--shard " + a.shard + ": give --out FILE for the shard's records");
+  const std::vector<exec_app::BenchTask> tasks = exec_app::benchTasks(p);
   const core::Config cfg = core::loadConfig(c.config);
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   const core::ObjectSpec ssl = cfg.object(core::ObjectClass::SSL);
-  LocalModels local = loadLocal(cfg, map, model, ssl.cls);
+  LocalModels local = loadLocal(cfg, a.map, a.model, ssl.cls);
+  const learning::ModelProvenance& mp = local.push.at(ssl.cls).provenance;
+  p.inputs = {{"config_hash", exec_app::configFolderHash(cfg.file)},
+              {"map", {{"robot", local.map.provenance.robot}, {"urdf_hash", local.map.provenance.urdf_hash},
+                       {"config_hash", local.map.provenance.config_hash}}},
+              {"model", {{"engine", mp.engine}, {"config_hash", mp.config_hash}, {"seed", mp.seed}}}};
   exec::LocalPlanSource source(cfg, local.map, local.push, local.grasp, planning::loadPlannerParams(cfg.planner_file));
   exec::PointWorld world(cfg.table, learner, settings.noise);
-
-  // table IV's two cases, and 50 random tasks with a fixed seed
-  struct Case {
-    core::ObjectPose start, goal;
-  };
-  std::vector<Case> table4 = {{{0.20, 0.10, core::parseOrientation("180:0:60")}, {0.10, 0.20, core::parseOrientation("0:-90:0")}},
-                              {{0.25, 0.12, core::parseOrientation("90:0:210")}, {0.10, 0.20, core::parseOrientation("90:0:0")}}};
-  std::vector<Case> random50;
-  std::mt19937_64 rng(seed);
-  const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  // move a lying box (one of the X and Y reference axes up or down) to another place and yaw on
-  // the same face: pushes topple a box that stands on its end and seldom turn one face up
-  // exactly, so a random face change would mostly test luck
-  while (random50.size() < 50) {
-    static const int groups[4] = {1, 2, 4, 5};
-    const int g = 12 * groups[rng() % 4];
-    Case k{{0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)},
-           {0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)}};
-    if (core::poseDistance(k.start, k.goal) > 0.06) random50.push_back(k);
+  const auto records = exec_app::runBenchShard(tasks, shard, ssl, physics::engineFromName(c.engine), settings, world,
+                                               source, a.failures, !a.json);
+  if (shard.n > 1) {
+    const fs::path file = exec_app::benchShardPath(a.out, shard);
+    writeBenchOutput(file.string(), exec_app::benchShardJson(p, shard, records));
+    if (!a.json) std::printf("wrote %s: %zu of %zu tasks (shard %d/%d)\n", file.c_str(), records.size(), tasks.size(), shard.k, shard.n);
+    else std::cout << nlohmann::json{{"file", file.string()}, {"shard", a.shard}, {"tasks", records.size()}}.dump(2) << "\n";
+    return 0;
   }
+  const nlohmann::json result = exec_app::benchResult(p, tasks, records);
+  writeBenchOutput(a.out, result);
+  std::cout << (a.json ? result.dump(2) + "\n" : exec_app::benchTable(result));
+  return 0;
+}
 
-  nlohmann::json results = nlohmann::json::array();
-  if (!json) std::printf("%-9s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "mode", "rule", "replanning",
-                         "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
-  for (const std::string set : {"table4", "random50"}) {
-    const std::vector<Case>& cases = set == "table4" ? table4 : random50;
-    const int per_case = set == "table4" ? runs : 1;
-    for (const std::string& mode : modes)
-    for (const std::string rule : {"paper", "ours"}) {
-      for (bool replanning : {true, false}) {
-        int total = 0, reached = 0;
-        double actions = 0, replans = 0, planned = 0;
-        core::Progress progress(set + " " + mode + " " + rule + (replanning ? " replan" : " open-loop"),
-                                static_cast<std::int64_t>(cases.size()) * per_case, !json);
-        for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-          for (int k = 0; k < per_case; ++k) {
-            exec::TaskSpec t;
-            t.task_id = static_cast<std::int64_t>(ci * 1000 + k + 1);
-            t.seed = seed + 104729u * (ci * 1000 + k);
-            t.object = ssl;
-            t.start = cases[ci].start;
-            t.goal = cases[ci].goal;
-            t.rule = rule;
-            t.mode = mode;
-            t.replanning = replanning;
-            t.engine = physics::engineFromName(c.engine);
-            const exec::TaskResult r = exec::runTask(t, settings, world, source, {}, nullptr);
-            if (!r.reached && verbose)
-              std::fprintf(stderr, "%s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", set.c_str(),
-                           mode.c_str(), rule.c_str(), replanning ? "replan" : "open-loop", static_cast<long long>(t.task_id),
-                           t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y, t.goal.ori, r.message.c_str());
-            ++total;
-            reached += r.reached;
-            actions += r.actions;
-            replans += r.replans;
-            planned += r.planned_probability;
-            progress.advance();
-          }
-        }
-        progress.finish();
-        const double rate = total ? static_cast<double>(reached) / total : 0;
-        results.push_back({{"tasks", set}, {"mode", mode}, {"rule", rule}, {"replanning", replanning}, {"runs", total},
-                           {"reached", reached}, {"success_rate", rate}, {"mean_actions", actions / total},
-                           {"mean_replans", replans / total}, {"mean_planned_probability", planned / total}});
-        if (!json)
-          std::printf("%-9s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n", set.c_str(), mode.c_str(), rule.c_str(),
-                      replanning ? "yes" : "no", total, reached, 100 * rate, actions / total, replans / total,
-                      planned / total);
-      }
-    }
-  }
-  if (json) std::cout << nlohmann::json{{"results", results}}.dump(2) << "\n";
+int mergeBench(const std::vector<std::string>& inputs, const std::string& out, bool json) {
+  const nlohmann::json result = exec_app::mergeBenchShards({inputs.begin(), inputs.end()});
+  writeBenchOutput(out, result);
+  std::cout << (json ? result.dump(2) + "\n" : exec_app::benchTable(result));
   return 0;
 }
 
@@ -393,6 +359,8 @@ int main(int argc, char** argv) {
         "                                             # pushes and grasps: what reaches case 1 on the iCub\n"
         "  pushgrasp-exec bench --runs 20 --json      # executed success rate, table IV + 50 random tasks,\n"
         "                                             # push-only and mixed, both rules, with and without replanning\n"
+        "  pushgrasp-exec bench --shard 0/4 --out b.json   # a quarter of the tasks (tools/cluster/submit bench)\n"
+        "  pushgrasp-exec merge --out b.json b.shard*of4.json   # the table of one whole run\n"
         "Poses are X,Y,ORI: metres in the table frame (origin at a table corner) and an orientation\n"
         "index 0..71 or alpha:beta:gamma in degrees (paper table II).");
     Common c;
@@ -400,6 +368,7 @@ int main(int argc, char** argv) {
     app.add_option("--lcm-url", c.lcm_url, "LCM URL (ttl=0 only)")->capture_default_str();
     app.add_option("--engine", c.engine, "physics engine of the simulated robot: bullet or ode")->capture_default_str();
     app.require_subcommand(1);
+    app.fallthrough();  // --config, --engine also after the subcommand
 
     auto* s = app.add_subcommand("serve", "execute tasks from PUSHGRASP_TASK until SIGINT/SIGTERM");
     std::string experience;
@@ -424,19 +393,33 @@ int main(int argc, char** argv) {
     r->add_flag("--json", ra.json, "print the result as JSON");
 
     auto* b = app.add_subcommand("bench", "executed success rate: table IV's cases and 50 random tasks");
-    int runs = 20;
-    bool bjson = false;
-    std::string bmap, bmodel;
-    std::uint64_t bseed = 1;
-    b->add_option("--runs", runs, "runs per table IV case")->capture_default_str()->check(CLI::Range(1, 100000));
-    b->add_option("--map", bmap, "reach map (default: config's map_file)");
-    b->add_option("--model", bmodel, "SSL model (default: <model_dir>/SSL.pgmodel)");
-    b->add_option("--seed", bseed, "seed")->capture_default_str();
-    b->add_flag("--json", bjson, "print JSON");
-    bool bverbose = false;
-    std::string bmode = "push,mixed";
-    b->add_option("--mode", bmode, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
-    b->add_flag("--failures", bverbose, "print every task that did not reach its goal, with the reason");
+    BenchArgs ba;
+    b->add_option("--runs", ba.runs, "runs per table IV case")->capture_default_str()->check(CLI::Range(1, 100000));
+    b->add_option("--random", ba.random, "random lying-box tasks")->capture_default_str()->check(CLI::Range(0, 100000));
+    b->add_option("--map", ba.map, "reach map (default: config's map_file)");
+    b->add_option("--model", ba.model, "SSL model (default: <model_dir>/SSL.pgmodel)");
+    b->add_option("--seed", ba.seed, "seed")->capture_default_str();
+    b->add_flag("--json", ba.json, "print JSON");
+    b->add_option("--mode", ba.modes, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
+    b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason");
+    b->add_option("--shard", ba.shard, "K/N: execute only tasks i with i mod N == K and write their records to "
+                                       "--out with .shardKofN (join them with merge)")->capture_default_str();
+    b->add_option("--out", ba.out, "also write the result JSON to this file (with --shard: the shard's records)");
+    b->footer("Examples:\n"
+              "  pushgrasp-exec bench --runs 20 --json\n"
+              "  pushgrasp-exec bench --shard 0/2 --out bench.json   # -> bench.shard0of2.json, on one machine ...\n"
+              "  pushgrasp-exec bench --shard 1/2 --out bench.json   # -> bench.shard1of2.json, ... and another\n"
+              "  pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json\n"
+              "The merged table is the one a single bench with the same options prints.");
+
+    auto* m = app.add_subcommand("merge", "join bench shard files into the table one bench run prints");
+    std::vector<std::string> merge_in;
+    std::string merge_out;
+    bool merge_json = false;
+    m->add_option("shards", merge_in, "shard files of bench --shard K/N --out FILE")->required();
+    m->add_option("--out", merge_out, "also write the result JSON to this file");
+    m->add_flag("--json", merge_json, "print JSON (as bench --json)");
+    m->footer("Example: pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json");
 
     try {
       app.parse(argc, argv);
@@ -450,6 +433,7 @@ int main(int argc, char** argv) {
     physics::engineFromName(c.engine);
     if (s->parsed()) return serve(c, experience, !no_arm);
     if (r->parsed()) return run(c, ra);
-    return bench(c, runs, bjson, bmap, bmodel, bseed, bverbose, bmode);
+    if (m->parsed()) return mergeBench(merge_in, merge_out, merge_json);
+    return bench(c, ba);
   });
 }

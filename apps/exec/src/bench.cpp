@@ -1,0 +1,302 @@
+#include "bench.hpp"
+
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/planning/params.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+namespace pushgrasp::exec_app {
+using execution::TaskResult;
+using execution::TaskSpec;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kShardFormat = 1;
+
+json paramsJson(const BenchParams& p) {
+  return {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"modes", p.modes}, {"seed", p.seed},
+          {"engine", p.engine}, {"inputs", p.inputs}};
+}
+
+BenchParams paramsFrom(const json& j) {
+  BenchParams p;
+  p.runs = j.at("runs").get<int>();
+  p.random_tasks = j.at("random_tasks").get<int>();
+  p.modes = j.at("modes").get<std::vector<std::string>>();
+  p.seed = j.at("seed").get<std::uint64_t>();
+  p.engine = j.at("engine").get<std::string>();
+  p.inputs = j.at("inputs");
+  return p;
+}
+
+std::string shardText(const core::Shard& s) { return std::to_string(s.k) + "/" + std::to_string(s.n); }
+
+}  // namespace
+
+std::vector<std::string> parseModes(const std::string& text) {
+  std::vector<std::string> modes;
+  for (std::size_t b = 0; b <= text.size();) {
+    const std::size_t e = std::min(text.find(',', b), text.size());
+    modes.push_back(text.substr(b, e - b));
+    planning::parseMode(modes.back());  // validates
+    b = e + 1;
+  }
+  return modes;
+}
+
+std::vector<BenchTask> benchTasks(const BenchParams& p) {
+  if (p.runs < 1) throw std::invalid_argument("bench: runs must be at least 1, got " + std::to_string(p.runs));
+  if (p.random_tasks < 0)
+    throw std::invalid_argument("bench: random tasks must be 0 or more, got " + std::to_string(p.random_tasks));
+  if (p.modes.empty()) throw std::invalid_argument("bench: no planner mode given");
+  for (const std::string& m : p.modes) planning::parseMode(m);
+
+  // table IV's two cases, and random tasks from the seed
+  struct Case {
+    core::ObjectPose start, goal;
+  };
+  const std::vector<Case> table4 = {
+      {{0.20, 0.10, core::parseOrientation("180:0:60")}, {0.10, 0.20, core::parseOrientation("0:-90:0")}},
+      {{0.25, 0.12, core::parseOrientation("90:0:210")}, {0.10, 0.20, core::parseOrientation("90:0:0")}}};
+  std::vector<Case> random;
+  std::mt19937_64 rng(p.seed);
+  const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  // move a lying box (one of the X and Y reference axes up or down) to another place and yaw on
+  // the same face: pushes topple a box that stands on its end and seldom turn one face up
+  // exactly, so a random face change would mostly test luck
+  while (static_cast<int>(random.size()) < p.random_tasks) {
+    static const int groups[4] = {1, 2, 4, 5};
+    const int g = 12 * groups[rng() % 4];
+    Case k{{0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)},
+           {0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)}};
+    if (core::poseDistance(k.start, k.goal) > 0.06) random.push_back(k);
+  }
+
+  std::vector<BenchTask> tasks;
+  const std::string random_name = "random" + std::to_string(p.random_tasks);
+  for (const std::string& set : {std::string("table4"), random_name}) {
+    const std::vector<Case>& cases = set == "table4" ? table4 : random;
+    const int per_case = set == "table4" ? p.runs : 1;
+    for (const std::string& mode : p.modes)
+      for (const std::string rule : {"paper", "ours"})
+        for (bool replanning : {true, false})
+          for (std::size_t ci = 0; ci < cases.size(); ++ci)
+            for (int k = 0; k < per_case; ++k) {
+              BenchTask t;
+              t.set = set;
+              t.mode = mode;
+              t.rule = rule;
+              t.replanning = replanning;
+              t.start = cases[ci].start;
+              t.goal = cases[ci].goal;
+              t.task_id = static_cast<std::int64_t>(ci * 1000 + k + 1);
+              t.seed = p.seed + 104729u * (ci * 1000 + k);
+              tasks.push_back(t);
+            }
+  }
+  return tasks;
+}
+
+std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, const core::Shard& shard,
+                                       const core::ObjectSpec& object, physics::Engine engine,
+                                       const ExecSettings& settings, World& world, PlanSource& source,
+                                       bool failures, bool progress) {
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(shard.n)) == shard.k) mine.push_back(i);
+  core::Progress bar(shard.n > 1 ? "bench shard " + shardText(shard) : "bench", static_cast<std::int64_t>(mine.size()),
+                     progress);
+  std::vector<BenchRecord> records;
+  records.reserve(mine.size());
+  for (const std::size_t i : mine) {
+    const BenchTask& b = tasks[i];
+    TaskSpec t;
+    t.task_id = b.task_id;
+    t.seed = b.seed;
+    t.object = object;
+    t.start = b.start;
+    t.goal = b.goal;
+    t.rule = b.rule;
+    t.mode = b.mode;
+    t.replanning = b.replanning;
+    t.engine = engine;
+    const TaskResult r = execution::runTask(t, settings, world, source, {}, nullptr);
+    if (!r.reached && failures)
+      std::fprintf(stderr, "%s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", b.set.c_str(),
+                   b.mode.c_str(), b.rule.c_str(), b.replanning ? "replan" : "open-loop",
+                   static_cast<long long>(t.task_id), t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y,
+                   t.goal.ori, r.message.c_str());
+    records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability});
+    bar.advance();
+  }
+  bar.finish();
+  return records;
+}
+
+json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
+                 const std::vector<BenchRecord>& records) {
+  if (records.size() != tasks.size())
+    throw std::invalid_argument("bench: " + std::to_string(records.size()) + " records for " +
+                                std::to_string(tasks.size()) + " tasks");
+  std::vector<const BenchRecord*> by_index(tasks.size(), nullptr);
+  for (const BenchRecord& r : records) {
+    if (r.index < 0 || r.index >= static_cast<std::int64_t>(tasks.size()) || by_index[r.index])
+      throw std::invalid_argument("bench: task " + std::to_string(r.index) + " is missing, repeated or out of range");
+    by_index[r.index] = &r;
+  }
+  // rows in list order; sums in list order, as one process makes them
+  json results = json::array();
+  for (std::size_t b = 0; b < tasks.size();) {
+    std::size_t e = b;
+    const auto same = [&](const BenchTask& x, const BenchTask& y) {
+      return x.set == y.set && x.mode == y.mode && x.rule == y.rule && x.replanning == y.replanning;
+    };
+    while (e < tasks.size() && same(tasks[e], tasks[b])) ++e;
+    int total = 0, reached = 0;
+    double actions = 0, replans = 0, planned = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const BenchRecord& r = *by_index[i];
+      ++total;
+      reached += r.reached;
+      actions += r.actions;
+      replans += r.replans;
+      planned += r.planned_probability;
+    }
+    const double rate = total ? static_cast<double>(reached) / total : 0;
+    const BenchTask& t = tasks[b];
+    results.push_back({{"tasks", t.set}, {"mode", t.mode}, {"rule", t.rule}, {"replanning", t.replanning},
+                       {"runs", total}, {"reached", reached}, {"success_rate", rate},
+                       {"mean_actions", actions / total}, {"mean_replans", replans / total},
+                       {"mean_planned_probability", planned / total}});
+    b = e;
+  }
+  return {{"results", results}, {"provenance", paramsJson(params)}};
+}
+
+std::string benchTable(const json& result) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-9s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "mode", "rule",
+                "replanning", "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
+  out += line;
+  for (const json& r : result.at("results")) {
+    std::snprintf(line, sizeof line, "%-9s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n",
+                  r.at("tasks").get<std::string>().c_str(), r.at("mode").get<std::string>().c_str(),
+                  r.at("rule").get<std::string>().c_str(), r.at("replanning").get<bool>() ? "yes" : "no",
+                  r.at("runs").get<int>(), r.at("reached").get<int>(), 100 * r.at("success_rate").get<double>(),
+                  r.at("mean_actions").get<double>(), r.at("mean_replans").get<double>(),
+                  r.at("mean_planned_probability").get<double>());
+    out += line;
+  }
+  return out;
+}
+
+json benchShardJson(const BenchParams& params, const core::Shard& shard, const std::vector<BenchRecord>& records) {
+  json recs = json::array();
+  for (const BenchRecord& r : records)
+    recs.push_back({r.index, r.reached, r.actions, r.replans, r.planned_probability});
+  return {{"pushgrasp_bench_shard", kShardFormat}, {"shard", shardText(shard)}, {"params", paramsJson(params)},
+          {"records", recs}};
+}
+
+json mergeBenchShards(const std::vector<fs::path>& files) {
+  if (files.empty()) throw std::invalid_argument("merge: give the shard files");
+  std::optional<BenchParams> params;
+  json params_json;
+  std::string first;
+  int n = 0;
+  std::map<int, std::string> seen;  // shard k -> its file
+  std::vector<BenchRecord> records;
+  std::vector<BenchTask> tasks;
+  for (const fs::path& f : files) {
+    const std::string name = f.string();
+    json j;
+    try {
+      j = json::parse(core::readFile(f));
+    } catch (const json::exception&) {
+      throw std::invalid_argument(name + ": not JSON (truncated or corrupt)");
+    }
+    core::Shard s;
+    BenchParams p;
+    std::vector<BenchRecord> mine;
+    try {
+      if (!j.is_object() || j.value("pushgrasp_bench_shard", 0) != kShardFormat)
+        throw std::invalid_argument("not a bench shard file (pushgrasp-exec bench --shard K/N --out FILE)");
+      s = core::parseShard(j.at("shard").get<std::string>());
+      p = paramsFrom(j.at("params"));
+      for (const json& r : j.at("records")) {
+        if (!r.is_array() || r.size() != 5) throw std::invalid_argument("a record is not [index, reached, actions, replans, p]");
+        BenchRecord b{r[0].get<std::int64_t>(), r[1].get<bool>(), r[2].get<int>(), r[3].get<int>(), r[4].get<double>()};
+        if (b.index < 0 || b.index % s.n != s.k)
+          throw std::invalid_argument("record of task " + std::to_string(b.index) + " does not belong to shard " +
+                                      shardText(s));
+        mine.push_back(b);
+      }
+    } catch (const json::exception& e) {
+      throw std::invalid_argument(name + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(name + ": " + e.what());
+    }
+    if (!params) {
+      params = p;
+      params_json = j.at("params");
+      first = name;
+      n = s.n;
+      tasks = benchTasks(p);
+    } else if (j.at("params") != params_json) {
+      throw std::invalid_argument(name + ": another benchmark than " + first +
+                                  " (its seed, runs, modes, engine, config, map or model differ)");
+    } else if (s.n != n) {
+      throw std::invalid_argument(name + ": shard " + shardText(s) + " of " + std::to_string(s.n) + " shards, " +
+                                  first + " is one of " + std::to_string(n));
+    }
+    if (seen.count(s.k)) throw std::invalid_argument(name + ": shard " + shardText(s) + " is also in " + seen[s.k]);
+    seen[s.k] = name;
+    std::size_t expected = 0;
+    for (std::size_t i = static_cast<std::size_t>(s.k); i < tasks.size(); i += static_cast<std::size_t>(s.n)) ++expected;
+    if (mine.size() != expected)
+      throw std::invalid_argument(name + ": " + std::to_string(mine.size()) + " records, shard " + shardText(s) + " has " +
+                                  std::to_string(expected) + " tasks");
+    records.insert(records.end(), mine.begin(), mine.end());
+  }
+  if (static_cast<int>(seen.size()) != n) {
+    std::string missing;
+    for (int k = 0; k < n; ++k)
+      if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(n);
+    throw std::invalid_argument("merge: shard " + missing + " missing");
+  }
+  try {
+    return benchResult(*params, tasks, records);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(first + ": " + e.what());
+  }
+}
+
+fs::path benchShardPath(const fs::path& out, const core::Shard& s) {
+  if (s.n == 1) return out;
+  fs::path p = out;
+  p.replace_filename(out.stem().string() + ".shard" + std::to_string(s.k) + "of" + std::to_string(s.n) +
+                     out.extension().string());
+  return p;
+}
+
+std::string configFolderHash(const fs::path& config_file) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(config_file.parent_path()))
+    if (e.is_regular_file() && (e.path().extension() == ".yaml" || e.path().extension() == ".yml"))
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::string all;
+  for (const fs::path& f : files) all += f.filename().string() + "\n" + core::readFile(f) + "\n";
+  return core::hashHex(all);
+}
+
+}  // namespace pushgrasp::exec_app

@@ -1,0 +1,88 @@
+#pragma once
+// pushgrasp-exec bench: table IV's two cases and random lying-box tasks, executed in the
+// simulation with and without replanning, for each planner mode and rule. The tasks form one
+// list in a fixed order; shard K/N executes the tasks i with i mod N == K and writes one record
+// per task, and merge joins the records of all N shards and sums them in the same order as a
+// one-process run, so the merged table equals the one-shot table byte for byte.
+
+#include "pushgrasp/execution/executor.hpp"
+
+#include "pushgrasp/core/util.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::exec_app {
+
+using execution::ExecSettings;
+using execution::PlanSource;
+using execution::World;
+
+/// What decides the benchmark's results: the task list and everything the tasks run with.
+struct BenchParams {
+  int runs = 20;                   // runs per table IV case
+  int random_tasks = 50;           // random lying-box tasks, each run once
+  std::vector<std::string> modes;  // planner modes (push, grasp, mixed)
+  std::uint64_t seed = 1;          // seeds the random tasks and every task's simulation
+  std::string engine = "bullet";
+  nlohmann::json inputs;           // provenance of the config, map and model (compared by merge)
+};
+
+/// One executed task of the list.
+struct BenchTask {
+  std::string set;  // "table4" or "random<N>"
+  std::string mode, rule;
+  bool replanning = true;
+  core::ObjectPose start, goal;
+  std::int64_t task_id = 0;
+  std::uint64_t seed = 0;
+};
+
+/// The outcome of task `index` of the list.
+struct BenchRecord {
+  std::int64_t index = 0;
+  bool reached = false;
+  int actions = 0;
+  int replans = 0;
+  double planned_probability = 0;
+};
+
+/// "push,mixed" -> {"push", "mixed"}, each checked. Throws std::invalid_argument.
+std::vector<std::string> parseModes(const std::string& text);
+
+/// The whole task list in its fixed order: for each set (table4, random), mode, rule (paper,
+/// ours) and replanning (on, off), the set's tasks. Throws std::invalid_argument on bad params.
+std::vector<BenchTask> benchTasks(const BenchParams& params);
+
+/// Executes the tasks of `shard` (i mod N == K) in `world` with the in-process planner `source`; returns
+/// their records in list order. `failures` prints each task that missed its goal on stderr.
+std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, const core::Shard& shard,
+                                       const core::ObjectSpec& object, physics::Engine engine,
+                                       const ExecSettings& settings, World& world, PlanSource& source,
+                                       bool failures, bool progress);
+
+/// The result document of a complete run: {"results": [one row per set, mode, rule,
+/// replanning], "provenance": params}. `records` must cover every task exactly once.
+nlohmann::json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
+                           const std::vector<BenchRecord>& records);
+/// The result as the table `bench` prints.
+std::string benchTable(const nlohmann::json& result);
+
+/// A shard's file: {"pushgrasp_bench_shard": 1, "shard": "K/N", "params": ..., "records": [...]}.
+nlohmann::json benchShardJson(const BenchParams& params, const core::Shard& shard,
+                              const std::vector<BenchRecord>& records);
+/// Reads shard files, checks they are the N distinct shards of one benchmark (same params,
+/// every task once) and returns the result document. Throws std::invalid_argument naming the
+/// file and what is wrong.
+nlohmann::json mergeBenchShards(const std::vector<std::filesystem::path>& files);
+
+/// The file a shard writes for `--out FILE`: FILE with ".shardKofN" before its extension.
+std::filesystem::path benchShardPath(const std::filesystem::path& out, const core::Shard& shard);
+
+/// Hash of the text of every YAML file in the config folder (the benchmark's configuration).
+std::string configFolderHash(const std::filesystem::path& config_file);
+
+}  // namespace pushgrasp::exec_app
