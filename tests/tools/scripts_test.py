@@ -15,7 +15,8 @@ def run(args, env=None):
 
 class HelpTest(unittest.TestCase):
     def test_help_is_the_comment_block_only(self):
-        for tool in ("tools/demo", "tools/lcm-spy", "tools/test", "tools/bootstrap", "tools/fuzz"):
+        for tool in ("tools/demo", "tools/lcm-spy", "tools/test", "tools/bootstrap", "tools/fuzz", "tools/cluster/submit",
+                     "tools/cluster/local-slurm"):
             with self.subTest(tool=tool):
                 r = run([os.path.join(ROOT, tool), "--help"])
                 self.assertEqual(r.returncode, 0, r.stderr)
