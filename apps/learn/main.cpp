@@ -316,23 +316,58 @@ int cmdCompare(const Common& common, const std::string& a, const std::string& b)
   return 0;
 }
 
+// Shards (shard_n > 1) join only the other shards of their own run: the same engine, config and
+// seed, each K once and none missing. Whole models (0/1) may be pooled with each other.
+void checkShards(const std::vector<std::pair<std::string, pg::learning::ModelProvenance>>& inputs,
+                 const std::string& section) {
+  if (inputs.empty()) return;
+  const auto& [first, p0] = inputs.front();
+  std::vector<std::string> seen(static_cast<std::size_t>(std::max(1, p0.shard_n)));
+  const auto text = [](const pg::learning::ModelProvenance& p) {
+    return std::to_string(p.shard_k) + "/" + std::to_string(p.shard_n);
+  };
+  for (const auto& [file, p] : inputs) {
+    if ((p.shard_n > 1) != (p0.shard_n > 1))
+      throw std::invalid_argument("merge: " + file + " and " + first + ": shards and whole " + section +
+                                  " models do not mix");
+    if (p0.shard_n == 1) continue;
+    if (p.shard_n != p0.shard_n || p.engine != p0.engine || p.config_hash != p0.config_hash || p.seed != p0.seed)
+      throw std::invalid_argument("merge: " + file + " (" + section + " shard " + text(p) + ", " + p.engine + ", seed " +
+                                  std::to_string(p.seed) + ", config " + p.config_hash + ") is not a shard of the run of " +
+                                  first + " (" + text(p0) + ", " + p0.engine + ", seed " + std::to_string(p0.seed) +
+                                  ", config " + p0.config_hash + ")");
+    auto& slot = seen[static_cast<std::size_t>(p.shard_k)];
+    if (!slot.empty()) throw std::invalid_argument("merge: " + section + " shard " + text(p) + " is in " + slot + " and " + file);
+    slot = file;
+  }
+  for (std::size_t k = 0; k < seen.size() && p0.shard_n > 1; ++k)
+    if (seen[k].empty())
+      throw std::invalid_argument("merge: " + section + " shard " + std::to_string(k) + "/" + std::to_string(p0.shard_n) +
+                                  " is missing");
+}
+
 int cmdMerge(const Common& common, const std::string& out, const std::vector<std::string>& inputs) {
   if (inputs.empty()) throw std::invalid_argument("merge: give the input files");
   std::optional<pg::learning::PushModel> push;
   std::optional<pg::learning::GraspModel> grasp;
+  std::vector<std::pair<std::string, pg::learning::ModelProvenance>> push_in, grasp_in;
   for (const auto& f : inputs) {
     const auto s = pg::learn::store::modelSections(f);
     if (s.push) {
       auto m = pg::learn::store::loadPushModel(f);
+      push_in.emplace_back(f, m.provenance);
       if (push) push->merge(m);
       else push = std::move(m);
     }
     if (s.grasp) {
       auto m = pg::learn::store::loadGraspModel(f);
+      grasp_in.emplace_back(f, m.provenance);
       if (grasp) grasp->merge(m);
       else grasp = std::move(m);
     }
   }
+  checkShards(push_in, "push");
+  checkShards(grasp_in, "grasp");
   if (push) push->provenance.shard_k = 0, push->provenance.shard_n = 1;
   if (grasp) grasp->provenance.shard_k = 0, grasp->provenance.shard_n = 1;
   pg::learn::store::saveModels(out, push ? &*push : nullptr, grasp ? &*grasp : nullptr);
@@ -452,7 +487,8 @@ int main(int argc, char** argv) {
 
     std::string merge_out;
     std::vector<std::string> merge_in;
-    auto* merge = app.add_subcommand("merge", "join shard files (counts add up to the one-machine model)");
+    auto* merge = app.add_subcommand("merge", "join shard files (counts add up to the one-machine model); shards must be "
+                                              "all N of one run (engine, config, seed), whole models may be pooled");
     addCommon(merge, common, false);
     merge->add_option("--out", merge_out, "merged model file")->required();
     merge->add_option("inputs", merge_in, "shard model files")->required();

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -102,6 +103,31 @@ TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
     const auto other = messaging::loadPushModel(path("s0.pgmodel"));
     CHECK_FALSE(sameCounts(b, other));
   }
+}
+
+TEST_CASE("learn merge joins only all the shards of one run", "[cli]") {
+  for (const std::string k : {"0", "1"})
+    REQUIRE(run("push --class SSL --trials 1 --seed 4 --quiet --shard " + k + "/2 --out " + path("m" + k + ".pgmodel")).code == 0);
+  REQUIRE(run("push --class SSL --trials 1 --seed 5 --quiet --shard 1/2 --out " + path("other1.pgmodel")).code == 0);
+  REQUIRE(run("push --class SSL --trials 1 --seed 4 --quiet --shard 1/3 --out " + path("third1.pgmodel")).code == 0);
+  REQUIRE(run("push --class SSL --trials 1 --seed 4 --quiet --out " + path("whole.pgmodel")).code == 0);
+  CHECK(run("merge --out " + path("ok.pgmodel") + " " + path("m1.pgmodel") + " " + path("m0.pgmodel")).code == 0);
+  CHECK(run("merge --out " + path("pool.pgmodel") + " " + path("whole.pgmodel") + " " + path("ok.pgmodel")).code == 0);
+  const std::pair<std::string, std::string> bad[] = {
+      {path("m0.pgmodel"), "shard 1/2 is missing"},
+      {path("m0.pgmodel") + " " + path("m0.pgmodel"), "is in"},
+      {path("m0.pgmodel") + " " + path("other1.pgmodel"), "seed 5"},
+      {path("m0.pgmodel") + " " + path("third1.pgmodel"), "1/3"},
+      {path("m0.pgmodel") + " " + path("whole.pgmodel"), "do not mix"}};
+  for (const auto& [inputs, words] : bad) {
+    const auto r = run("merge --out " + path("refused.pgmodel") + " " + inputs);
+    INFO(inputs << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind("error: merge: ", 0) == 0);
+    CHECK(r.err.find(words) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  }
+  CHECK_FALSE(fs::exists(path("refused.pgmodel")));
 }
 
 TEST_CASE("learn grasp writes a grasp model", "[cli]") {
