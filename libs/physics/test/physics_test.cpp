@@ -83,6 +83,37 @@ TEST_CASE("an object at rest stays put for 5 s in both engines", "[physics]") {
   }
 }
 
+TEST_CASE("an object rests anywhere on the table in both engines (the executor's scene)", "[physics]") {
+  // the executor's table is the real 30 x 30 cm top centred in the scene; ODE 0.16 used to let a
+  // box lying at yaw 30/150/210/330 deg fall through it away from the centre (table IV's case 2)
+  const auto& f = fixture();
+  physics::EngineSettings es = f.learner.engine_settings;
+  es.table_half_extent_m = 0.5 * f.cfg.table.size_x_m;
+  const core::ObjectSpec& obj = f.ssl();
+  for (const Engine e : {Engine::Bullet, Engine::Ode}) {
+    auto scene = physics::makeScene(e, physics::makeSceneSpec(obj, f.learner), es);
+    int sunk = 0, n = 0;
+    for (int ori = 0; ori < core::kNumOrientations; ++ori) {
+      for (const double x : {-0.09, 0.0, 0.09}) {
+        for (const double y : {-0.09, 0.0, 0.09}) {
+          Eigen::Isometry3d X0 = core::objectInWorld({x, y, ori}, obj.dims);
+          X0.translation().z() += 1e-4;  // as the executor places it
+          scene->reset(X0);
+          for (int k = 0; k < 100; ++k) scene->step();
+          const double dz = scene->state(physics::Body::Object).X_WB.translation().z() - X0.translation().z();
+          ++n;
+          if (std::abs(dz) > 0.001) {
+            ++sunk;
+            UNSCOPED_INFO(physics::engineName(e) << " ori " << ori << " at (" << x << ", " << y << "): dz " << dz);
+          }
+        }
+      }
+    }
+    INFO(physics::engineName(e) << ": " << sunk << " of " << n << " placements left their resting height");
+    CHECK(sunk == 0);
+  }
+}
+
 TEST_CASE("a scene reset forgets earlier trials (bit for bit)", "[physics]") {
   const auto& f = fixture();
   const auto& obj = f.ssl();

@@ -15,6 +15,8 @@
 //   keeps no warm start), helpers disabled instead of destroyed: a trial does not depend on
 //   earlier trials.
 // - Helpers never rotate: their orientation and angular velocity are put back after every step.
+// - Every pair is collided as (other geom, object): ODE 0.16's box-box test misses the table
+//   contact for some lying boxes away from the table's centre when called the other way round.
 
 #include "../scene_factories.hpp"
 
@@ -211,8 +213,14 @@ class OdeScene final : public Scene {
     double mu = spec_.friction;
     if (other == geoms_[1]) mu = spec_.pusher_friction;
     else if (other == geoms_[2] || other == geoms_[3]) mu = spec_.pad_friction;
-    const int n = dCollide(a, b, max_contacts_, &contact_buf_[0].geom, sizeof(dContact));
-    dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+    // always (other, object), whatever order the space hands the pair in: ODE 0.16's box-box
+    // test called as (object, table) finds no contact for a box lying at yaw 30/150/210/330 deg
+    // more than ~6 cm from the table's centre once a step has renormalized its rotation (an
+    // entry of 1 + 2e-16), and the box falls through the table; as (table, object) it never
+    // misses (physics_test: "an object rests anywhere on the table")
+    const dGeomID g1 = other, g2 = geoms_[0];
+    const int n = dCollide(g1, g2, max_contacts_, &contact_buf_[0].geom, sizeof(dContact));
+    dBodyID ba = dGeomGetBody(g1), bb = dGeomGetBody(g2);
     for (int k = 0; k < n; ++k) {
       dContact& c = contact_buf_[std::size_t(k)];
       c.surface.mode = dContactApprox1 | dContactFDir1;
