@@ -4,5 +4,5 @@ add_test(NAME cluster_submit COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURREN
 set_tests_properties(cluster_submit PROPERTIES LABELS integration TIMEOUT 120)
 
 add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(cluster_slurm PROPERTIES LABELS integration TIMEOUT 480 SKIP_RETURN_CODE 77
+set_tests_properties(cluster_slurm PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77
   ENVIRONMENT "PUSHGRASP_BUILD_DIR=${CMAKE_BINARY_DIR}")

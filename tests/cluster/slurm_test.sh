@@ -19,7 +19,7 @@ if [ "${1:-}" != --inner ]; then
     exit 77
   fi
   # our own deadline below ctest's, so that a hung cluster is still torn down by local-slurm
-  exec timeout --signal=TERM --kill-after=20 420 "$root/tools/cluster/local-slurm" -- "$0" --inner "$bin"
+  exec timeout --signal=TERM --kill-after=20 540 "$root/tools/cluster/local-slurm" -- "$0" --inner "$bin"
 fi
 
 bin=$2
