@@ -28,3 +28,11 @@ add_test(NAME exec_bench_shard COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURR
 set_tests_properties(exec_bench_shard PROPERTIES
   FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
   ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
+
+# pushgrasp-sim alone: trajectories tracked and refused, resets, garbage (no fixture needed)
+foreach(case IN ITEMS track refuse reset garbage)
+  add_test(NAME sim_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.py ${case})
+  set_tests_properties(sim_${case} PROPERTIES
+    LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
+    ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+endforeach()

@@ -13,6 +13,12 @@ inline constexpr const char* kChannelExecStatus = "PUSHGRASP_EXEC_STATUS";
 inline constexpr const char* kChannelJointTrajectory = "PUSHGRASP_JOINT_TRAJECTORY";
 inline constexpr const char* kChannelObjectState = "PUSHGRASP_OBJECT_STATE";
 inline constexpr const char* kChannelHeartbeat = "PUSHGRASP_HEARTBEAT";
+// the robot-driver protocol (pushgrasp-sim, or a bridge to a real robot)
+inline constexpr const char* kChannelArmCommand = "PUSHGRASP_ARM_COMMAND";
+inline constexpr const char* kChannelArmState = "PUSHGRASP_ARM_STATE";
+inline constexpr const char* kChannelGripperCommand = "PUSHGRASP_GRIPPER_COMMAND";
+inline constexpr const char* kChannelGripperState = "PUSHGRASP_GRIPPER_STATE";
+inline constexpr const char* kChannelSimControl = "PUSHGRASP_SIM_CONTROL";
 
 /// The project's default LCM URL: multicast that never leaves this host.
 inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";

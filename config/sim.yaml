@@ -1,0 +1,47 @@
+# pushgrasp-sim and the in-process arm world (libs/physics arm_world.hpp, issue 13): the robot
+# of robot.yaml as an articulated body in Bullet, the table of table.yaml, the object of
+# objects.yaml. Every key is optional (the defaults are the values below). SI units unless a key
+# says _deg. The engine's timestep, gravity, margin and solver default to learner.yaml's
+# `engines` (the world the models are learned in) and can be overridden under `engine`.
+sim:
+  state_rate_hz: 100             # ARM_STATE / GRIPPER_STATE per second of simulated time
+  arm_friction: 0.5              # arm link - object Coulomb coefficient (Bullet multiplies it by the object's)
+  table_friction: 1.0            # 1: the object's objects.yaml coefficient rules object-table friction
+  rest_linear_m_s: 0.002         # the object is at rest below 2 mm/s ...
+  rest_angular_rad_s: 0.05       # ... and 0.05 rad/s (learner.yaml's settle thresholds)
+
+  drive:                         # position-controlled joints (Bullet btMultiBodyJointMotor)
+    kp: 0.3                      # 30 % of the position error corrected per step (time constant ~7 ms at 2 ms steps)
+    kd: 1.0                      # the commanded velocity is fed forward in full
+    max_speed_rad_s: 3.0         # velocity limit: min(URDF, this); the iCub's URDF says 100 rad/s, its motors ~3
+    effort_scale: 1.0            # torque limit: URDF effort x this (iCub wrist 0.65 N m, shoulder 84 N m)
+    min_link_mass_kg: 0.01       # URDF links without mass (frames: iCub torso_1, torso_2, r_wrist_1) get 10 g ...
+    min_link_inertia: 1.0e-6     # ... and 1e-6 kg m^2 (Featherstone needs positive masses)
+    start_tolerance_rad: 0.05    # a waypoint at time 0 must be this close to the measured posture
+    goal_tolerance_rad: 0.01     # done: every joint this close to the last waypoint ...
+    settle_timeout_s: 0.5        # ... or this long after the last waypoint's time
+    max_points: 10000            # longer trajectories are refused
+    max_duration_s: 600
+
+  gripper:                       # two pads on the tool frame G (thumb fixed, finger on a prismatic drive along X_G)
+    max_width_m: 0.10            # learner.yaml's max_opening_m
+    min_width_m: 0.0
+    pad_thickness_m: 0.01        # along X_G (the closing axis)
+    pad_length_m: 0.02           # along Y_G (the tip is -Y_G)
+    pad_depth_m: 0.015           # along Z_G
+    pad_offset_y_m: 0.01         # pad centres at y_G = +1 cm: the pads end flush with the tool origin's
+                                 # plane, so a push is made there and not by pads sticking out
+                                 # ahead of it; a grasp that wants the part between the pads' centres
+                                 # places G 1 cm further along the tip
+    pad_mass_kg: 0.02
+    pad_friction: 0.8            # learner.yaml's pad_friction (rubber-like)
+    max_force_n: 4.0             # learner.yaml's close_force_n: the default grip force
+    speed_m_s: 0.1
+    width_tolerance_m: 0.001     # OPEN / WIDTH done within 1 mm
+    hold_speed_m_s: 0.002        # CLOSE done once the pads move slower than 2 mm/s ...
+    hold_s: 0.05                 # ... for 50 ms (they hold the object, or met)
+
+  camera:                        # OBJECT_STATE, as a camera reports the object
+    rate_hz: 30
+    noise_position_m: 0.002      # executor.yaml's sensing noise
+    noise_yaw_deg: 2
