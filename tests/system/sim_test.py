@@ -125,11 +125,12 @@ def case_track(s):
     err = max(abs(a - b) for a, b in zip(d.position, points[-1]))
     check(err <= 0.011, f"ended {err} rad from the last waypoint")
     check(d.max_tool_error < 0.005, f"tool error up to {d.max_tool_error} m")
-    # 100 Hz of simulated time while tracking: utimes 10 ms apart
+    # 100 Hz of simulated time while tracking: states 10 ms of utime apart (and one at once after
+    # each command, in between); UDP may lose one now and then, so count and take the median
     ut = sorted({x.utime for x in s.states if x.command_id == 1 and x.status == S.TRACKING})
     gaps = [b - a for a, b in zip(ut, ut[1:])]
-    check(gaps and min(gaps) >= 9000 and sorted(gaps)[len(gaps) // 2] <= 10100,
-          f"ARM_STATE not at 100 Hz of simulated time: gaps {gaps[:10]}")
+    check(len(ut) >= 95 and sorted(gaps)[len(gaps) // 2] == 10000,
+          f"ARM_STATE not at 100 Hz of simulated time: {len(ut)} states, gaps {gaps[:10]}")
 
 
 def case_refuse(s):
