@@ -3,9 +3,9 @@
 pushgrasp_add_library(messaging
   SOURCES src/convert.cpp src/files.cpp src/bus.cpp src/arm_convert.cpp
   PUBLIC_LIBS pushgrasp::lcmtypes pushgrasp::core pushgrasp::reachability pushgrasp::learning
-              pushgrasp::planning pushgrasp::physics
-  PRIVATE_LIBS spdlog::spdlog)
+              pushgrasp::planning
+  PRIVATE_LIBS spdlog::spdlog pushgrasp::physics)
 
 pushgrasp_add_test(messaging_test
   SOURCES test/convert_test.cpp test/files_test.cpp test/bus_test.cpp test/arm_convert_test.cpp
-  LIBS pushgrasp::messaging)
+  LIBS pushgrasp::messaging pushgrasp::physics)

@@ -4,8 +4,8 @@
 pushgrasp_add_library(physics
   SOURCES src/settings.cpp src/scene.cpp src/bullet/bullet_scene.cpp src/ode/ode_scene.cpp
           src/trials.cpp src/runner.cpp src/arm_settings.cpp src/bullet/bullet_arm_world.cpp
-  PUBLIC_LIBS pushgrasp::core pushgrasp::learning pushgrasp::kinematics Eigen3::Eigen
-  PRIVATE_LIBS ${BULLET_LIBRARIES} PkgConfig::ODE Threads::Threads urdfdom::urdfdom_model)
+  PUBLIC_LIBS pushgrasp::core pushgrasp::learning Eigen3::Eigen
+  PRIVATE_LIBS ${BULLET_LIBRARIES} PkgConfig::ODE Threads::Threads pushgrasp::kinematics urdfdom::urdfdom_model)
 # Debian's default Bullet headers and libraries are single precision (FindBullet finds those);
 # system includes keep Bullet's own warnings out of -Werror.
 target_include_directories(pushgrasp_physics SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})

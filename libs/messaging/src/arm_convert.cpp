@@ -1,6 +1,7 @@
 #include "pushgrasp/messaging/arm_convert.hpp"
 
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/physics/arm_world.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -5,6 +5,7 @@
 #include "pushgrasp/messaging/arm_convert.hpp"
 
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/physics/arm_world.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -27,6 +27,7 @@
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/transforms.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/physics/trials.hpp"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>

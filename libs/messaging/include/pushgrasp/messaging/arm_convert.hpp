@@ -6,8 +6,10 @@
 // field and value (a message from the bus is untrusted): sizes, ids, enum values. The VALUES of a
 // trajectory (NaN, limits, velocities) are not judged here: the driver refuses such a command with
 // a reason in ARM_STATE, so the sender learns why.
-
-#include "pushgrasp/physics/arm_world.hpp"
+//
+// The physics types are only declared here: a caller includes pushgrasp/physics/arm_world.hpp and
+// links pushgrasp::physics itself (messaging links it privately, so the many targets that use
+// messaging for other messages build without physics on their include path).
 
 #include "pushgrasp/arm_command_t.hpp"
 #include "pushgrasp/arm_state_t.hpp"
@@ -19,6 +21,15 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+namespace pushgrasp::physics {
+struct ArmCommand;
+struct ArmState;
+struct GripperCommand;
+struct GripperState;
+struct WorldReset;
+struct ObjectObservation;
+}  // namespace pushgrasp::physics
 
 namespace pushgrasp::messaging {
 

@@ -19,7 +19,6 @@
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/grid.hpp"
 #include "pushgrasp/core/object.hpp"
-#include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/physics/scene.hpp"
 #include "pushgrasp/physics/settings.hpp"
 
@@ -31,6 +30,10 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+namespace pushgrasp::kinematics {
+struct Robot;  // pushgrasp/kinematics/robot.hpp (link pushgrasp::kinematics to construct a world)
+}  // namespace pushgrasp::kinematics
 
 namespace pushgrasp::physics {
 
