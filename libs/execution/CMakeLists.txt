@@ -6,6 +6,7 @@ if(NOT (ompl_FOUND OR OMPL_FOUND))
 endif()
 pushgrasp_add_library(execution
   SOURCES src/executor.cpp src/point_world.cpp src/plan_source.cpp src/kinematic_arm.cpp src/arm_motion.cpp
+          src/arm_world.cpp src/lcm_world.cpp src/worlds.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::kinematics pushgrasp::physics pushgrasp::planning
               pushgrasp::messaging
   PRIVATE_LIBS spdlog::spdlog)

@@ -36,3 +36,12 @@ foreach(case IN ITEMS track refuse reset garbage)
     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
     ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
 endforeach()
+
+# pushgrasp-exec with the arm: in process and over LCM with pushgrasp-sim give the same run; a
+# dead or silent sim ends the task failed with the reason
+foreach(case IN ITEMS same dead silent)
+  add_test(NAME exec_world_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_world_test.py ${case})
+  set_tests_properties(exec_world_${case} PROPERTIES
+    FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900 RUN_SERIAL TRUE
+    ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${CMAKE_BINARY_DIR}/test-data/system;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+endforeach()

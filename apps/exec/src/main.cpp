@@ -6,6 +6,7 @@
 #include "pushgrasp/execution/kinematic_arm.hpp"
 #include "pushgrasp/execution/plan_source.hpp"
 #include "pushgrasp/execution/point_world.hpp"
+#include "pushgrasp/execution/worlds.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/util.hpp"
@@ -69,6 +70,7 @@ struct Common {
   std::string config = core::defaultConfigPath().string();
   std::string lcm_url = messaging::defaultLcmUrl();
   std::string engine = "bullet";
+  std::string world = "point";
 };
 
 fs::path executorFile(const core::Config& cfg) { return cfg.file.parent_path() / "executor.yaml"; }
@@ -177,8 +179,9 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
     bus.publish(messaging::kChannelJointTrajectory, t);
   };
 
-  exec::PointWorld world(cfg.table, learner, settings.noise);
-  spdlog::info("pushgrasp-exec serving on {} (world {}, engine {})", bus.url(), world.name(), c.engine);
+  exec::WorldSetup ws = exec::makeWorld(exec::worldFromName(c.world), cfg, learner, settings, &bus,
+                                        [&] { heartbeat.tick("busy"); });
+  spdlog::info("pushgrasp-exec serving on {} (world {}, engine {})", bus.url(), ws.world->name(), c.engine);
   while (!messaging::stopRequested()) {
     heartbeat.tick("idle");
     bus.handle(100);
@@ -187,7 +190,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
       queue.pop_front();
       current_task = t.task_id;
       try {
-        exec::runTask(t, settings, world, planner, events, arm.get());
+        exec::runTask(t, settings, *ws.world, planner, events, arm.get(), ws.motions.get());
       } catch (const std::exception& e) {
         spdlog::warn("task {} failed: {}", t.task_id, e.what());
         pushgrasp::exec_status_t s{};
@@ -283,8 +286,9 @@ int run(const Common& c, const RunArgs& a) {
     };
   }
   auto arm = makeArm(cfg, a.arm && !a.local);
-  exec::PointWorld world(cfg.table, learner, settings.noise);
-  const exec::TaskResult r = exec::runTask(t, settings, world, *source, events, arm.get());
+  if (!bus && c.world == "lcm") bus = std::make_unique<messaging::Bus>(c.lcm_url);
+  exec::WorldSetup ws = exec::makeWorld(exec::worldFromName(c.world), cfg, learner, settings, bus.get());
+  const exec::TaskResult r = exec::runTask(t, settings, *ws.world, *source, events, arm.get(), ws.motions.get());
   if (a.json) std::cout << resultJson(r).dump(2) << "\n";
   return r.reached ? 0 : 1;
 }
@@ -361,12 +365,19 @@ int main(int argc, char** argv) {
         "                                             # push-only and mixed, both rules, with and without replanning\n"
         "  pushgrasp-exec bench --shard 0/4 --out b.json   # a quarter of the tasks (tools/cluster/submit bench)\n"
         "  pushgrasp-exec merge --out b.json b.shard*of4.json   # the table of one whole run\n"
+        "  pushgrasp-exec --world arm run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
+        "                                             # the same task done by the iCub's arm in Bullet (in this process)\n"
+        "  pushgrasp-exec --world lcm serve           # act through pushgrasp-sim (start: pushgrasp-sim serve --rate max)\n"
         "Poses are X,Y,ORI: metres in the table frame (origin at a table corner) and an orientation\n"
         "index 0..71 or alpha:beta:gamma in degrees (paper table II).");
     Common c;
     app.add_option("--config", c.config, "top-level config file")->capture_default_str();
     app.add_option("--lcm-url", c.lcm_url, "LCM URL (ttl=0 only)")->capture_default_str();
     app.add_option("--engine", c.engine, "physics engine of the simulated robot: bullet or ode")->capture_default_str();
+    app.add_option("--world", c.world,
+                   "where actions run (serve, run; bench runs the point world): point (the learning scene's free pusher), arm (the arm from the "
+                   "URDF in Bullet, in this process) or lcm (pushgrasp-sim over LCM)")
+        ->capture_default_str();
     app.require_subcommand(1);
     app.fallthrough();  // --config, --engine also after the subcommand
 
@@ -431,6 +442,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument(e.what());
     }
     physics::engineFromName(c.engine);
+    exec::worldFromName(c.world);
     if (s->parsed()) return serve(c, experience, !no_arm);
     if (r->parsed()) return run(c, ra);
     if (m->parsed()) return mergeBench(merge_in, merge_out, merge_json);

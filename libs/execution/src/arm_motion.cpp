@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace pushgrasp::execution {
 namespace {
@@ -47,6 +48,46 @@ double segmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& 
   return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
 }
 
+/// Uniform samples from the project's generator, so that a query repeats for the same seed
+/// (OMPL's own generators are seeded once per process).
+class SeededSampler : public ompl::base::StateSampler {
+ public:
+  SeededSampler(const ompl::base::StateSpace* space, std::uint64_t seed) : StateSampler(space), rng_(seed) {}
+  void sampleUniform(ompl::base::State* state) override {
+    const auto& b = space_->as<ompl::base::RealVectorStateSpace>()->getBounds();
+    auto* v = state->as<ompl::base::RealVectorStateSpace::StateType>();
+    for (std::size_t i = 0; i < b.low.size(); ++i) v->values[i] = b.low[i] + (b.high[i] - b.low[i]) * u();
+  }
+  void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near, double distance) override {
+    const auto& b = space_->as<ompl::base::RealVectorStateSpace>()->getBounds();
+    auto* v = state->as<ompl::base::RealVectorStateSpace::StateType>();
+    const auto* n = near->as<ompl::base::RealVectorStateSpace::StateType>();
+    for (std::size_t i = 0; i < b.low.size(); ++i)
+      v->values[i] = std::clamp(n->values[i] + distance * (2 * u() - 1), b.low[i], b.high[i]);
+  }
+  void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean, double stdDev) override {
+    sampleUniformNear(state, mean, 2 * stdDev);
+  }
+
+ private:
+  double u() { return kinematics::uniform01(rng_); }
+  std::mt19937_64 rng_;
+};
+
+/// Greedy shortcuts: from each kept point, the farthest later point reachable by a free line.
+std::vector<Eigen::VectorXd> shortcut(const std::vector<Eigen::VectorXd>& path,
+                                      const std::function<bool(const Eigen::VectorXd&, const Eigen::VectorXd&)>& free) {
+  std::vector<Eigen::VectorXd> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = path.size() - 1;
+    while (j > i + 1 && !free(path[i], path[j])) --j;
+    out.push_back(path[j]);
+    i = j;
+  }
+  return out;
+}
+
 Eigen::Isometry3d translated(const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W) {
   Eigen::Isometry3d Y = X;
   Y.translation() += d_W;
@@ -67,6 +108,22 @@ std::string transitMethodName(TransitMethod m) {
 
 ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings settings, std::uint64_t seed)
     : robot_(std::move(robot)), settings_(settings), data_(robot_.chain), rng_(seed), seed_(seed) {
+  // the pads as capsules on the tip link, in the tool frame's X_G, along Y_G
+  const int tip = robot_.chain.linkIndex(robot_.chain.tip_link);
+  const Eigen::Isometry3d& X_TG = robot_.chain.X_tip_tool;
+  const double r = 0.5 * std::max(settings_.pad_thickness_m, settings_.pad_depth_m);
+  const double y0 = settings_.pad_offset_y_m - 0.5 * settings_.pad_length_m + r;
+  const double y1 = settings_.pad_offset_y_m + 0.5 * settings_.pad_length_m - r;
+  for (const double x : {0.5 * settings_.pad_thickness_m, -settings_.open_width_m - 0.5 * settings_.pad_thickness_m}) {
+    kinematics::Capsule c;
+    c.link = robot_.chain.tip_link;
+    c.link_index = tip;
+    c.from_L = X_TG * Eigen::Vector3d(x, std::min(y0, y1), 0);
+    c.to_L = X_TG * Eigen::Vector3d(x, std::max(y0, y1), 0);
+    c.radius_m = r;
+    c.gripper = true;
+    robot_.collision.capsules.push_back(c);
+  }
   // self-collision: capsules on links that are not neighbours among the capsule-carrying links
   // (the chest and the upper arm touch at the shoulder, the upper arm and the forearm at the
   // elbow, the forearm and the hand at the wrist)
@@ -79,6 +136,11 @@ ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings setti
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t j = i + 1; j < links.size(); ++j)
       if (std::abs(rank(links[i]) - rank(links[j])) >= 2) self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+}
+
+void ArmMotionPlanner::reset(std::uint64_t seed) {
+  rng_.seed(seed);
+  seed_ = seed;
 }
 
 Eigen::VectorXd ArmMotionPlanner::home() const {
@@ -199,8 +261,11 @@ JointPath ArmMotionPlanner::cartesian(JointPath::Kind kind, const Eigen::VectorX
         if ((r.q - last).cwiseAbs().maxCoeff() > settings_.max_joint_step_rad) p.feasible = false;
         last = r.q;
       }
+      // the tool's speed, unless a joint would move faster than joint_speed_rad_s
+      const double dq = (last - p.q.back()).cwiseAbs().maxCoeff();
+      p.time_s.push_back(p.time_s.back() + std::max({d.norm() / n / settings_.tool_speed_m_s,
+                                                     dq / settings_.joint_speed_rad_s, 1e-3}));
       p.q.push_back(last);
-      p.time_s.push_back(p.time_s.back() + std::max(d.norm() / n / settings_.tool_speed_m_s, 1e-3));
     }
     from = to;
   }
@@ -212,8 +277,6 @@ bool ArmMotionPlanner::rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, c
   namespace ob = ompl::base;
   namespace og = ompl::geometric;
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  // OMPL draws from one process-wide generator: seed it per query so a run repeats
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed_ ^ rng_()) | 1u);
   const int n = robot_.chain.dof();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
   ob::RealVectorBounds bounds(static_cast<unsigned>(n));
@@ -222,6 +285,10 @@ bool ArmMotionPlanner::rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, c
     bounds.setHigh(static_cast<unsigned>(i), robot_.chain.joints[static_cast<std::size_t>(i)].upper);
   }
   space->setBounds(bounds);
+  const std::uint64_t sampler_seed = rng_();
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* sp) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(sp, sampler_seed);
+  });
   og::SimpleSetup ss(space);
   const auto toEigen = [n](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
@@ -243,10 +310,10 @@ bool ArmMotionPlanner::rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, c
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
   ss.setup();
   if (ss.solve(settings_.rrt_time_s) != ob::PlannerStatus::EXACT_SOLUTION) return false;
-  ss.simplifySolution(0.2 * settings_.rrt_time_s);
   og::PathGeometric& p = ss.getSolutionPath();
   path.clear();
   for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(toEigen(p.getState(i)));
+  path = shortcut(path, [&](const Eigen::VectorXd& x, const Eigen::VectorXd& y) { return segmentFree(x, y, object); });
   // densify so that consecutive points differ by at most check_step_rad (the worlds interpolate
   // linearly between points; the checks above hold for those lines)
   std::vector<Eigen::VectorXd> dense{path.front()};
@@ -330,13 +397,13 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   obstacle.X_WO.translation() = seen.position_W;
   obstacle.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
   const Eigen::VectorXd q0 = q_now.size() == robot_.chain.dof() ? q_now : home();
-  const std::vector<core::Part> parts = core::objectParts(object.dims);
-  const core::Part& part = parts.at(static_cast<std::size_t>(cmd.part));
-  const Eigen::Vector3d n_W = obstacle.X_WO.linear() * part.normal;  // out of the facet
 
   // the grasp pose: the tool at the part, as the map checked it
   const Eigen::Isometry3d& X_grasp = cmd.X_WG;
-  const Eigen::Isometry3d X_pre = translated(X_grasp, settings_.standoff_m * n_W);
+  // tip first: back along +Y_G, the thumb grasp_clearance_m outside the facet
+  const Eigen::Vector3d x_W = X_grasp.linear().col(0), y_W = X_grasp.linear().col(1);
+  const Eigen::Isometry3d X_in = translated(X_grasp, settings_.grasp_clearance_m * x_W);
+  const Eigen::Isometry3d X_pre = translated(X_in, settings_.standoff_m * y_W);
   std::vector<JointPath> out;
   Eigen::VectorXd q_pre;
   const bool reached = solve(X_pre, q0, &obstacle, q_pre);
@@ -344,7 +411,7 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   TransitMethod method = TransitMethod::None;
   out.push_back(approach(q0, q_pre, &obstacle, method));
   if (!reached) out.back().feasible = false;
-  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_grasp}, false));
+  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_in}, false));
   // closed from here: lift, carry (the tool keeps its pose on the object), place
   const Eigen::Vector3d up(0, 0, settings_.lift_m);
   out.push_back(cartesian(JointPath::Kind::Lift, out.back().q.back(), {translated(X_grasp, up)}, true));
@@ -353,9 +420,8 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   out.push_back(cartesian(JointPath::Kind::Carry, out.back().q.back(), {translated(X_place, up)}, true));
   out.push_back(cartesian(JointPath::Kind::Place, out.back().q.back(), {X_place}, true));
   // open, back off the facet and up
-  const Eigen::Vector3d n_place = X_WO_place.linear() * part.normal;
   out.push_back(cartesian(JointPath::Kind::Release, out.back().q.back(),
-                          {translated(X_place, settings_.retreat_m * n_place + up)}, false));
+                          {translated(X_place, settings_.retreat_m * X_place.linear().col(1) + up)}, false));
   return out;
 }
 

@@ -157,6 +157,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
   if (world.needsArmMotions() && !motions)
     throw std::invalid_argument("the " + world.name() + " world needs a motion planner for the arm");
   TaskResult result;
+  if (motions) motions->reset(task.seed);
   const auto dist = [&](const core::ObjectPose& a, const core::ObjectPose& b) {
     return core::poseDistance(a, b, settings.orientation_weight);
   };

@@ -9,7 +9,8 @@
 //  - push: the contact motion (the tool `standoff_m` behind the contact point, then the standoff
 //    and the map's push length along the push direction, orientation fixed), then a retreat
 //    (back and up).
-//  - grasp: approach to `standoff_m` outside the facet, in to the part with the pads open, close,
+//  - grasp: approach to `standoff_m` behind the part along the tool's tip (the open pads straddle
+//    the object as the hand moves in tip first), in to the part, close,
 //    the map's lift straight up, carry at that height to the place pose (the tool keeps its pose
 //    on the object), down, open, back off and up.
 // Cartesian segments are solved every `step_m` by IK seeded with the previous point (a point
@@ -37,6 +38,11 @@ struct MotionSettings {
   double object_margin_m = 0.005;  // the object's box grown by this in the approach checks
   double rrt_time_s = 1.0;         // RRTConnect's time budget per approach
   bool lift_transfer_descend = true;  // false: straight line, else RRTConnect (tests, comparisons)
+  // the gripper's pads (physics::GripperSpec), checked as capsules along Y_G on the tool frame:
+  // the thumb's inner face at x_G = 0, the finger's at x_G = -open_width_m (open)
+  double open_width_m = 0.10;
+  double pad_thickness_m = 0.01, pad_length_m = 0.02, pad_depth_m = 0.015, pad_offset_y_m = 0.01;
+  double grasp_clearance_m = 0.005;  // a grasp's thumb stops this far outside the facet before closing
   double max_joint_step_rad = 0.2; // Cartesian segment: larger jumps between waypoints mark it infeasible
 };
 
@@ -55,6 +61,7 @@ class ArmMotionPlanner : public MotionPlanner {
   /// `seed` seeds IK restarts and RRTConnect (same seed and inputs: same motions).
   ArmMotionPlanner(kinematics::Robot robot, MotionSettings settings = {}, std::uint64_t seed = 1);
 
+  void reset(std::uint64_t seed) override;
   std::vector<JointPath> push(const Eigen::VectorXd& q_now, const Observation& seen, const core::ObjectSpec& object,
                               const PushCommand& cmd) override;
   std::vector<JointPath> graspAndPlace(const Eigen::VectorXd& q_now, const Observation& seen,

@@ -12,6 +12,8 @@ namespace pushgrasp::execution {
 class MotionPlanner {
  public:
   virtual ~MotionPlanner() = default;
+  /// Restarts the planner's random streams (the executor calls it at each task with its seed).
+  virtual void reset(std::uint64_t /*seed*/) {}
   /// The joint paths of a push from posture q_now: approach, contact (cmd.length_m along
   /// cmd.direction_W from the pre-contact pose), retreat. `object` and `seen` give the obstacle.
   virtual std::vector<JointPath> push(const Eigen::VectorXd& q_now, const Observation& seen,
