@@ -309,7 +309,9 @@ bool ArmMotionPlanner::rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, c
   ss.setStartAndGoalStates(start, goal);
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
   ss.setup();
-  if (ss.solve(settings_.rrt_time_s) != ob::PlannerStatus::EXACT_SOLUTION) return false;
+  int iterations = 0;
+  const ob::PlannerTerminationCondition ptc([&] { return ++iterations > settings_.rrt_iterations; });
+  if (ss.solve(ptc) != ob::PlannerStatus::EXACT_SOLUTION) return false;
   og::PathGeometric& p = ss.getSolutionPath();
   path.clear();
   for (std::size_t i = 0; i < p.getStateCount(); ++i) path.push_back(toEigen(p.getState(i)));

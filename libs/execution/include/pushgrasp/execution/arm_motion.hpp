@@ -36,7 +36,7 @@ struct MotionSettings {
   double step_m = 0.005;           // Cartesian waypoint spacing
   double check_step_rad = 0.02;    // joint-space collision checks at least this dense
   double object_margin_m = 0.005;  // the object's box grown by this in the approach checks
-  double rrt_time_s = 1.0;         // RRTConnect's time budget per approach
+  int rrt_iterations = 5000;       // RRTConnect's budget per approach (iterations, not seconds: a seed repeats under any load)
   bool lift_transfer_descend = true;  // false: straight line, else RRTConnect (tests, comparisons)
   // the gripper's pads (physics::GripperSpec), checked as capsules along Y_G on the tool frame:
   // the thumb's inner face at x_G = 0, the finger's at x_G = -open_width_m (open)

@@ -20,7 +20,7 @@ namespace pushgrasp::execution {
 struct LcmWorldSettings {
   double silence_timeout_s = 3.0;   // wall seconds without ARM_STATE: the driver is silent
   double resend_s = 1.0;            // wall seconds before an unanswered command is sent again
-  double rest_after_done_s = 0.5;   // driver seconds after done that count as at rest (real-time drivers)
+  double rest_after_done_s = 5.0;   // driver seconds after done that count as at rest (real-time drivers; kArmSettleLimitS)
 };
 
 class LcmArmDriver : public ArmDriver {
