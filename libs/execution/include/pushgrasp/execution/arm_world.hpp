@@ -9,6 +9,7 @@
 // task and seed give the same run in both.
 
 #include "pushgrasp/execution/world.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/physics/arm_world.hpp"
 
 #include <functional>
