@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,7 +45,7 @@ struct LearnArgs {
 
 void addCommon(CLI::App* c, Common& common, bool seed) {
   c->add_option("--config", common.config, "top-level config file (default: $PUSHGRASP_CONFIG or config/pushgrasp.yaml)");
-  if (seed) c->add_option("--seed", common.seed, "random seed: same seed -> same model, bit for bit");
+  if (seed) c->add_option("--seed", common.seed, "random seed: same seed -> same model, bit for bit")->check(pg::core::seedProblem);
   c->add_flag("--json", common.json, "print the result as JSON on stdout");
   c->add_flag("--quiet", common.quiet, "no progress bar");
 }
@@ -54,7 +55,7 @@ void addLearn(CLI::App* c, LearnArgs& a) {
   c->add_option("--dims", a.dims, "object box sides in metres, e.g. 0.03,0.03,0.10 (mass, friction: its class' object)");
   c->add_option("--engine", a.engine, "physics engine: bullet | ode (default: learner.engine)");
   c->add_option("--trials", a.trials, "trials per row (default: from config/learner.yaml)")->check(CLI::PositiveNumber);
-  c->add_option("--threads", a.threads, "worker threads (the result does not depend on it)")->check(CLI::PositiveNumber);
+  c->add_option("--threads", a.threads, "worker threads (the result does not depend on it)")->check(pg::core::threadsProblem);
   c->add_option("--shard", a.shard, "K/N: run only trials i with i mod N == K (join the parts with merge)");
   c->add_option("--out", a.out, "output model file (default: <model_dir>/<CLASS>-<engine>-push|grasp.pgmodel)");
 }
@@ -351,8 +352,21 @@ int cmdMerge(const Common& common, const std::string& out, const std::vector<std
   std::optional<pg::learning::PushModel> push;
   std::optional<pg::learning::GraspModel> grasp;
   std::vector<std::pair<std::string, pg::learning::ModelProvenance>> push_in, grasp_in;
+  // every input counted once: not the same file twice, not two copies of one model
+  std::vector<std::pair<std::string, pg::learning::ModelProvenance>> seen;
   for (const auto& f : inputs) {
     const auto s = pg::learn::store::modelSections(f);
+    const pg::learning::ModelProvenance prov =
+        s.push ? pg::learn::store::loadPushModel(f).provenance : pg::learn::store::loadGraspModel(f).provenance;
+    for (const auto& [g, p] : seen) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(f, g, ec))
+        throw std::invalid_argument("merge: " + f + " is given twice (its counts would be added to themselves)");
+      if (p.engine == prov.engine && p.seed == prov.seed && p.config_hash == prov.config_hash &&
+          p.shard_k == prov.shard_k && p.shard_n == prov.shard_n && p.created_utime == prov.created_utime)
+        throw std::invalid_argument("merge: " + f + " and " + g + " are the same model (same engine, seed, config, shard and time)");
+    }
+    seen.emplace_back(f, prov);
     if (s.push) {
       auto m = pg::learn::store::loadPushModel(f);
       push_in.emplace_back(f, m.provenance);
@@ -461,7 +475,7 @@ int main(int argc, char** argv) {
     addCommon(all, common, true);
     all->add_option("--engine", la.engine, "physics engine: bullet | ode");
     all->add_option("--trials", la.trials, "trials per row")->check(CLI::PositiveNumber);
-    all->add_option("--threads", la.threads, "worker threads")->check(CLI::PositiveNumber);
+    all->add_option("--threads", la.threads, "worker threads")->check(pg::core::threadsProblem);
     all->add_option("--shard", la.shard, "K/N: this machine's part of every class");
     all->add_option("--out-dir", out_dir, "folder for <CLASS>.pgmodel (default: <model_dir>)");
     std::vector<std::string> all_only;
@@ -498,7 +512,7 @@ int main(int argc, char** argv) {
     bool bench_no_all = false;
     auto* bench = app.add_subcommand("bench", "speed of both engines: trials/s, SSL push model time, all classes, agreement");
     addCommon(bench, common, true);
-    bench->add_option("--threads", bench_threads, "threads (default 2)")->check(CLI::PositiveNumber);
+    bench->add_option("--threads", bench_threads, "threads (default 2)")->check(pg::core::threadsProblem);
     bench->add_option("--trials", bench_trials, "trials per row (default: config)")->check(CLI::PositiveNumber);
     bench->add_flag("--no-all", bench_no_all, "skip timing all ten classes");
     bench->footer("Example: pushgrasp-learn bench --json\n"

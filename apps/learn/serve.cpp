@@ -8,9 +8,9 @@
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
 #include "pushgrasp/transition_model_t.hpp"
 
-#include <lcm/eventlog.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -108,15 +108,15 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
     grasp = messaging::loadGraspModel(base_model);
   } catch (const std::invalid_argument&) {
   }
-  lcm_eventlog_t* log = lcm_eventlog_create(experience.c_str(), "r");
-  if (!log) throw std::invalid_argument("cannot read the experience file " + experience.string());
+  messaging::LogReader log(experience);  // a regular file; every length checked before it is used
   int used = 0, skipped = 0;
-  while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
+  messaging::LogEvent ev;
+  while (log.next(ev) == messaging::LogReader::Next::Event) {
     pushgrasp::action_outcome_t m;
     bool ok = false;
     try {  // lcm-gen's decoders throw std::length_error for a corrupt string length
-      ok = std::string(ev->channel) == messaging::kChannelActionOutcome &&
-           m.decode(ev->data, 0, ev->datalen) == ev->datalen;
+      ok = ev.channel == messaging::kChannelActionOutcome &&
+           m.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) == static_cast<int>(ev.data.size());
     } catch (const std::exception&) {
     }
     if (ok) {
@@ -128,12 +128,15 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
       }
     }
     if (!ok) ++skipped;
-    lcm_eventlog_free_event(ev);
   }
-  lcm_eventlog_destroy(log);
+  // damaged stretches (resynchronized at the next sync word) and a cut-short last entry count too
+  skipped += log.damaged() + (log.truncated() ? 1 : 0);
   push.provenance.engine += "+experience";
   messaging::saveModels(out, &push, grasp ? &*grasp : nullptr);
   std::printf("%d outcomes learned, %d skipped -> %s\n", used, skipped, out.c_str());
+  if (log.damaged() > 0 || log.truncated())
+    std::printf("the experience file is damaged: %d corrupt stretch(es), %llu bytes skipped%s\n", log.damaged(),
+                static_cast<unsigned long long>(log.skippedBytes()), log.truncated() ? ", the last entry cut short" : "");
   return 0;
 }
 

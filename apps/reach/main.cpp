@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     common.config = core::defaultConfigPath().string();
     auto addCommon = [&](CLI::App* sub) {
       sub->add_option("--config", common.config, "top-level config (pushgrasp.yaml)")->capture_default_str();
-      sub->add_option("--seed", common.seed, "base seed (default: robot.yaml reach.seed / 1)");
+      sub->add_option("--seed", common.seed, "base seed (default: robot.yaml reach.seed / 1)")->check(core::seedProblem);
       sub->add_flag("--json", common.json, "print the result as JSON on stdout");
     };
 
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     bool publish = false, ubiquitous = false, no_progress = false;
     addCommon(build);
     build->add_option("--out", out, "output .pgmap (default: map_file of the config; shards get .shardKofN)");
-    build->add_option("--threads", threads, "worker threads (default: all cores)");
+    build->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
     build->add_option("--shard", shard_text, "compute only cells with cell % N == K");
     build->add_flag("--publish", publish, "also publish the map on PUSHGRASP_REACH_MAP");
     build->add_option("--lcm-url", lcm_url, "LCM URL for --publish (default: $PUSHGRASP_LCM_URL or udpm ttl=0)");
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     // bench-build
     auto* bbuild = app.add_subcommand("bench-build", "time the default 600-cell x 72 push+grasp build");
     addCommon(bbuild);
-    bbuild->add_option("--threads", threads, "worker threads (default: all cores)");
+    bbuild->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
     bbuild->footer("Example: pushgrasp-reach bench-build --json   (paper: 18,420 s; target <= 5 s on 2 cores)");
 
     // verify
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
     verify->add_option("--samples", samples, "entries to re-check (default 1000)");
     verify->add_option("--restarts", restarts, "IK restarts of the thorough solver")->capture_default_str();
     verify->add_option("--path-retries", path_retries, "further IK solutions tried when a path fails")->capture_default_str();
-    verify->add_option("--threads", threads, "worker threads (default: all cores)");
+    verify->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
     verify->footer("Example: pushgrasp-reach verify build/data/icub.pgmap --samples 2000 --json (target >= 99.5 %)");
 
     try {

@@ -1,7 +1,7 @@
 # messaging: the only library that knows LCM. Conversions between library types and lcmtypes,
 # message files (.pgmap, .pgmodel, .pgplan), the bus with heartbeats.
 pushgrasp_add_library(messaging
-  SOURCES src/convert.cpp src/files.cpp src/bus.cpp src/arm_convert.cpp
+  SOURCES src/convert.cpp src/files.cpp src/log_file.cpp src/bus.cpp src/task_claims.cpp src/arm_convert.cpp
   PUBLIC_LIBS pushgrasp::lcmtypes pushgrasp::core pushgrasp::reachability pushgrasp::learning
               pushgrasp::planning
   PRIVATE_LIBS spdlog::spdlog pushgrasp::physics)

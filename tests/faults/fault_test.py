@@ -2,7 +2,8 @@
 """Fault tests with real processes over real LCM (issue 8): what each service does when another
 dies, stalls, is flooded, or serves two tasks at once. Uses tests/system's System harness.
 
-  fault_test.py CASE      CASE: kill_plan, kill_learn, kill_exec, slow_plan, burst, two_tasks
+  fault_test.py CASE      CASE: kill_plan, kill_learn, kill_exec, slow_plan, burst, two_tasks,
+                          two_executors, task_flood
 
 Each case exits 0 on success and prints one line "fault CASE: survived (...)".
 """
@@ -246,6 +247,62 @@ def case_two_tasks(s):
     eb = [x for x in b if x.state in ("reached", "failed")][0]
     check(ea.message and eb.message, "an end without a message")
     return f"task 41 {ea.state}, task 42 {eb.state}"
+
+
+def case_two_executors(s):
+    """Two executors on one bus, one task sent twice: exactly one runs it, the other reports
+    "taken by ..." (issue 19: one executor per task id)."""
+    s.plan()
+    s.exec()
+    s.start("exec2", f"{BIN}/pushgrasp-exec", "--config", s.config, "serve", "--no-arm",
+            "--experience", os.path.join(s.dir, "experience2.lcmlog"))
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec")
+    time.sleep(1.0)  # both executors subscribed
+    got, _ = statuses_of(s, 51)
+    s.lc.publish("PUSHGRASP_TASK", task_msg(51, START, GOAL).encode())
+    time.sleep(0.05)
+    s.lc.publish("PUSHGRASP_TASK", task_msg(51, START, GOAL).encode())  # a client's resend
+    ended = lambda: any(x.state in ("reached", "failed") for x in got)  # noqa: E731
+    check(wait_for(s, 150, ended), f"task did not end: {[x.state for x in got][-3:]}")
+    drain(s, 1.0)
+    runners = {x.executor for x in got if x.state in ("accepted", "planning", "executing", "reached", "failed")}
+    check(len(runners) == 1, f"task 51 run by {sorted(runners)}")
+    taken = [x for x in got if x.state == "taken"]
+    check(taken, f"no executor reported the task as taken: {[(x.state, x.executor) for x in got][:6]}")
+    winner = next(iter(runners))
+    check(all(x.message == f"taken by {winner}" and x.executor != winner for x in taken),
+          f"taken messages: {[(x.executor, x.message) for x in taken]}")
+    return f"run by one executor, the other said '{taken[0].message}'"
+
+
+def case_task_flood(s):
+    """Tasks far beyond the queue cap while the executor waits on a silent planner: the excess is
+    refused at once with "executor busy", and the executor's memory stays flat."""
+    s.make_config(plan_timeout_s=20, plan_retries=1)
+    exe = s.exec()  # no planner: the first task waits for a plan
+    s.wait_beats("pushgrasp-exec")
+    got = []
+
+    def on(_c, d):
+        try:
+            got.append(pushgrasp.exec_status_t.decode(d))
+        except ValueError:
+            pass
+
+    s.lc.subscribe("PUSHGRASP_EXEC_STATUS", on)
+    before = rss_kb(exe.pid)
+    for k in range(400):
+        t = task_msg(1000 + k, START, GOAL)
+        t.object.name = "n" * 200
+        s.lc.publish("PUSHGRASP_TASK", t.encode())
+        if k % 20 == 0:
+            drain(s, 0.02)
+    drain(s, 3.0)
+    busy = [x for x in got if x.state == "failed" and x.message.startswith("executor busy")]
+    after = rss_kb(exe.pid)
+    check(busy, f"no task was refused as busy ({len(got)} statuses)")
+    check(after - before < 50 * 1024, f"VmRSS {before // 1024} -> {after // 1024} MB")
+    return f"{len(busy)} of 400 refused as busy; VmRSS {before // 1024} -> {after // 1024} MB"
 
 
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}

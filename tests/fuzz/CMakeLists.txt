@@ -13,6 +13,7 @@ set(learn_src ${CMAKE_SOURCE_DIR}/apps/learn)
 set(fuzz_pgmap_libs pushgrasp::messaging)
 set(fuzz_pgmodel_libs pushgrasp::messaging)
 set(fuzz_pgplan_libs pushgrasp::messaging)
+set(fuzz_lcmlog_libs pushgrasp::messaging)
 set(fuzz_pose_libs pushgrasp::core)
 set(fuzz_config_libs pushgrasp::core pushgrasp::kinematics pushgrasp::physics pushgrasp::planning)
 set(fuzz_urdf_libs pushgrasp::kinematics)
@@ -23,7 +24,7 @@ set(fuzz_msg_reach_map_libs pushgrasp_fuzz_plan_service)
 set(fuzz_msg_model_libs pushgrasp_fuzz_plan_service)
 set(fuzz_msg_action_outcome_libs pushgrasp_learn_app)
 set(fuzz_msg_task_libs pushgrasp::execution)
-set(fuzz_targets pgmap pgmodel pgplan pose config urdf msg_heartbeat msg_plan msg_plan_request
+set(fuzz_targets pgmap pgmodel pgplan lcmlog pose config urdf msg_heartbeat msg_plan msg_plan_request
     msg_reach_map msg_model msg_action_outcome msg_task)
 
 set(fuzz_libfuzzer OFF)
@@ -70,7 +71,8 @@ if(fuzz_libfuzzer)
 endif()
 
 pushgrasp_add_test(limits_test SOURCES ${fuzz_dir}/limits_test.cpp
-  LIBS pushgrasp_fuzz_plan_service pushgrasp::messaging pushgrasp::kinematics pushgrasp::planning)
+  LIBS pushgrasp_fuzz_plan_service pushgrasp::execution pushgrasp::messaging pushgrasp::kinematics pushgrasp::planning
+       pushgrasp::physics)
 
 # the seed corpus writer (run by hand after a format change; see make_corpus.cpp)
 add_executable(fuzz_make_corpus EXCLUDE_FROM_ALL ${fuzz_dir}/make_corpus.cpp)

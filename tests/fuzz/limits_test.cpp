@@ -5,15 +5,27 @@
 
 #include "serve.hpp"
 
+#include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/kinematic_arm.hpp"
+
+#include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/object.hpp"
 #include "pushgrasp/kinematics/chain.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
+#include "pushgrasp/physics/settings.hpp"
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
+#include "pushgrasp/plan_t.hpp"
 #include "pushgrasp/plan_request_t.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/reach_map_t.hpp"
 #include "pushgrasp/transition_model_t.hpp"
 
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <iostream>
 
 #include <atomic>
 #include <cmath>
@@ -28,53 +40,88 @@
 namespace fs = std::filesystem;
 using namespace pushgrasp;
 
-// --- the largest allocation while a check runs (malloc and operator new, gcc builds) ----------
+// --- what a check costs: peak virtual memory (VmPeak of /proc/self/status) of a child process ---
+// Each check runs in a fresh child, so the peak is its own; outside sanitizer builds the child
+// also runs under RLIMIT_AS (its address space now plus 1 GB), so a loader that tries to
+// allocate gigabytes fails there instead of thrashing the machine.
 #if defined(__SANITIZE_ADDRESS__)
-#define PUSHGRASP_COUNT_ALLOC 0
+#define PUSHGRASP_ASAN 1
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-#define PUSHGRASP_COUNT_ALLOC 0
+#define PUSHGRASP_ASAN 1
 #endif
 #endif
-#ifndef PUSHGRASP_COUNT_ALLOC
-#define PUSHGRASP_COUNT_ALLOC 1
+#ifndef PUSHGRASP_ASAN
+#define PUSHGRASP_ASAN 0
 #endif
 
 namespace {
-std::atomic<std::size_t> g_largest{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
 
-#if PUSHGRASP_COUNT_ALLOC
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    std::size_t prev = g_largest.load(std::memory_order_relaxed);
-    while (size > prev && !g_largest.compare_exchange_weak(prev, size)) {
-    }
-  }
-  return __libc_malloc(size);
+long long statusKb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key, 0) == 0) return std::atoll(line.c_str() + std::strlen(key));
+  return -1;
 }
-#endif
 
-namespace {
+struct Cost {
+  int exit = -1;                 // 0: the check held (f returned true)
+  long long peak_growth_kb = 0;  // VmPeak after minus before
+};
 
-/// Runs f and returns the largest single allocation it made (0 where it cannot be measured).
+/// Runs f (returning whether the input was refused as expected) in a child process.
 template <class F>
-std::size_t largestAllocation(F&& f) {
-  g_largest = 0;
-  g_counting = true;
+Cost cost(F&& f) {
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    const long long before = statusKb("VmPeak:");
+    if (!PUSHGRASP_ASAN) {
+      const rlim_t limit = static_cast<rlim_t>(statusKb("VmSize:") + (1 << 20)) * 1024;
+      rlimit lim{limit, limit};
+      ::setrlimit(RLIMIT_AS, &lim);
+    }
+    int code = 1;
+    try {
+      code = f() ? 0 : 1;
+    } catch (const std::bad_alloc&) {
+      code = 3;
+    } catch (...) {
+      code = 4;
+    }
+    const long long growth = statusKb("VmPeak:") - before;
+    if (::write(fds[1], &growth, sizeof growth) != sizeof growth) code = 5;
+    std::_Exit(code);
+  }
+  ::close(fds[1]);
+  Cost c;
+  if (::read(fds[0], &c.peak_growth_kb, sizeof c.peak_growth_kb) != sizeof c.peak_growth_kb) c.peak_growth_kb = -1;
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  c.exit = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return c;
+}
+
+template <class F>
+bool refuses(F&& f) {
   try {
     f();
-  } catch (...) {
-    g_counting = false;
-    throw;
+  } catch (const std::invalid_argument&) {
+    return true;
   }
-  g_counting = false;
-  return g_largest;
+  return false;
 }
 
-constexpr std::size_t kSmall = 1u << 20;  // far below what the claimed arrays would take
+}  // namespace
+
+namespace {
+
+constexpr long long kSmallKb = 64 << 10;  // 64 MB: far below what the claimed arrays would take
 
 std::string encodeMsg(const auto& m) {
   std::string b(static_cast<std::size_t>(m.getEncodedSize()), '\0');
@@ -93,56 +140,110 @@ fs::path scratch(const std::string& name) {
 
 }  // namespace
 
+TEST_CASE("the measurement sees a big allocation", "[limits]") {
+  const Cost c = cost([] {
+    std::vector<char> v(256u << 20);
+    v[100] = 1;
+    return v[100] == 1;
+  });
+  CHECK(c.exit == 0);
+  CHECK(c.peak_growth_kb >= (256 << 10));
+}
+
 TEST_CASE("a message claiming a huge array is refused before allocating it", "[limits]") {
-  if (PUSHGRASP_COUNT_ALLOC) {  // the measurement itself sees an allocation (also one inside liblcm)
-    const std::size_t seen = largestAllocation([] {
-      std::vector<char> v(8u << 20);
-      v[100] = 1;
-      REQUIRE(v[100] == 1);
-    });
-    REQUIRE(seen >= (8u << 20));
-  }
   SECTION("plan_request_t with num_obstacles = 2^31 - 1") {
-    pushgrasp::plan_request_t m{};
-    m.object.class_name = "SSL";
-    std::string b = encodeMsg(m);
-    putInt32BE(b, b.size() - 4, std::numeric_limits<std::int32_t>::max());  // the last field
-    int n = 0;
-    const std::size_t big = largestAllocation([&] { n = m.decode(b.data(), 0, static_cast<int>(b.size())); });
-    CHECK(n < 0);
-    CHECK(big < kSmall);
+    const Cost c = cost([] {
+      pushgrasp::plan_request_t m{};
+      m.object.class_name = "SSL";
+      std::string b = encodeMsg(m);
+      putInt32BE(b, b.size() - 4, std::numeric_limits<std::int32_t>::max());  // the last field
+      return m.decode(b.data(), 0, static_cast<int>(b.size())) < 0;
+    });
+    CHECK(c.exit == 0);
+    CHECK(c.peak_growth_kb < kSmallKb);
   }
   SECTION("reach_map_t with num_done_bytes = 2^31 - 1") {
-    pushgrasp::reach_map_t m{};
-    std::string b = encodeMsg(m);
-    putInt32BE(b, b.size() - 4, std::numeric_limits<std::int32_t>::max());
-    int n = 0;
-    const std::size_t big = largestAllocation([&] { n = m.decode(b.data(), 0, static_cast<int>(b.size())); });
-    CHECK(n < 0);
-    CHECK(big < kSmall);
+    const Cost c = cost([] {
+      pushgrasp::reach_map_t m{};
+      std::string b = encodeMsg(m);
+      putInt32BE(b, b.size() - 4, std::numeric_limits<std::int32_t>::max());
+      return m.decode(b.data(), 0, static_cast<int>(b.size())) < 0;
+    });
+    CHECK(c.exit == 0);
+    CHECK(c.peak_growth_kb < kSmallKb);
   }
-  SECTION("a .pgmap whose log event claims 2 GB of data") {
-    // an LCM log event: sync word, event number, timestamp, channel length, data length
-    std::string f;
-    const auto be = [&](std::uint64_t v, int bytes) {
-      for (int i = bytes - 1; i >= 0; --i) f.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
-    };
-    const std::string channel = "PUSHGRASP_REACH_MAP";
-    be(0xEDA1DA01, 4);
-    be(0, 8);
-    be(1, 8);
-    be(channel.size(), 4);
-    be(0x7ffffff0, 4);
-    f += channel;
-    f += std::string(64, '\0');
-    const fs::path p = scratch("huge.pgmap");
-    std::ofstream(p, std::ios::binary) << f;
-    std::size_t big = 0;
-    CHECK_THROWS_AS(big = largestAllocation([&] { (void)messaging::loadReachMap(p); }), std::invalid_argument);
-    big = g_largest;
-    CHECK(big < kSmall);
-    fs::remove(p);
+  SECTION("plan_t: 3 MB of zeros claiming an action per byte (cause 11)") {
+    const Cost c = cost([] {
+      pushgrasp::plan_t m{};
+      m.status = "solved";
+      m.mode = "push";
+      std::string b = encodeMsg(m);
+      const std::size_t at = b.size() - (4 + 4 + 4 + 4 + 6 * 8);  // num_actions of an empty plan
+      b += std::string(3u << 20, '\0');
+      putInt32BE(b, at, static_cast<std::int32_t>(3u << 20));
+      pushgrasp::plan_t d;
+      (void)d.decode(b.data(), 0, static_cast<int>(b.size()));
+      return d.actions.size() < 40000;  // at most the bytes over an action's ~110-byte encoding
+    });
+    CHECK(c.exit == 0);
+    CHECK(c.peak_growth_kb < kSmallKb);
   }
+}
+
+namespace {
+
+std::string logEvent(const std::string& channel, std::uint32_t claimed_bytes, std::size_t real_bytes) {
+  // an LCM log event: sync word, event number, timestamp, channel length, data length
+  std::string f;
+  const auto be = [&](std::uint64_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) f.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  be(0xEDA1DA01, 4);
+  be(0, 8);
+  be(1, 8);
+  be(channel.size(), 4);
+  be(claimed_bytes, 4);
+  f += channel;
+  f += std::string(real_bytes, '\0');
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("a log event claiming 2 GB is refused by every file loader before allocation (cause 1)", "[limits]") {
+  const fs::path dir = scratch("claims");
+  fs::create_directories(dir);
+  for (const std::uint32_t claim : {0x7ffffff0u, 0x7fffffffu}) {
+    std::ofstream(dir / "huge.pgmap", std::ios::binary) << logEvent("PUSHGRASP_REACH_MAP", claim, 64);
+    std::ofstream(dir / "huge.pgmodel", std::ios::binary) << logEvent("PUSHGRASP_MODEL", claim, 64);
+    std::ofstream(dir / "huge.pgplan", std::ios::binary) << logEvent("PUSHGRASP_PLAN", claim, 64);
+    std::ofstream(dir / "huge.lcmlog", std::ios::binary)
+        << logEvent("PUSHGRASP_ACTION_OUTCOME", 4, 4) << logEvent("PUSHGRASP_ACTION_OUTCOME", claim, 64);
+    INFO("claimed " << claim << " bytes");
+    const Cost map = cost([&] { return refuses([&] { (void)messaging::loadReachMap(dir / "huge.pgmap"); }); });
+    CHECK(map.exit == 0);
+    CHECK(map.peak_growth_kb < kSmallKb);
+    const Cost model = cost([&] { return refuses([&] { (void)messaging::loadPushModel(dir / "huge.pgmodel"); }); });
+    CHECK(model.exit == 0);
+    CHECK(model.peak_growth_kb < kSmallKb);
+    const Cost plan = cost([&] { return refuses([&] { (void)messaging::loadPlan(dir / "huge.pgplan"); }); });
+    CHECK(plan.exit == 0);
+    CHECK(plan.peak_growth_kb < kSmallKb);
+    // an experience file: read to its end, the damage counted, nothing allocated for the claim
+    const Cost exp = cost([&] {
+      messaging::LogReader r(dir / "huge.lcmlog");
+      messaging::LogEvent ev;
+      int n = 0;
+      while (r.next(ev) == messaging::LogReader::Next::Event) ++n;
+      return n == 1 && r.truncated();
+    });
+    CHECK(exp.exit == 0);
+    CHECK(exp.peak_growth_kb < kSmallKb);
+  }
+  // a device or a FIFO is no file: refused at once
+  const Cost zero = cost([] { return refuses([] { (void)messaging::loadReachMap("/dev/zero"); }); });
+  CHECK(zero.exit == 0);
+  fs::remove_all(dir);
 }
 
 namespace {
@@ -154,7 +255,7 @@ plan::PlanService& service() {
     params.time_limit_s = 0.05;
     params.max_targets = 20;
     auto* svc = new plan::PlanService(cfg, params);
-    svc->setMap(reachability::ReachMap::ubiquitous(12, 14, 3, 0.03, Eigen::Vector3d(0, 0, 0)));
+    svc->setMap(reachability::ReachMap::ubiquitous(10, 10, 6, 0.03, Eigen::Vector3d(0, 0, 0)));
     const core::ObjectSpec& o = cfg.object(core::classFromName("SSL"));
     svc->setModels(learning::PushModel(o.dims, cfg.table.D_m, 1.0), std::nullopt);
     return svc;
@@ -265,4 +366,109 @@ TEST_CASE("a URDF with thousands of links or a cycle is refused", "[limits]") {
   cyc += joint(0, 1, 2) + joint(1, 2, 3) + joint(2, 3, 1) + "</robot>";
   CHECK_THROWS_AS(kinematics::parseChain(cyc, "l0", "l3", {}, "cycle.urdf"), std::invalid_argument);
   CHECK_THROWS_AS(kinematics::parseChain(cyc, "l1", "l3", {}, "cycle.urdf"), std::invalid_argument);
+}
+
+namespace {
+
+/// A planner that answers every request with the same plan (a spoofed one, as anyone on the bus
+/// could send).
+class FixedPlanSource : public exec::PlanSource {
+ public:
+  explicit FixedPlanSource(planning::Plan p) : plan_(std::move(p)) {}
+  std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string&) override {
+    planning::Plan p = plan_;
+    p.request_id = request.request_id;
+    return p;
+  }
+
+ private:
+  planning::Plan plan_;
+};
+
+}  // namespace
+
+TEST_CASE("a spoofed plan cannot size the executor's work: poses off the table are refused (cause 13)", "[limits]") {
+  const core::Config cfg = core::loadConfig(PUSHGRASP_SOURCE_DIR "/config/pushgrasp.yaml");
+  const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
+  exec::TaskSpec task;
+  task.task_id = 1;
+  task.object = cfg.object(core::classFromName("SSL"));
+  task.start = {0.15, 0.15, 38};
+  task.goal = {0.10, 0.20, 38};
+  planning::Plan p;
+  p.status = planning::PlanStatus::Solved;
+  p.start = task.start;
+  p.goal = task.goal;
+  p.final_pose = task.goal;
+  planning::PlanAction a;
+  a.kind = planning::ActionKind::Grasp;
+  a.before = {-3e4, 0.15, 38};  // the grasp's carry would span 30 km of arm trajectory
+  a.expected = task.goal;
+  a.gripper_position_W = Eigen::Vector3d(0.15, 0.15, 0.02);
+  p.actions.push_back(a);
+  CHECK_THAT(planning::planOutsideTable(p, cfg.table), Catch::Contains("pose before (-3e+04, 0.15) m is off the"));
+  const Cost c = cost([&] {
+    FixedPlanSource source(p);
+    exec::KinematicArm arm(kinematics::loadRobot(cfg.robot_file, cfg.table));
+    exec::ExecEvents events;
+    events.trajectory = [](const pushgrasp::joint_trajectory_t&) {};
+    const exec::TaskResult r = exec::runTask(task, exec::ExecSettings{}, learner, cfg.table, source, events, &arm);
+    return !r.reached && r.message.find("refused the plan") != std::string::npos && r.actions == 0;
+  });
+  CHECK(c.exit == 0);
+  CHECK(c.peak_growth_kb < 256 << 10);  // the scene and the robot model; no trajectory of 30 km
+  // a plan of 10^4 + 1 actions is refused too
+  planning::Plan many = p;
+  many.actions.assign(planning::kMaxPlanActions + 1, p.actions[0]);
+  CHECK_THAT(planning::planOutsideTable(many, cfg.table), Catch::Contains("more than 10000"));
+  // a gripper far above the table, a push direction that is not unit
+  planning::Plan high = p;
+  high.actions[0].before = task.start;
+  high.actions[0].gripper_position_W.z() = 50;
+  CHECK_THAT(planning::planOutsideTable(high, cfg.table), Catch::Contains("gripper position"));
+  high.actions[0].gripper_position_W.z() = 0.02;
+  CHECK(planning::planOutsideTable(high, cfg.table).empty());
+}
+
+TEST_CASE("every shipped config file has no unknown key; a typo in any of them is refused with its path", "[limits][config]") {
+  const fs::path src = PUSHGRASP_SOURCE_DIR "/config";
+  const core::Config cfg = core::loadConfig(src / "pushgrasp.yaml");
+  CHECK_NOTHROW(kinematics::loadRobot(cfg.robot_file, cfg.table));
+  CHECK_NOTHROW(planning::loadPlannerParams(cfg.planner_file));
+  CHECK_NOTHROW(physics::loadLearnerConfig(cfg.learner_file));
+  CHECK_NOTHROW(exec::loadExecSettings(src / "executor.yaml"));
+  CHECK_NOTHROW(kinematics::loadRobot(PUSHGRASP_SOURCE_DIR "/tests/data/test_arm_robot.yaml", cfg.table));
+  // a typo in each: the message names the file and the dotted key
+  const fs::path dir = scratch("typos");
+  fs::create_directories(dir);
+  const auto typo = [&](const std::string& file, const std::string& from, const std::string& to) {
+    std::ifstream in(src / file);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const std::size_t k = text.find(from);
+    REQUIRE(k != std::string::npos);
+    text.replace(k, from.size(), to);
+    std::ofstream(dir / file) << text;
+    return dir / file;
+  };
+  const auto error = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  const fs::path robot = typo("robot.yaml", "    center_rounds:", "    center_round:");
+  CHECK(error([&] { kinematics::loadRobot(robot, cfg.table); }) ==
+        robot.string() + ": robot.reach.center_round: unknown key (did you mean 'center_rounds'?)");
+  // a typo of a required key is named as the unknown key it is
+  CHECK(error([&] { kinematics::loadRobot(typo("robot.yaml", "    restarts: 1 ", "    restrats: 1 "), cfg.table); }) ==
+        robot.string() + ": robot.reach.restrats: unknown key (did you mean 'restarts'?)");
+  CHECK(error([&] { planning::loadPlannerParams(typo("planner.yaml", "  max_fail:", "  max_fial:")); }) ==
+        (dir / "planner.yaml").string() + ": planner.max_fial: unknown key (did you mean 'max_fail'?)");
+  CHECK(error([&] { physics::loadLearnerConfig(typo("learner.yaml", "    settle_steps:", "    settle_step:")); }) ==
+        (dir / "learner.yaml").string() + ": learner.push.settle_step: unknown key (did you mean 'settle_steps'?)");
+  CHECK(error([&] { exec::loadExecSettings(typo("executor.yaml", "  max_replans:", "  max_replan:")); }) ==
+        (dir / "executor.yaml").string() + ": executor.max_replan: unknown key (did you mean 'max_replans'?)");
+  fs::remove_all(dir);
 }

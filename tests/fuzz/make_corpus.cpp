@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   const core::ObjectSpec& o = cfg.object(core::classFromName("SSL"));
 
   // map: small, ubiquitous, one shard
-  reachability::ReachMap map = reachability::ReachMap::ubiquitous(12, 14, 3, 0.03, Eigen::Vector3d(0, 0, 0));
+  reachability::ReachMap map = reachability::ReachMap::ubiquitous(10, 10, 6, 0.03, Eigen::Vector3d(0, 0, 0));  // the table's grid
   map.provenance.robot = "ubiquitous";
   messaging::saveReachMap(out / "pgmap" / "ubiquitous.pgmap", map);
   writeMsg(out / "msg_reach_map", "ubiquitous", messaging::toMsg(map));

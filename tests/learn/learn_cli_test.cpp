@@ -2,6 +2,9 @@
 // shards + merge = one run, same seed = same counts, errors exit 2.
 
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
+
+#include "pushgrasp/action_outcome_t.hpp"
 
 #include "pushgrasp/core/util.hpp"
 
@@ -102,6 +105,61 @@ TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
     CHECK(sameCounts(b, messaging::loadPushModel(path("merged.pgmodel"))));
     const auto other = messaging::loadPushModel(path("s0.pgmodel"));
     CHECK_FALSE(sameCounts(b, other));
+    // a model is never added to itself, nor a shard twice, nor half a set called complete
+    for (const std::string& bad : {path("s0.pgmodel") + " " + path("s0.pgmodel"),
+                                   path("s0.pgmodel") + " " + path("s1.pgmodel") + " " + path("s1.pgmodel"),
+                                   path("s0.pgmodel")}) {
+      const auto m = run("merge --out " + path("bad.pgmodel") + " " + bad);
+      INFO(bad << ": " << m.err);
+      CHECK(m.code == 2);
+      CHECK(m.err.rfind("error: merge: ", 0) == 0);
+    }
+    fs::copy_file(path("t1.pgmodel"), path("t1-copy.pgmodel"), fs::copy_options::overwrite_existing);
+    const auto copy = run("merge --out " + path("bad.pgmodel") + " " + path("t1.pgmodel") + " " + path("t1-copy.pgmodel"));
+    CHECK(copy.code == 2);
+    CHECK(copy.err.find("are the same model") != std::string::npos);
+    CHECK_FALSE(fs::exists(path("bad.pgmodel")));
+  }
+  SECTION("an experience file with a damaged header or a cut-short last entry: every loss is counted") {
+    // 14 outcomes of one pushable part, written as the executor writes them
+    const auto base = messaging::loadPushModel(path("ssl-bullet.pgmodel"));
+    int part = 0;
+    while (!base.pushable(0, part)) ++part;
+    std::string log;
+    std::vector<std::size_t> starts;
+    for (int i = 0; i < 14; ++i) {
+      pushgrasp::action_outcome_t o{};
+      o.task_id = 1;
+      o.action_index = i;
+      o.class_name = "SSL";
+      o.dims[0] = 0.03;
+      o.dims[1] = 0.03;
+      o.dims[2] = 0.10;
+      o.part = static_cast<std::int16_t>(part);
+      o.cell = 4;
+      std::string data(static_cast<std::size_t>(o.getEncodedSize()), '\0');
+      o.encode(data.data(), 0, static_cast<int>(data.size()));
+      messaging::LogEvent ev;
+      ev.eventnum = i;
+      ev.channel = "PUSHGRASP_ACTION_OUTCOME";
+      ev.data = data;
+      starts.push_back(log.size());
+      log += messaging::encodeLogEvent(ev);
+    }
+    std::string flipped = log;
+    flipped[starts[1]] ^= 0x01;  // one bit of entry 2's sync word
+    core::writeFileAtomic(kDir / "flip.lcmlog", flipped);
+    const auto f = run("experience " + path("flip.lcmlog") + " --model " + path("ssl-bullet.pgmodel") + " --out " +
+                       path("exp.pgmodel"));
+    INFO(f.err);
+    CHECK(f.code == 0);
+    CHECK(f.out.find("13 outcomes learned, 1 skipped") != std::string::npos);
+    CHECK(f.out.find("1 corrupt stretch(es)") != std::string::npos);
+    core::writeFileAtomic(kDir / "cut.lcmlog", log.substr(0, log.size() - 5));
+    const auto c = run("experience " + path("cut.lcmlog") + " --model " + path("ssl-bullet.pgmodel") + " --out " +
+                       path("exp.pgmodel"));
+    CHECK(c.out.find("13 outcomes learned, 1 skipped") != std::string::npos);
+    CHECK(c.out.find("the last entry cut short") != std::string::npos);
   }
 }
 
@@ -147,7 +205,9 @@ TEST_CASE("learn grasp writes a grasp model", "[cli]") {
 
 TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
   for (const std::string args : {"push --class XYZ --trials 1", "push --trials 1", "push --class SSL --engine havok",
-                                 "push --class SSL --shard 2/2", "info /nonexistent.pgmodel", "frobnicate"}) {
+                                 "push --class SSL --shard 2/2", "info /nonexistent.pgmodel", "frobnicate",
+                                 "push --class SSL --trials 1 --seed -1", "push --class SSL --trials 1 --seed 1e23",
+                                 "push --class SSL --trials 1 --threads -5", "push --class SSL --config /dev/zero"}) {
     const auto r = run(args);
     INFO(args << ": " << r.err);
     CHECK(r.code == 2);

@@ -92,9 +92,48 @@ def pose(text):
     return p
 
 
+def check_lcm_url(url):
+    """The project's one LCM URL rule (libs/messaging checkLcmUrl; both are tested against
+    tests/data/lcm_urls.txt). Returns the URL to use; raises ValueError naming the reason."""
+    def refuse(why):
+        raise ValueError(f"LCM URL '{url}': {why}")
+    if url.startswith("memq://") or url.startswith("file://"):
+        return url
+    if not url.startswith("udpm://"):
+        refuse("use udpm://ADDR:PORT?ttl=0, memq:// or file://")
+    rest = url[len("udpm://"):]
+    where, sep, query = rest.partition("?")
+    if any(c not in "0123456789.:" for c in where):
+        refuse(f"expected udpm://ADDR:PORT with a numeric address, got '{where}'")
+    if not sep:
+        return url + "?ttl=0"
+    keys = set()
+    has_ttl = False
+    for opt in query.split("&"):
+        key, eq, value = opt.partition("=")
+        if not eq or not key or "=" in value:
+            refuse(f"option '{opt}' is not KEY=VALUE")
+        if key in keys:
+            refuse(f"option '{key}' given twice")
+        keys.add(key)
+        digits = value != "" and all(c in "0123456789" for c in value)
+        if key == "ttl":
+            if value != "0":
+                refuse(f"ttl={value} would leave this host; pushgrasp only uses ttl=0")
+            has_ttl = True
+        elif key == "recv_buf_size":
+            if not digits or len(value) > 10:
+                refuse(f"recv_buf_size={value} is not a byte count")
+        else:
+            refuse(f"unknown option '{key}' (ttl, recv_buf_size)")
+    return url if has_ttl else url + "&ttl=0"
+
+
 def connect(url):
-    if url.startswith("udpm://") and "ttl=0" not in url:
-        fail(f"LCM URL '{url}' must keep ttl=0")
+    try:
+        url = check_lcm_url(url)
+    except ValueError as e:
+        fail(str(e))
     return lcm.LCM(url)
 
 

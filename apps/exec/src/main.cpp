@@ -14,6 +14,7 @@
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/task_claims.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/task_t.hpp"
 
@@ -22,6 +23,8 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -78,6 +81,7 @@ fs::path executorFile(const core::Config& cfg) { return cfg.file.parent_path() /
 exec::ExecSettings loadSettings(const core::Config& cfg) {
   exec::ExecSettings s = fs::exists(executorFile(cfg)) ? exec::loadExecSettings(executorFile(cfg)) : exec::ExecSettings{};
   s.push_length_m = cfg.table.push_length_m;
+  s.table = cfg.table;
   return s;
 }
 
@@ -106,6 +110,8 @@ LocalModels loadLocal(const core::Config& cfg, const std::string& map_file, cons
   const fs::path mp = map_file.empty() ? cfg.map_file : fs::path(map_file);
   if (!fs::exists(mp)) throw std::invalid_argument("no map at " + mp.string() + " (make it with: pushgrasp-reach build)");
   m.map = messaging::loadReachMap(mp);
+  if (const std::string bad = reachability::gridMismatch(m.map, cfg.table); !bad.empty())
+    throw std::invalid_argument(mp.string() + ": " + bad);
   const fs::path mf = model_file.empty() ? cfg.model_dir / (core::className(cls) + ".pgmodel") : fs::path(model_file);
   if (!fs::exists(mf))
     throw std::invalid_argument("no model at " + mf.string() + " (make it with: pushgrasp-learn all)");
@@ -141,18 +147,69 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
   messaging::Heartbeat heartbeat(bus, "pushgrasp-exec");
   messaging::installStopHandlers();
 
-  std::deque<exec::TaskSpec> queue;
-  std::set<std::int64_t> seen_tasks;  // a task sent twice (UDP can drop, clients resend) runs once
+  // tasks wait here until their claim window has passed (one executor per task id on a bus)
+  struct Queued {
+    exec::TaskSpec task;
+    std::chrono::steady_clock::time_point ready;
+  };
+  std::deque<Queued> queue;
+  messaging::TaskClaims claims(messaging::executorId());
+  const auto refuse = [&](std::int64_t task_id, const std::string& why) {
+    pushgrasp::exec_status_t s{};
+    s.utime = messaging::nowUtime();
+    s.task_id = task_id;
+    s.state = "failed";
+    s.message = why;
+    s.executor = claims.me();
+    bus.publish(messaging::kChannelExecStatus, s);
+    spdlog::warn("task {} refused: {}", task_id, why);
+  };
   bus.subscribe<pushgrasp::task_t>(messaging::kChannelTask, [&](const pushgrasp::task_t& m) {
-    if (seen_tasks.count(m.task_id)) return;
-    exec::TaskSpec t = exec::taskFromMsg(m);
-    if (m.engine.empty()) t.engine = physics::engineFromName(c.engine);
-    checkOnTable(cfg.table, t.start, "start");
-    checkOnTable(cfg.table, t.goal, "goal");
+    // a task sent twice (UDP can drop, clients resend) runs once; a holder re-asserts its claim
+    const std::string holder = claims.holder(m.task_id);
+    if (holder == claims.me()) {
+      bus.publish(messaging::kChannelExecStatus, claims.claimMsg(m.task_id));
+      return;
+    }
+    if (!holder.empty()) {
+      bus.publish(messaging::kChannelExecStatus, claims.takenMsg(m.task_id));
+      return;
+    }
+    if (queue.size() >= exec::kMaxQueuedTasks) {
+      refuse(m.task_id, "executor busy: " + std::to_string(queue.size()) + " tasks are waiting");
+      return;
+    }
+    exec::TaskSpec t;
+    try {
+      t = exec::taskFromMsg(m);
+      if (m.engine.empty()) t.engine = physics::engineFromName(c.engine);
+      checkOnTable(cfg.table, t.start, "start");
+      checkOnTable(cfg.table, t.goal, "goal");
+    } catch (const std::invalid_argument& e) {
+      refuse(m.task_id, std::string("refused: ") + e.what());  // the sender sees why
+      throw;                                                    // and the bus counts it
+    }
+    claims.task(t.task_id, messaging::nowUtime());
     spdlog::info("task {} queued: ({:.3f}, {:.3f}, {}) -> ({:.3f}, {:.3f}, {})", t.task_id, t.start.x, t.start.y,
                  t.start.ori, t.goal.x, t.goal.y, t.goal.ori);
-    seen_tasks.insert(t.task_id);
-    queue.push_back(std::move(t));
+    bus.publish(messaging::kChannelExecStatus, claims.claimMsg(t.task_id));
+    queue.push_back({std::move(t), std::chrono::steady_clock::now() + messaging::kClaimWindow});
+  });
+  bus.subscribe<pushgrasp::exec_status_t>(messaging::kChannelExecStatus, [&](const pushgrasp::exec_status_t& s) {
+    if (s.state != "claimed" || s.executor.empty()) return;
+    switch (claims.heard(s.task_id, {s.utime, s.executor})) {
+      case messaging::TaskClaims::OnClaim::Lost: {
+        const auto it = std::find_if(queue.begin(), queue.end(), [&](const Queued& q) { return q.task.task_id == s.task_id; });
+        if (it != queue.end()) queue.erase(it);
+        bus.publish(messaging::kChannelExecStatus, claims.takenMsg(s.task_id));
+        spdlog::info("task {} taken by {}", s.task_id, s.executor);
+        break;
+      }
+      case messaging::TaskClaims::OnClaim::Reassert:
+        bus.publish(messaging::kChannelExecStatus, claims.claimMsg(s.task_id));
+        break;
+      case messaging::TaskClaims::OnClaim::Nothing: break;
+    }
   });
   std::int64_t current_task = 0;
   exec::LcmPlanSource planner(bus, heartbeat, settings.plan_timeout_s, settings.plan_retries,
@@ -162,10 +219,13 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
                                 s.task_id = current_task;
                                 s.state = "planning";
                                 s.message = msg;
+                                s.executor = claims.me();
                                 bus.publish(messaging::kChannelExecStatus, s);
                               });
   exec::ExecEvents events;
-  events.status = [&](const pushgrasp::exec_status_t& s) {
+  events.status = [&](const pushgrasp::exec_status_t& status) {
+    pushgrasp::exec_status_t s = status;
+    s.executor = claims.me();
     bus.publish(messaging::kChannelExecStatus, s);
     heartbeat.tick("busy");
     spdlog::info("task {}: {} - {}", s.task_id, s.state, s.message);
@@ -185,9 +245,10 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
   while (!messaging::stopRequested()) {
     heartbeat.tick("idle");
     bus.handle(100);
-    while (!queue.empty() && !messaging::stopRequested()) {
-      const exec::TaskSpec t = queue.front();
+    while (!queue.empty() && !messaging::stopRequested() && queue.front().ready <= std::chrono::steady_clock::now()) {
+      const exec::TaskSpec t = queue.front().task;
       queue.pop_front();
+      if (!claims.mine(t.task_id)) continue;  // an earlier claim was heard meanwhile
       current_task = t.task_id;
       try {
         exec::runTask(t, settings, *ws.world, planner, events, arm.get(), ws.motions.get());
@@ -198,6 +259,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
         s.task_id = t.task_id;
         s.state = "failed";
         s.message = e.what();
+        s.executor = claims.me();
         bus.publish(messaging::kChannelExecStatus, s);
       }
     }
@@ -395,7 +457,7 @@ int main(int argc, char** argv) {
     r->add_option("--dims", ra.dims, "object sides in metres a,b,c (instead of --object)");
     r->add_option("--mode", ra.mode, "push, grasp or mixed")->capture_default_str();
     r->add_option("--rule", ra.rule, "planner action rule: paper or ours")->capture_default_str();
-    r->add_option("--seed", ra.seed, "seed of planning, sensing and simulation")->capture_default_str();
+    r->add_option("--seed", ra.seed, "seed of planning, sensing and simulation")->check(core::seedProblem)->capture_default_str();
     r->add_flag("--no-replan", ra.no_replan, "execute the first plan open-loop");
     r->add_flag("--local", ra.local, "plan in this process (map and model files) instead of over LCM");
     r->add_option("--map", ra.map, "reach map for --local (default: config's map_file)");
@@ -409,7 +471,7 @@ int main(int argc, char** argv) {
     b->add_option("--random", ba.random, "random lying-box tasks")->capture_default_str()->check(CLI::Range(0, 100000));
     b->add_option("--map", ba.map, "reach map (default: config's map_file)");
     b->add_option("--model", ba.model, "SSL model (default: <model_dir>/SSL.pgmodel)");
-    b->add_option("--seed", ba.seed, "seed")->capture_default_str();
+    b->add_option("--seed", ba.seed, "seed")->check(core::seedProblem)->capture_default_str();
     b->add_flag("--json", ba.json, "print JSON");
     b->add_option("--mode", ba.modes, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
     b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason");

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     solve->add_option("--start", start, "start pose X,Y,ORI")->required();
     solve->add_option("--goal", goal, "goal pose X,Y,ORI")->required();
     solve->add_option("--mode", mode, "push | grasp | mixed")->default_str("push");
-    solve->add_option("--seed", seed, "random seed (same seed, same plan)")->default_str("0");
+    solve->add_option("--seed", seed, "random seed (same seed, same plan)")->check(core::seedProblem)->default_str("0");
     solve->add_option("--out", out, "write the plan as an LCM log file (.pgplan)");
     solve->add_flag("--json", json, "print the plan as JSON");
     solve->footer(
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
         ->default_str("200")->check(CLI::Range(1, 1000000));
     bench->add_option("--maps", maps, "comma-separated: icub (the --map file) and/or ubiquitous")
         ->default_str("icub,ubiquitous");
-    bench->add_option("--seed", bo.seed, "base seed (run i uses seed*1000003+i)")->default_str("0");
+    bench->add_option("--seed", bo.seed, "base seed (run i uses seed*1000003+i)")->check(core::seedProblem)->default_str("0");
     bench->add_flag("--no-ompl", no_ompl, "skip the OMPL control::RRT baseline");
     bench->add_flag("--json", bjson, "print {\"results\": [...]} as JSON");
     bench->footer(
@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
       const core::Config cfg = core::loadConfig(serve_config.empty() ? core::defaultConfigPath() : std::filesystem::path(serve_config));
       const auto planner_yaml = core::ConfigReader::load(cfg.planner_file);
       const planning::PlannerParams params = planning::loadPlannerParams(planner_yaml);
+      planner_yaml.checkAllRead();
       const auto obstacles = planner_yaml.has("planner") ? planning::loadObstacles(planner_yaml.child("planner"))
                                                          : std::vector<planning::Obstacle>{};
       std::vector<std::filesystem::path> models(serve_models.begin(), serve_models.end());

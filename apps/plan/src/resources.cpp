@@ -87,6 +87,7 @@ Resources loadResources(const Sources& s) {
   r.config = core::loadConfig(s.config_file);
   const auto planner_yaml = core::ConfigReader::load(r.config.planner_file);
   r.params = planning::loadPlannerParams(planner_yaml);
+  planner_yaml.checkAllRead();
   r.obstacles = planning::loadObstacles(planner_yaml.child("planner"));
   for (const auto& kv : s.set) {
     const auto eq = kv.find('=');
@@ -112,6 +113,8 @@ Resources loadResources(const Sources& s) {
   } else {
     const std::filesystem::path file = s.map.empty() ? r.config.map_file : std::filesystem::path(s.map);
     r.map = std::make_shared<reachability::ReachMap>(loadMapFile(file));
+    if (const std::string bad = reachability::gridMismatch(*r.map, r.config.table); !bad.empty())
+      throw std::invalid_argument(file.string() + ": " + bad);
     r.map_name = file.string();
   }
   // the models

@@ -24,6 +24,8 @@ PlanService::PlanService(core::Config config, planning::PlannerParams params,
     : config_(std::move(config)), params_(params), obstacles_(std::move(obstacles)) {}
 
 void PlanService::setMap(reachability::ReachMap map) {
+  if (const std::string bad = reachability::gridMismatch(map, config_.table); !bad.empty())
+    throw std::invalid_argument(bad);  // the old map is kept
   map_ = std::move(map);
   planners_.clear();
 }
@@ -116,7 +118,12 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
   if (!map_file.empty()) {
     if (!fs::exists(map_file))
       throw std::invalid_argument("no map at " + map_file.string() + " (make it with: pushgrasp-reach build)");
-    service.setMap(messaging::loadReachMap(map_file));
+    reachability::ReachMap map = messaging::loadReachMap(map_file);
+    try {
+      service.setMap(std::move(map));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(map_file.string() + ": " + e.what());
+    }
   }
   for (const fs::path& f : model_files) {
     std::optional<learning::GraspModel> grasp;

@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     plan_cmd->add_flag("--arm", arm, "draw the arm (IK of each action's gripper pose) with its tool frame");
     plan_cmd->add_option("--arm-action", arm_action, "with --arm: only at this action (1-based; 0 = every action)")
         ->check(CLI::NonNegativeNumber)->capture_default_str();
-    plan_cmd->add_option("--seed", seed, "with --arm: seed of the IK restarts (same seed, same image)")
+    plan_cmd->add_option("--seed", seed, "with --arm: seed of the IK restarts (same seed, same image)")->check(core::seedProblem)
         ->capture_default_str();
     plan_cmd->add_option("--out", common.out, "output folder")->required();
     plan_cmd->footer("Writes plan_<request>.png (page), plan_<request>_perspective.png and plan_<request>_top.png.\n"

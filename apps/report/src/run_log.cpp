@@ -2,6 +2,7 @@
 
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
 
 #include "pushgrasp/exec_status_t.hpp"
 #include "pushgrasp/object_state_t.hpp"
@@ -9,9 +10,6 @@
 #include "pushgrasp/plan_t.hpp"
 #include "pushgrasp/task_t.hpp"
 
-#include <lcm/lcm-cpp.hpp>
-
-#include <fstream>
 #include <stdexcept>
 
 namespace pushgrasp::report {
@@ -19,8 +17,8 @@ namespace pushgrasp::report {
 namespace {
 
 template <class Msg>
-bool decode(const lcm::LogEvent& ev, Msg& m) {
-  return m.decode(ev.data, 0, ev.datalen) >= 0;
+bool decode(const messaging::LogEvent& ev, Msg& m) {
+  return m.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) >= 0;
 }
 
 LoggedTask& taskFor(RunLog& log, std::int64_t id) {
@@ -34,24 +32,21 @@ LoggedTask& taskFor(RunLog& log, std::int64_t id) {
 }  // namespace
 
 RunLog readRunLog(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw std::invalid_argument("cannot read " + file.string() + ": no such file");
+  constexpr std::uint64_t kMaxLogBytes = 4ull << 30;
   {
     // an LCM log starts with the sync word 0xEDA1DA01
-    std::ifstream f(file, std::ios::binary);
     unsigned char magic[4] = {0, 0, 0, 0};
-    f.read(reinterpret_cast<char*>(magic), 4);
-    if (!f || magic[0] != 0xED || magic[1] != 0xA1 || magic[2] != 0xDA || magic[3] != 0x01)
+    const core::ReadableFile f(file, kMaxLogBytes);  // a regular file of known size
+    if (f.readAt(0, reinterpret_cast<char*>(magic), 4) != 4 || magic[0] != 0xED || magic[1] != 0xA1 ||
+        magic[2] != 0xDA || magic[3] != 0x01)
       throw std::invalid_argument(file.string() + ": not an LCM log");
   }
-  lcm::LogFile lf(file.string(), "r");
-  if (!lf.good()) throw std::invalid_argument(file.string() + ": cannot open");
+  messaging::LogReader lf(file, kMaxLogBytes);  // every claimed length checked before it is used
   RunLog log;
   using namespace messaging;
-  for (const lcm::LogEvent* ev = lf.readNextEvent(); ev; ev = lf.readNextEvent()) {
+  messaging::LogEvent event;
+  for (const messaging::LogEvent* ev = &event; lf.next(event) == messaging::LogReader::Next::Event;) {
     ++log.events;
-    if (!ev->data || ev->datalen < 0) continue;
     const std::string& ch = ev->channel;
     try {
       if (ch == kChannelTask) {
@@ -104,10 +99,11 @@ RunLog readRunLog(const std::filesystem::path& file) {
         s.planned_probability = m.planned_probability;
         taskFor(log, m.task_id).last_status = s;
       }
-    } catch (const std::invalid_argument&) {
+    } catch (const std::exception&) {  // lcm-gen throws std::length_error for a corrupt string
       ++log.undecodable;  // a message that does not decode or convert: skipped
     }
   }
+  log.undecodable += lf.damaged() + (lf.truncated() ? 1 : 0);  // damaged stretches, a cut-short tail
   return log;
 }
 

@@ -3,6 +3,8 @@
 
 #include "pushgrasp/core/config.hpp"
 
+#include "pushgrasp/core/util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -20,22 +22,27 @@ namespace pushgrasp::core {
 
 namespace {
 
-// flow-style text of a node: scalars as written, [a, b] and {k: v}
+// flow-style text of a node: scalars as written, [a, b] and {k: v}; stops once the text is long
+// enough for a message (an alias bomb is never expanded here)
 void render(const YAML::Node& n, std::string& out) {
-  if (!n.IsDefined() || n.IsNull()) return;
+  if (!n.IsDefined() || n.IsNull() || out.size() > 100) return;
   if (n.IsScalar()) {
     out += n.Scalar();
   } else if (n.IsSequence()) {
     out += '[';
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      if (i > 0) out += ", ";
-      render(n[i], out);
+    bool first = true;
+    for (const auto& e : n) {
+      if (out.size() > 100) break;
+      if (!first) out += ", ";
+      first = false;
+      render(e, out);
     }
     out += ']';
   } else if (n.IsMap()) {
     out += '{';
     bool first = true;
     for (const auto& kv : n) {
+      if (out.size() > 100) break;
       if (!first) out += ", ";
       first = false;
       render(kv.first, out);
@@ -70,58 +77,161 @@ bool scalarNumber(const YAML::Node& n, double& out) {
   return true;
 }
 
+std::string joinKey(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// the document's shape: every key a plain scalar, no key twice in a map, at most
+// kMaxConfigNodes nodes with aliases expanded (the walk stops at the limit)
+void checkTree(const YAML::Node& n, const std::string& path, const std::string& name, std::size_t& budget) {
+  if (budget == 0) {
+    throw std::invalid_argument(name + ": " + (path.empty() ? std::string("the document") : path) +
+                                ": more than " + std::to_string(kMaxConfigNodes) +
+                                " YAML nodes with aliases expanded (an alias bomb?)");
+  }
+  --budget;
+  if (n.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& kv : n) {
+      const std::string line = std::to_string(kv.first.Mark().line + 1);
+      if (!kv.first.IsScalar()) {
+        throw std::invalid_argument(name + ":" + line + ": " + (path.empty() ? "the document" : path) +
+                                    ": a key must be a plain name");
+      }
+      const std::string p = joinKey(path, kv.first.Scalar());
+      if (!keys.insert(kv.first.Scalar()).second) throw std::invalid_argument(name + ":" + line + ": " + p + ": duplicate key");
+      checkTree(kv.second, p, name, budget);
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& e : n) checkTree(e, path + "[" + std::to_string(i++) + "]", name, budget);
+  }
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
 }  // namespace
 
 // --- ConfigReader ----------------------------------------------------------------------------
 
-ConfigReader::ConfigReader(YAML::Node node, std::filesystem::path file, std::string prefix)
-    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {}
+struct ConfigReader::Seen {
+  std::set<std::string> read;     // dotted paths of the keys an accessor read (or found with has)
+  std::set<std::string> entered;  // sections opened with child() / list(), and list elements
+  std::set<std::string> asked;    // every key asked for, present or not (for suggestions)
+};
+
+ConfigReader::ConfigReader(YAML::Node node, std::filesystem::path file, std::string prefix,
+                           std::shared_ptr<Seen> seen)
+    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)), seen_(std::move(seen)) {}
 
 ConfigReader ConfigReader::load(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::error_code ec;
-  if (!in || std::filesystem::is_directory(file, ec)) {
-    const bool exists = std::filesystem::exists(file, ec);
-    throw std::invalid_argument("cannot read " + file.string() + ": " +
-                                (exists ? "not a readable file" : "no such file"));
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), file.string());
+  // a regular file of bounded size (no device, FIFO or folder; nothing read without limit)
+  return parse(readFile(file, kMaxConfigBytes), file.string());
 }
 
 ConfigReader ConfigReader::parse(const std::string& text, const std::string& name) {
+  if (text.size() > kMaxConfigBytes) {
+    throw std::invalid_argument(name + ": " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                                std::to_string(kMaxConfigBytes));
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw std::invalid_argument(name + ":" + std::to_string(e.mark.line + 1) + ":" +
                                 std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(name + ": malformed YAML: " + e.msg);
   }
+  std::size_t budget = kMaxConfigNodes;
+  checkTree(root, "", name, budget);
   if (root.IsNull()) {
     root = YAML::Node(YAML::NodeType::Map);
   } else if (!root.IsMap()) {
     throw std::invalid_argument(name + ": expected a YAML map at the top level, got '" +
                                 valueText(root) + "'");
   }
-  return ConfigReader(root, std::filesystem::path(name), "");
+  return ConfigReader(root, std::filesystem::path(name), "", std::make_shared<Seen>());
 }
 
+std::string ConfigReader::full(const std::string& key) const { return joinKey(prefix_, key); }
+
 YAML::Node ConfigReader::get(const std::string& key) const {
-  if (!has(key)) fail(key, "missing required key");
+  if (!has(key)) {
+    // a required key that is missing beside a near one no loader read: that one is the typo
+    if (node_.IsMap()) {
+      for (const auto& kv : node_) {
+        const std::string k = kv.first.Scalar();
+        const std::size_t d = editDistance(k, key);
+        if (k != key && d <= 2 && 3 * d <= key.size() && !seen_->read.count(full(k)))
+          throw std::invalid_argument(file_.string() + ": " + full(k) + ": unknown key (did you mean '" + key + "'?)");
+      }
+    }
+    fail(key, "missing required key");
+  }
   return node_[key];
 }
 
 bool ConfigReader::has(const std::string& key) const {
+  seen_->asked.insert(full(key));
   if (!node_.IsMap()) return false;
   const YAML::Node& n = node_;
-  return n[key].IsDefined();
+  if (!n[key].IsDefined()) return false;
+  seen_->read.insert(full(key));
+  return true;
+}
+
+void ConfigReader::checkAllRead() const { checkNode(node_, prefix_); }
+
+void ConfigReader::checkNode(const YAML::Node& n, const std::string& path) const {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      const std::string p = joinKey(path, key);
+      if (!seen_->read.count(p)) {
+        // the nearest key this loader knows at the same place
+        const std::string base = path.empty() ? "" : path + ".";
+        std::string best;
+        std::size_t best_d = 3;
+        for (auto it = seen_->asked.lower_bound(base); it != seen_->asked.end() && it->rfind(base, 0) == 0; ++it) {
+          const std::string name = it->substr(base.size());
+          if (name.find_first_of(".[") != std::string::npos) continue;
+          const std::size_t d = editDistance(name, key);
+          if (d < best_d) {
+            best_d = d;
+            best = name;
+          }
+        }
+        throw std::invalid_argument(file_.string() + ": " + p + ": unknown key" +
+                                    (best.empty() ? std::string() : " (did you mean '" + best + "'?)"));
+      }
+      if (seen_->entered.count(p)) checkNode(kv.second, p);
+    }
+  } else if (n.IsSequence()) {
+    std::size_t i = 0;
+    for (const auto& e : n) {
+      const std::string p = path + "[" + std::to_string(i++) + "]";
+      if (seen_->entered.count(p)) checkNode(e, p);
+    }
+  }
 }
 
 void ConfigReader::fail(const std::string& key, const std::string& what) const {
-  const std::string full = prefix_.empty() ? key : prefix_ + "." + key;
-  std::string msg = file_.string() + ": " + full + ": " + what;
-  if (has(key)) {
+  std::string msg = file_.string() + ": " + full(key) + ": " + what;
+  if (node_.IsMap() && node_[key].IsDefined()) {
     const YAML::Node& n = node_;
     msg += ", got '" + valueText(n[key]) + "'";
   }
@@ -131,21 +241,24 @@ void ConfigReader::fail(const std::string& key, const std::string& what) const {
 ConfigReader ConfigReader::child(const std::string& key) const {
   const YAML::Node n = get(key);
   if (!n.IsMap()) fail(key, "expected a map");
-  return ConfigReader(n, file_, prefix_.empty() ? key : prefix_ + "." + key);
+  seen_->entered.insert(full(key));
+  return ConfigReader(n, file_, full(key), seen_);
 }
 
 std::vector<ConfigReader> ConfigReader::list(const std::string& key) const {
   const YAML::Node n = get(key);
   if (!n.IsSequence()) fail(key, "expected a list of maps");
-  const std::string base = prefix_.empty() ? key : prefix_ + "." + key;
+  const std::string base = full(key);
+  seen_->entered.insert(base);
   std::vector<ConfigReader> out;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const std::string p = base + "[" + std::to_string(i) + "]";
-    if (!n[i].IsMap()) {
-      throw std::invalid_argument(file_.string() + ": " + p + ": expected a map, got '" +
-                                  valueText(n[i]) + "'");
+  std::size_t i = 0;
+  for (const auto& e : n) {
+    const std::string p = base + "[" + std::to_string(i++) + "]";
+    if (!e.IsMap()) {
+      throw std::invalid_argument(file_.string() + ": " + p + ": expected a map, got '" + valueText(e) + "'");
     }
-    out.push_back(ConfigReader(n[i], file_, p));
+    seen_->entered.insert(p);
+    out.push_back(ConfigReader(e, file_, p, seen_));
   }
   return out;
 }
@@ -251,13 +364,19 @@ std::filesystem::path defaultConfigPath() {
 TableConfig loadTableConfig(const ConfigReader& r) {
   const ConfigReader t = r.child("table");
   TableConfig c;
-  c.size_x_m = t.positive("size_x_m");
-  c.size_y_m = t.positive("size_y_m");
-  c.thickness_m = t.positive("thickness_m");
-  c.max_height_m = t.positive("max_height_m");
-  c.cell_size_m = t.positive("cell_size_m");
-  c.push_length_m = t.positive("push_length_m");
-  c.D_m = t.positive("D_m");
+  // upper bounds: a table top a robot arm can serve, cells no finer than 5 mm
+  const auto bounded = [&t](const char* key, double lo, double hi) {
+    const double v = t.positive(key);
+    if (v < lo || v > hi) t.fail(key, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "]");
+    return v;
+  };
+  c.size_x_m = bounded("size_x_m", 0.01, kMaxTableSizeM);
+  c.size_y_m = bounded("size_y_m", 0.01, kMaxTableSizeM);
+  c.thickness_m = bounded("thickness_m", 1e-3, 1.0);
+  c.max_height_m = bounded("max_height_m", 1e-3, 3.0);
+  c.cell_size_m = bounded("cell_size_m", kMinCellSizeM, 1.0);
+  c.push_length_m = bounded("push_length_m", 1e-3, 1.0);
+  c.D_m = bounded("D_m", 1e-3, 1.0);
   // cross-field checks
   if (c.cell_size_m > std::min(c.size_x_m, c.size_y_m)) {
     t.fail("cell_size_m", "must not exceed the table size (" + fmt(c.size_x_m) + " x " +
@@ -266,6 +385,13 @@ TableConfig loadTableConfig(const ConfigReader& r) {
   if (c.max_height_m + 1e-9 < c.cell_size_m) {
     t.fail("max_height_m", "must be at least one cell (cell_size_m = " + fmt(c.cell_size_m) + ")");
   }
+  const double cells = static_cast<double>(c.nx()) * c.ny() * c.nz();
+  if (cells > static_cast<double>(kMaxGridCells)) {
+    t.fail("cell_size_m", "makes a grid of " + fmt(cells) + " cells (" + std::to_string(c.nx()) + " x " +
+                              std::to_string(c.ny()) + " x " + std::to_string(c.nz()) + "), more than " +
+                              std::to_string(kMaxGridCells));
+  }
+  t.checkAllRead();
   return c;
 }
 
@@ -283,7 +409,7 @@ std::vector<ObjectSpec> loadObjects(const ConfigReader& r, double D) {
     }
     const std::vector<double> d = o.numbers("dims_m", 3);
     for (double v : d) {
-      if (!(v > 0)) o.fail("dims_m", "expected three positive sides in metres");
+      if (!(v > 0) || v > 1.0) o.fail("dims_m", "expected three sides in (0, 1] metres");
     }
     s.dims = canonicalDims(d[0], d[1], d[2]);
     const ObjectClass actual = classify(s.dims, D);
@@ -292,6 +418,7 @@ std::vector<ObjectSpec> loadObjects(const ConfigReader& r, double D) {
                           className(actual) + ")");
     }
     s.mass_kg = o.positive("mass_kg");
+    if (s.mass_kg > 100) o.fail("mass_kg", "expected a mass in (0, 100] kg");
     s.friction = o.number("friction", 0.0, 10.0);
     for (const ObjectSpec& prev : out) {
       if (prev.cls == s.cls) o.fail("class", "a second object of class " + className(s.cls));
@@ -325,8 +452,13 @@ Config loadConfig(const std::filesystem::path& file) {
   c.map_file = (map_file.is_absolute() ? map_file : c.data_dir / map_file).lexically_normal();
   c.model_dir = (model_dir.is_absolute() ? model_dir : c.data_dir / model_dir).lexically_normal();
   // table and objects live in their own files (each with a top-level `table:` / `objects:` key)
-  c.table = loadTableConfig(ConfigReader::load(existing("table")));
-  c.objects = loadObjects(ConfigReader::load(existing("objects")), c.table.D_m);
+  const ConfigReader table = ConfigReader::load(existing("table"));
+  c.table = loadTableConfig(table);
+  table.checkAllRead();
+  const ConfigReader objects = ConfigReader::load(existing("objects"));
+  c.objects = loadObjects(objects, c.table.D_m);
+  objects.checkAllRead();
+  r.checkAllRead();  // a key no loader read (a typo) is refused with its path
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -88,19 +89,133 @@ std::string duration(double s) {
 
 // --- files ---------------------------------------------------------------------------------------
 
+namespace {
+
+[[noreturn]] void readError(const std::filesystem::path& p, const std::string& why) {
+  throw std::invalid_argument("cannot read " + p.string() + ": " + why);
+}
+
+// ".NAME.tmp." : the prefix of every temporary writeFileAtomic makes for NAME
+std::string tempPrefix(const std::filesystem::path& path) {
+  std::string name(".");  // (built by appends: GCC 12 -Wrestrict misfires on "." + string)
+  name.append(path.filename().string()).append(".tmp.");
+  return name;
+}
+
+bool processGone(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+// a leading decimal number of s (the PID in a temporary's name), -1 if none
+long leadingPid(std::string_view s) {
+  long v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && p != s.data() ? v : -1;
+}
+
+}  // namespace
+
+ReadableFile::ReadableFile(const std::filesystem::path& path, std::uint64_t max_bytes) : path_(path) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below)
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd_ < 0) {
+    const int err = errno;
+    readError(path, err == ENOENT ? std::string("no such file") : std::string(std::strerror(err)));
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    readError(path, std::strerror(err));
+  }
+  std::string why;
+  if (S_ISDIR(st.st_mode)) {
+    why = "is a folder";
+  } else if (!S_ISREG(st.st_mode)) {
+    why = "not a regular file (a device, FIFO or socket)";
+  } else if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
+    why = std::to_string(st.st_size) + " bytes, more than the limit of " + std::to_string(max_bytes);
+  }
+  if (!why.empty()) {
+    ::close(fd_);
+    readError(path, why);
+  }
+  size_ = static_cast<std::uint64_t>(st.st_size);
+}
+
+ReadableFile::~ReadableFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t ReadableFile::readAt(std::uint64_t offset, char* out, std::size_t n) const {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, out + got, n - got, static_cast<off_t>(offset + got));
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      readError(path_, std::strerror(errno));
+    }
+    if (r == 0) break;  // end of file
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
+}
+
+std::string ReadableFile::readAll() const {
+  std::string out(static_cast<std::size_t>(size_), '\0');
+  out.resize(readAt(0, out.data(), out.size()));
+  return out;
+}
+
+std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  return ReadableFile(path, max_bytes).readAll();
+}
+
+int removeStaleTemporaries(const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  const std::string prefix = tempPrefix(path);
+  // the LCM-log writer of earlier versions named its temporary NAME.tmpPID
+  const std::string legacy = path.filename().string() + ".tmp";
+  int removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    long pid = -1;
+    if (name.rfind(prefix, 0) == 0) {
+      pid = leadingPid(std::string_view(name).substr(prefix.size()));
+    } else if (name.rfind(legacy, 0) == 0) {
+      const std::string_view rest = std::string_view(name).substr(legacy.size());
+      if (!rest.empty() && rest.find_first_not_of("0123456789") == std::string_view::npos) pid = leadingPid(rest);
+    }
+    if (!processGone(pid)) continue;
+    struct stat st {};
+    if (::lstat(it->path().c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::unlink(it->path().c_str()) == 0) ++removed;
+  }
+  return removed;
+}
+
 void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create folder " + dir.string() + ": " + ec.message());
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::runtime_error("cannot write " + path.string() + ": is a folder");
+  // the target, if it exists, must be a regular file (or a link to one): never replace a device
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw std::runtime_error("cannot write " + path.string() + ": is a folder");
+    if (!S_ISREG(st.st_mode)) {
+      throw std::runtime_error("cannot write " + path.string() +
+                               ": not a regular file (a device, FIFO or socket); it is left alone");
+    }
+  } else if (::lstat(path.c_str(), &st) == 0 && !S_ISLNK(st.st_mode)) {
+    throwErrno("write", path, errno);
   }
-  // a unique hidden temporary beside the target, written in full, synced, then renamed
-  std::string name(".");  // (built by appends: GCC 12 -Wrestrict misfires on "." + string)
-  name.append(path.filename().string()).append(".tmp.XXXXXX");
-  std::string tmpl = (dir / name).string();
-  const int fd = ::mkstemp(tmpl.data());
+  removeStaleTemporaries(path);
+  // a unique temporary beside the target (mkstemp: O_CREAT | O_EXCL, never through a link)
+  std::string tmpl = (dir / tempPrefix(path)).string();
+  tmpl.append(std::to_string(::getpid())).append(".XXXXXX");
+  const int fd = ::mkostemp(tmpl.data(), O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) throwErrno("create a temporary file for", path, errno);
   const std::filesystem::path tmp(tmpl);
   auto fail = [&](const char* what) {
@@ -115,6 +230,10 @@ void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes) 
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
+      fail("write");
+    }
+    if (n == 0) {
+      errno = EIO;
       fail("write");
     }
     p += n;
@@ -132,21 +251,14 @@ void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes) 
     ::unlink(tmp.c_str());
     throwErrno("rename into", path, err);
   }
-}
-
-std::string readFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw std::invalid_argument("cannot read " + path.string() + ": is a folder");
+  // the rename itself is durable once the folder is synced
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    const int r = ::fsync(dfd);
+    const int err = errno;
+    ::close(dfd);
+    if (r != 0 && err != EINVAL) throwErrno("sync the folder of", path, err);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw std::invalid_argument("cannot read " + path.string() + ": " + std::strerror(errno));
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument("cannot read " + path.string() + ": read error");
-  return ss.str();
 }
 
 // --- parsers -------------------------------------------------------------------------------------
@@ -202,6 +314,24 @@ ObjectPose parsePose(std::string_view text) {
     throw std::invalid_argument("pose '" + std::string(text) + "': " + e.what());
   }
   return {x, y, ori};
+}
+
+std::string seedProblem(const std::string& text) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text.front() == '-' || text.front() == '+' || ec != std::errc() || p != end)
+    return "seed: expected a whole number 0.." + std::to_string(UINT64_MAX) + ", got '" + text + "'";
+  return "";
+}
+
+std::string threadsProblem(const std::string& text) {
+  int v = 0;
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || text.front() == '+' || ec != std::errc() || p != end || v < 1 || v > 1024)
+    return "threads: expected a whole number 1..1024, got '" + text + "'";
+  return "";
 }
 
 Shard parseShard(std::string_view text) {

@@ -7,6 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -136,7 +139,7 @@ TEST_CASE("objects: errors name file, key and value", "[config]") {
         "config/objects.yaml: objects[0].class: does not match dims_m (table I with D = 0.03 m gives "
         "SSL), got 'SSM'");
   CHECK(errorOf([&] { load(replaced(good, "[0.02, 0.02, 0.02]", "[0.02, -0.02, 0.02]")); }) ==
-        "config/objects.yaml: objects[1].dims_m: expected three positive sides in metres, got "
+        "config/objects.yaml: objects[1].dims_m: expected three sides in (0, 1] metres, got "
         "'[0.02, -0.02, 0.02]'");
   CHECK(errorOf([&] { load(replaced(good, "[0.02, 0.02, 0.02]", "[0.02, 0.02]")); }) ==
         "config/objects.yaml: objects[1].dims_m: expected a list of 3 finite numbers, got '[0.02, 0.02]'");
@@ -274,4 +277,103 @@ TEST_CASE("the repository's config/pushgrasp.yaml loads and is section V", "[con
   CHECK(c.table.D_m == Approx(0.03));
   CHECK(c.table.push_length_m == Approx(0.03));
   CHECK(c.objects.size() == 10);
+}
+
+// --- limits of the reader (issue 19, causes 8, 9, 10; issue 12's unknown keys) ------------------
+
+TEST_CASE("an unknown key anywhere is refused with its path", "[config][keys]") {
+  const ConfigReader r = ConfigReader::parse(
+      "robot:\n  name: arm\n  reach: {restarts: 1, restrats: 2}\n  seeds: [{joints_deg: [1]}]\n", "robot.yaml");
+  const ConfigReader robot = r.child("robot");
+  (void)robot.string("name");
+  const ConfigReader reach = robot.child("reach");
+  (void)reach.integer("restarts", 0, 10);
+  (void)reach.has("center_rounds");  // an optional key, absent
+  // the section `seeds` was only tested with has(): it counts as read as a whole
+  CHECK(robot.has("seeds"));
+  CHECK(errorOf([&] { r.checkAllRead(); }) == "robot.yaml: robot.reach.restrats: unknown key (did you mean 'restarts'?)");
+  (void)reach.integer("restrats", 0, 10);
+  CHECK_NOTHROW(r.checkAllRead());
+  // at the top level, in a list element, with no near key
+  const ConfigReader t = ConfigReader::parse("table: {a: 1}\ntabel: 2\n", "t.yaml");
+  (void)t.child("table").number("a");
+  CHECK(errorOf([&] { t.checkAllRead(); }) == "t.yaml: tabel: unknown key (did you mean 'table'?)");
+  const ConfigReader o = ConfigReader::parse("objects:\n  - {name: a, mas_kg: 1}\n", "o.yaml");
+  for (const auto& e : o.list("objects")) (void)e.string("name");
+  CHECK(errorOf([&] { o.checkAllRead(); }) == "o.yaml: objects[0].mas_kg: unknown key");
+}
+
+TEST_CASE("the shipped table and objects files have no unknown key; a typo is refused by loadConfig", "[config][keys]") {
+  CHECK_NOTHROW(loadConfig(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / "pushgrasp.yaml"));
+  test::TempDir dir("core_config_");
+  for (const char* f : {"pushgrasp.yaml", "robot.yaml", "planner.yaml", "learner.yaml", "objects.yaml"})
+    fs::copy_file(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / f, dir.path / f);
+  dir.write("table.yaml", replaced(kTable, "  D_m: 0.03\n", "  D_m: 0.03\n  cel_size_m: 0.02\n"));
+  CHECK(errorOf([&] { loadConfig(dir.path / "pushgrasp.yaml"); }) ==
+        (dir.path / "table.yaml").string() + ": table.cel_size_m: unknown key (did you mean 'cell_size_m'?)");
+  dir.write("table.yaml", kTable);
+  std::ofstream(dir.path / "pushgrasp.yaml", std::ios::app) << "map_fle: x.pgmap\n";
+  CHECK(errorOf([&] { loadConfig(dir.path / "pushgrasp.yaml"); }) ==
+        (dir.path / "pushgrasp.yaml").string() + ": map_fle: unknown key (did you mean 'map_file'?)");
+}
+
+TEST_CASE("duplicate keys are refused with their line", "[config][limits]") {
+  CHECK(errorOf([] { ConfigReader::parse("table:\n  size_x_m: 0.3\n  size_x_m: 0.5\n", "t.yaml"); }) ==
+        "t.yaml:3: table.size_x_m: duplicate key");
+  CHECK(errorOf([] { ConfigReader::parse("a: 1\nb: 2\na: 3\n", "t.yaml"); }) == "t.yaml:3: a: duplicate key");
+}
+
+TEST_CASE("an alias bomb is refused at once, naming the file and key", "[config][limits]") {
+  // nine levels of nine aliases: 9^9 = 387 million nodes when expanded
+  // (built by appends: GCC 12 -Wrestrict misfires on "literal" + string)
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  std::vector<std::string> lines{bomb};
+  for (int i = 1; i <= 9; ++i) {
+    std::string line;
+    line.append("a").append(std::to_string(i)).append(": &a").append(std::to_string(i)).append(" [");
+    for (int k = 0; k < 9; ++k) line.append(k ? ", " : "").append("*a").append(std::to_string(i - 1));
+    line.append("]\n");
+    lines.push_back(line);
+    bomb += line;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THAT(errorOf([&] { ConfigReader::parse(bomb, "bomb.yaml"); }),
+             Catch::StartsWith("bomb.yaml: a") && Catch::Contains("more than 100000 YAML nodes with aliases expanded"));
+  // inside the objects list too (the loader never sees it): anchors of 74,000 nodes in all, then
+  // a list naming the largest twice
+  std::string small;
+  for (int i = 0; i <= 4; ++i) small += lines[static_cast<std::size_t>(i)];
+  CHECK_THAT(errorOf([&] { ConfigReader::parse(small + "objects: [*a4, *a4]\n", "objects.yaml"); }),
+             Catch::StartsWith("objects.yaml: objects[") && Catch::Contains("YAML nodes"));
+  // an error message about a big value renders only its beginning
+  std::string wide = "v: [";
+  for (int i = 0; i < 20000; ++i) wide.append(i ? ", 1" : "1");
+  const ConfigReader w = ConfigReader::parse(wide + "]\n", "w.yaml");
+  CHECK(errorOf([&] { (void)w.number("v"); }).size() < 200);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));  // generous: it takes milliseconds
+}
+
+TEST_CASE("a config that is a device, a FIFO or too big is refused without reading it", "[config][limits]") {
+  CHECK(errorOf([] { ConfigReader::load("/dev/zero"); }) ==
+        "cannot read /dev/zero: not a regular file (a device, FIFO or socket)");
+  test::TempDir dir("core_config_");
+  const fs::path fifo = dir.path / "fifo.yaml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THAT(errorOf([&] { ConfigReader::load(fifo); }), Catch::EndsWith("not a regular file (a device, FIFO or socket)"));
+  const fs::path big = dir.write("big.yaml", "a: '" + std::string(kMaxConfigBytes, 'x') + "'\n");
+  CHECK_THAT(errorOf([&] { ConfigReader::load(big); }), Catch::Contains("more than the limit of 1048576"));
+}
+
+TEST_CASE("table quantities have upper bounds; the grid has a size limit", "[config][limits]") {
+  CHECK_THAT(errorOf([] { table(replaced(kTable, "size_x_m: 0.30", "size_x_m: 1.0e9")); }),
+             Catch::StartsWith("config/table.yaml: table.size_x_m: expected a number in [0.01, 10]"));
+  CHECK_THAT(errorOf([] { table(replaced(kTable, "cell_size_m: 0.03", "cell_size_m: 0.0001")); }),
+             Catch::StartsWith("config/table.yaml: table.cell_size_m: expected a number in [0.005, 1]"));
+  // 10 x 10 m in 5 mm cells, 3 m high: 4 billion cells
+  const std::string huge = replaced(replaced(replaced(replaced(kTable, "size_x_m: 0.30", "size_x_m: 10"), "size_y_m: 0.30",
+                                                      "size_y_m: 10"), "cell_size_m: 0.03", "cell_size_m: 0.005"),
+                                    "max_height_m: 0.18", "max_height_m: 3");
+  CHECK_THAT(errorOf([&] { table(huge); }), Catch::Contains("cells (2000 x 2000 x 600), more than 200000"));
+  CHECK_THAT(errorOf([] { table(replaced(kTable, "max_height_m: 0.18", "max_height_m: 1e300")); }),
+             Catch::Contains("table.max_height_m: expected a number in"));
 }

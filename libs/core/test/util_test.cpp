@@ -8,6 +8,10 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -236,4 +240,121 @@ TEST_CASE("hashHex is FNV-1a 64", "[util]") {
   CHECK(hashHex("a") == "af63dc4c8601ec8c");
   CHECK(hashHex("foobar") == "85944171f73967e8");
   CHECK(hashHex("foobar").size() == 16);
+}
+
+// --- the checked file layer (issue 19, causes 2, 3, 4, 9) ------------------------------------------
+
+namespace {
+
+// runs f in a child process; returns its exit code (128 + signal when killed)
+template <class F>
+int inChild(F&& f) {
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    int code = 1;
+    try {
+      code = f();
+    } catch (...) {
+      code = 99;
+    }
+    std::_Exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST_CASE("reads take regular files only, of known and bounded size", "[util][files]") {
+  test::TempDir dir("core_files_");
+  CHECK_THROWS_WITH(readFile("/dev/zero"), "cannot read /dev/zero: not a regular file (a device, FIFO or socket)");
+  CHECK_THROWS_WITH(readFile(dir.path), Catch::EndsWith(": is a folder"));
+  CHECK_THROWS_WITH(readFile(dir.path / "none"), Catch::EndsWith(": no such file"));
+  // a FIFO without a writer: refused at once, never waited on
+  const fs::path fifo = dir.path / "fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(readFile(fifo), Catch::EndsWith("not a regular file (a device, FIFO or socket)"));
+  // the size is known before anything is read
+  const fs::path f = dir.write("ten", "0123456789");
+  CHECK(readFile(f, 10) == "0123456789");
+  CHECK_THROWS_WITH(readFile(f, 9), Catch::EndsWith("ten: 10 bytes, more than the limit of 9"));
+  const ReadableFile rf(f);
+  CHECK(rf.size() == 10);
+  char buf[4] = {0, 0, 0, 0};
+  CHECK(rf.readAt(8, buf, 4) == 2);
+  CHECK(std::string(buf, 2) == "89");
+}
+
+TEST_CASE("writeFileAtomic never replaces a device, FIFO or folder", "[util][files]") {
+  test::TempDir dir("core_files_");
+  const fs::path fifo = dir.path / "fifo";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(writeFileAtomic(fifo, "x"), Catch::Contains("not a regular file"));
+  CHECK(fs::is_fifo(fifo));
+  CHECK_THROWS_WITH(writeFileAtomic("/dev/null", "x"), Catch::Contains("not a regular file"));
+  CHECK(fs::is_character_file("/dev/null"));
+  CHECK(entries(dir.path) == std::vector<std::string>{"fifo"});  // no temporary left
+}
+
+TEST_CASE("writeFileAtomic's temporary is not predictable and never followed through a link", "[util][files]") {
+  test::TempDir dir("core_files_");
+  const fs::path victim = dir.write("victim", "precious");
+  const fs::path out = dir.path / "out.pgmap";
+  // links planted at the names an earlier writer used (<out>.tmp<pid>) and at the hidden prefix
+  fs::create_symlink(victim, dir.path / ("out.pgmap.tmp" + std::to_string(::getpid())));
+  fs::create_symlink(victim, dir.path / (".out.pgmap.tmp." + std::to_string(::getpid())));
+  writeFileAtomic(out, "new bytes");
+  CHECK(readFile(victim) == "precious");
+  CHECK(readFile(out) == "new bytes");
+  CHECK(!fs::is_symlink(out));
+}
+
+TEST_CASE("temporaries of writers that died are removed, a live writer's are kept", "[util][files]") {
+  test::TempDir dir("core_files_");
+  const fs::path out = dir.path / "model.pgmodel";
+  // a process that is gone: a child that has exited and been reaped
+  const pid_t dead = ::fork();
+  if (dead == 0) std::_Exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string d = std::to_string(dead), me = std::to_string(::getpid());
+  dir.write(".model.pgmodel.tmp." + d + ".AbC123", "half");
+  dir.write("model.pgmodel.tmp" + d, "half (older writer)");
+  dir.write(".model.pgmodel.tmp." + me + ".XyZ789", "a live writer's");
+  dir.write(".other.pgmodel.tmp." + d + ".AbC123", "another file's");
+  writeFileAtomic(out, "whole");
+  CHECK(entries(dir.path) == std::vector<std::string>{".model.pgmodel.tmp." + me + ".XyZ789",
+                                                      ".other.pgmodel.tmp." + d + ".AbC123", "model.pgmodel"});
+}
+
+TEST_CASE("a write that fails (file-size limit) throws and leaves the old file whole", "[util][files]") {
+  test::TempDir dir("core_files_");
+  const fs::path out = dir.write("model", "the good old model");
+  const int code = inChild([&] {
+    ::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      writeFileAtomic(out, std::string(100000, 'x'));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what()).find("cannot write") != std::string::npos ? 0 : 3;
+    }
+    return 4;  // reported success
+  });
+  CHECK(code == 0);
+  CHECK(readFile(out) == "the good old model");
+  CHECK(entries(dir.path) == std::vector<std::string>{"model"});
+}
+
+TEST_CASE("--seed and --threads are parsed strictly", "[util][cli]") {
+  CHECK(seedProblem("0").empty());
+  CHECK(seedProblem("18446744073709551615").empty());
+  for (const char* bad : {"-1", "1e23", "18446744073709551616", "+1", "1.5", "", " 1", "0x10"})
+    CHECK_THAT(seedProblem(bad), Catch::StartsWith("seed: expected a whole number"));
+  CHECK(threadsProblem("1").empty());
+  CHECK(threadsProblem("1024").empty());
+  for (const char* bad : {"-5", "0", "1025", "2.0", "", "1e3"})
+    CHECK_THAT(threadsProblem(bad), Catch::StartsWith("threads: expected a whole number 1..1024"));
 }

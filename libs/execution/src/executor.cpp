@@ -110,7 +110,10 @@ std::string worldName(WorldKind k) {
 ExecSettings loadExecSettings(const std::filesystem::path& file) {
   ExecSettings s;
   const core::ConfigReader root = core::ConfigReader::load(file);
-  if (!root.has("executor")) return s;
+  if (!root.has("executor")) {
+    root.checkAllRead();
+    return s;
+  }
   const core::ConfigReader r = root.child("executor");
   if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.positive("drift_tolerance_m");
   if (r.has("max_replans")) s.max_replans = r.integer("max_replans", 0, 1000);
@@ -122,6 +125,7 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   if (r.has("goal_threshold_m")) s.goal_threshold_m = r.positive("goal_threshold_m");
   if (r.has("noise_position_m")) s.noise.position_m = r.number("noise_position_m", 0, 0.05);
   if (r.has("noise_yaw_deg")) s.noise.yaw_rad = r.number("noise_yaw_deg", 0, 45) * M_PI / 180.0;
+  root.checkAllRead();  // a key no loader read is refused with its path
   return s;
 }
 
@@ -149,7 +153,9 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, const phy
                    const core::TableConfig& table, PlanSource& planner, const ExecEvents& events,
                    ArmSolver* arm) {
   PointWorld world(table, learner, settings.noise);
-  return runTask(task, settings, world, planner, events, arm, nullptr);
+  ExecSettings on_table = settings;
+  on_table.table = table;
+  return runTask(task, on_table, world, planner, events, arm, nullptr);
 }
 
 TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& world, PlanSource& planner,
@@ -197,6 +203,9 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
     std::string why;
     std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans, settings.plan_max_targets), why);
     if (!p) return why.empty() ? std::string("no plan") : why;
+    // whatever a plan says, every motion derived from it stays at the table (bounded work)
+    if (const std::string bad = planning::planOutsideTable(*p, settings.table); !bad.empty())
+      return "refused the plan: " + bad;
     plan = std::move(*p);
     result.plans.push_back(plan);
     if (result.plans.size() == 1) result.planned_probability = plan.success_probability;

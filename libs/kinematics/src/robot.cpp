@@ -100,7 +100,9 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
 
   // chain, with the torso locked when asked
   std::map<std::string, double> locked;
-  if (r.has("torso") && r.boolean("lock_torso")) {
+  const bool has_torso = r.has("torso");
+  const bool lock_torso = (has_torso || r.has("lock_torso")) && r.boolean("lock_torso");
+  if (has_torso && lock_torso) {
     for (const auto& j : r.list("torso")) locked[j.string("joint")] = j.number("locked_deg") * kDeg;
   }
   robot.chain = parseChain(urdf_text, r.string("base_link"), r.string("tip_link"), locked, urdf_source);
@@ -197,6 +199,7 @@ Robot loadRobot(const fs::path& robot_file, const core::TableConfig& table) {
   Robot robot = makeRobot(r, core::readFile(urdf), urdf.string(), table);
   robot.urdf_file = urdf;
   robot.config_hash = core::hashHex(core::readFile(robot_file) + "\n" + robot.config_hash);
+  top.checkAllRead();  // a key no loader read (a typo such as restrats:) is refused with its path
   return robot;
 }
 

@@ -8,26 +8,54 @@
 #include <spdlog/spdlog.h>
 
 #include <csignal>
+#include <cstdio>
+#include <set>
 #include <cstdlib>
 #include <stdexcept>
 #include <unistd.h>
 
 namespace pushgrasp::messaging {
 
+// The one URL rule (tools/python/pushgrasp_client.py applies the same rule, and both are tested
+// against tests/data/lcm_urls.txt): memq:// and file://... pass; udpm://ADDR:PORT takes options
+// KEY=VALUE joined by '&', each key at most once, keys ttl (exactly "0") and recv_buf_size
+// (decimal digits) only; a URL without ttl gets "ttl=0" appended.
 std::string checkLcmUrl(const std::string& url) {
+  const auto refuse = [&url](const std::string& why) -> std::string {
+    throw std::invalid_argument("LCM URL '" + url + "': " + why);
+  };
   if (url.rfind("memq://", 0) == 0 || url.rfind("file://", 0) == 0) return url;
-  if (url.rfind("udpm://", 0) != 0)
-    throw std::invalid_argument("LCM URL '" + url + "': use udpm://ADDR:PORT?ttl=0, memq:// or file://");
-  // find "ttl=" as an option after '?' or '&'
+  if (url.rfind("udpm://", 0) != 0) return refuse("use udpm://ADDR:PORT?ttl=0, memq:// or file://");
   const std::size_t q = url.find('?');
-  std::size_t at = std::string::npos;
-  for (std::size_t i = q; i != std::string::npos && i < url.size(); i = url.find('&', i + 1))
-    if (url.compare(i + 1, 4, "ttl=") == 0) at = i + 5;
-  if (at == std::string::npos) return url + (q == std::string::npos ? "?ttl=0" : "&ttl=0");
-  const std::string ttl = url.substr(at, url.find('&', at) - at);
-  if (ttl != "0")
-    throw std::invalid_argument("LCM URL '" + url + "': ttl=" + ttl + " would leave this host; pushgrasp only uses ttl=0");
-  return url;
+  const std::string where = url.substr(7, q == std::string::npos ? std::string::npos : q - 7);
+  if (where.find_first_not_of("0123456789.:") != std::string::npos)
+    return refuse("expected udpm://ADDR:PORT with a numeric address, got '" + where + "'");
+  if (q == std::string::npos) return url + "?ttl=0";
+  const std::string query = url.substr(q + 1);
+  std::set<std::string> keys;
+  std::size_t start = 0;
+  bool has_ttl = false;
+  for (;;) {
+    const std::size_t amp = query.find('&', start);
+    const std::string opt = query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
+    const std::size_t eq = opt.find('=');
+    if (eq == std::string::npos || eq == 0 || opt.find('=', eq + 1) != std::string::npos)
+      return refuse("option '" + opt + "' is not KEY=VALUE");
+    const std::string key = opt.substr(0, eq), value = opt.substr(eq + 1);
+    if (!keys.insert(key).second) return refuse("option '" + key + "' given twice");
+    const bool digits = !value.empty() && value.find_first_not_of("0123456789") == std::string::npos;
+    if (key == "ttl") {
+      if (value != "0") return refuse("ttl=" + value + " would leave this host; pushgrasp only uses ttl=0");
+      has_ttl = true;
+    } else if (key == "recv_buf_size") {
+      if (!digits || value.size() > 10) return refuse("recv_buf_size=" + value + " is not a byte count");
+    } else {
+      return refuse("unknown option '" + key + "' (ttl, recv_buf_size)");
+    }
+    if (amp == std::string::npos) break;
+    start = amp + 1;
+  }
+  return has_ttl ? url : url + "&ttl=0";
 }
 
 std::string defaultLcmUrl() {
@@ -35,15 +63,57 @@ std::string defaultLcmUrl() {
   return env && *env ? std::string(env) : std::string(kDefaultLcmUrl);
 }
 
-Bus::Bus(const std::string& url) : url_(checkLcmUrl(url)), lcm_(url_) {
-  if (!lcm_.good())
-    throw std::invalid_argument("cannot start LCM on '" + url_ +
-                                "' (for udpm a multicast route is needed: ip route add 224.0.0.0/4 dev lo)");
+namespace {
+
+// what liblcm prints on stderr while `f` runs, one line (stderr is a temporary file meanwhile)
+template <class F>
+std::string capturingStderr(F&& f) {
+  std::fflush(stderr);
+  std::FILE* tmp = std::tmpfile();
+  const int saved = tmp ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(tmp), STDERR_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    if (tmp) std::fclose(tmp);
+    f();
+    return "";
+  }
+  try {
+    f();
+  } catch (...) {
+    std::fflush(stderr);
+    ::dup2(saved, STDERR_FILENO);
+    ::close(saved);
+    std::fclose(tmp);
+    throw;
+  }
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  std::string text;
+  std::rewind(tmp);
+  char buf[512];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, tmp)) > 0 && text.size() < 4096) text.append(buf, n);
+  std::fclose(tmp);
+  for (char& ch : text)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+}  // namespace
+
+Bus::Bus(const std::string& url) : url_(checkLcmUrl(url)) {
+  const std::string said = capturingStderr([&] { lcm_ = std::make_unique<lcm::LCM>(url_); });
+  if (!lcm_->good())
+    throw std::invalid_argument("cannot start LCM on '" + url_ + "'" + (said.empty() ? "" : ": liblcm says \"" + said + "\"") +
+                                " (for udpm a multicast route is needed: ip route add 224.0.0.0/4 dev lo)");
+  if (!said.empty()) spdlog::warn("LCM on {}: {}", url_, said);
 }
 
 void Bus::subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler) {
   subs_.push_back(Sub{this, channel, std::move(handler)});
-  lcm_.subscribeFunction(channel, &Bus::dispatch, &subs_.back());
+  lcm_->subscribeFunction(channel, &Bus::dispatch, &subs_.back());
 }
 
 void Bus::dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Sub* sub) {
@@ -56,7 +126,7 @@ void Bus::dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, S
   }
 }
 
-bool Bus::handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms) >= 0; }
+bool Bus::handle(int timeout_ms) { return lcm_->handleTimeout(timeout_ms) >= 0; }
 
 Heartbeat::Heartbeat(Bus& bus, std::string process, std::chrono::milliseconds period)
     : bus_(bus), process_(std::move(process)), period_(period) {}

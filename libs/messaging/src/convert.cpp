@@ -4,6 +4,7 @@
 #include "pushgrasp/core/util.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,18 @@ namespace {
 
 void requireFinite(const std::string& type, const std::string& field, double v) {
   if (!std::isfinite(v)) bad(type, field, "not a finite number");
+}
+
+// no table the config accepts is bigger than core::kMaxTableSizeM: a coordinate far beyond is garbage
+constexpr double kMaxCoordinateM = 100.0;
+// a model's counts are trials (or experience weights): a billion per entry is far beyond any run,
+// and a count near DBL_MAX would make every probability 1
+constexpr double kMaxModelCount = 1e9;
+constexpr double kMaxModelPrior = 1e6;
+constexpr std::size_t kMaxNameBytes = 256;
+
+void requireLength(const std::string& type, const std::string& field, const std::string& s, std::size_t max) {
+  if (s.size() > max) bad(type, field, std::to_string(s.size()) + " bytes, more than " + std::to_string(max));
 }
 
 void requireRange(const std::string& type, const std::string& field, long long v, long long lo,
@@ -83,6 +96,11 @@ pushgrasp::object_pose_t toMsg(const core::ObjectPose& p) {
 core::ObjectPose fromMsg(const pushgrasp::object_pose_t& m) {
   requireFinite("object_pose_t", "x", m.x);
   requireFinite("object_pose_t", "y", m.y);
+  if (std::abs(m.x) > kMaxCoordinateM || std::abs(m.y) > kMaxCoordinateM) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g) m is not on any table", m.x, m.y);
+    bad("object_pose_t", "x", buf);
+  }
   requireRange("object_pose_t", "ori", m.ori, 0, core::kNumOrientations - 1);
   return {m.x, m.y, m.ori};
 }
@@ -100,6 +118,8 @@ pushgrasp::object_spec_t toMsg(const core::ObjectSpec& s) {
 }
 
 core::ObjectSpec fromMsg(const pushgrasp::object_spec_t& m) {
+  requireLength("object_spec_t", "name", m.name, kMaxNameBytes);
+  requireLength("object_spec_t", "class_name", m.class_name, kMaxNameBytes);
   for (int i = 0; i < 3; ++i) {
     requireFinite("object_spec_t", "dims", m.dims[i]);
     if (m.dims[i] <= 0 || m.dims[i] > 2.0)
@@ -262,14 +282,15 @@ Models fromMsg(const pushgrasp::transition_model_t& m) {
   Models out;
   if (m.has_push) {
     requireFinite(t, "push_prior", m.push_prior);
-    if (m.push_prior < 0) bad(t, "push_prior", "negative");
+    if (m.push_prior < 0 || m.push_prior > kMaxModelPrior) bad(t, "push_prior", "outside 0..1e6");
     learning::PushModel push(dims, core::kDefaultD, m.push_prior);
     for (int i = 0; i < m.num_push; ++i) {
       const int row = m.push_row[i];
       requireRange(t, "push_row", row, 0, learning::kCanonical * parts - 1);
       requireRange(t, "push_outcome", m.push_outcome[i], 0, learning::kOutcomes - 1);
       requireFinite(t, "push_count", m.push_count[i]);
-      if (m.push_count[i] < 0) bad(t, "push_count", "negative");
+      if (m.push_count[i] < 0 || m.push_count[i] > kMaxModelCount)
+        bad(t, "push_count", std::to_string(m.push_count[i]) + " is outside 0..1e9");
       const int c = row / parts, p = row % parts;
       const int o = m.push_outcome[i];
       push.add(12 * c, p, o / core::kNumOrientations, o % core::kNumOrientations, m.push_count[i]);
@@ -282,13 +303,15 @@ Models fromMsg(const pushgrasp::transition_model_t& m) {
       bad(t, "num_grasp", std::to_string(m.num_grasp) + " entries, expected " + std::to_string(learning::kCanonical * parts * 4));
     requireFinite(t, "grasp_prior_a", m.grasp_prior_a);
     requireFinite(t, "grasp_prior_b", m.grasp_prior_b);
-    if (m.grasp_prior_a < 0 || m.grasp_prior_b < 0) bad(t, "grasp_prior_a", "negative Beta prior");
+    if (m.grasp_prior_a < 0 || m.grasp_prior_b < 0 || m.grasp_prior_a > kMaxModelPrior || m.grasp_prior_b > kMaxModelPrior)
+      bad(t, "grasp_prior_a", "Beta prior outside 0..1e6");
     learning::GraspModel grasp(dims, core::kDefaultD, m.grasp_prior_a, m.grasp_prior_b);
     for (int i = 0; i < m.num_grasp; ++i) {
       const double s = m.grasp_success[i], n = m.grasp_total[i];
       requireFinite(t, "grasp_success", s);
       requireFinite(t, "grasp_total", n);
-      if (s < 0 || n < s) bad(t, "grasp_total", "successes " + std::to_string(s) + " of " + std::to_string(n) + " trials");
+      if (s < 0 || n < s || n > kMaxModelCount)
+        bad(t, "grasp_total", "successes " + std::to_string(s) + " of " + std::to_string(n) + " trials (at most 1e9)");
       const int c = i / (parts * 4), p = (i / 4) % parts, r = i % 4;
       if (s > 0) grasp.add(12 * c, p, r, true, s);
       if (n - s > 0) grasp.add(12 * c, p, r, false, n - s);
@@ -352,6 +375,10 @@ pushgrasp::plan_t toMsg(const planning::Plan& plan) {
 
 planning::Plan fromMsg(const pushgrasp::plan_t& m) {
   const std::string t = "plan_t";
+  // what a plan may hold (the decoder itself only bounds counts by the message's size)
+  requireRange(t, "num_actions", m.num_actions, 0, planning::kMaxPlanActions);
+  requireRange(t, "num_nodes", m.num_nodes, 0, planning::kMaxPlanTreeNodes);
+  requireLength(t, "reason", m.reason, planning::kMaxReasonBytes);
   planning::Plan plan;
   plan.request_id = m.request_id;
   plan.seed = static_cast<std::uint64_t>(m.seed);
@@ -362,6 +389,7 @@ planning::Plan fromMsg(const pushgrasp::plan_t& m) {
   plan.goal = fromMsg(m.goal);
   plan.final_pose = fromMsg(m.final_pose);
   plan.distance = m.distance;
+  plan.actions.reserve(m.actions.size());
   for (const pushgrasp::plan_action_t& ma : m.actions) {
     planning::PlanAction a;
     requireRange(t, "actions.kind", ma.kind, 0, 2);

@@ -3,15 +3,10 @@
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
 
-#include <lcm/lcm-cpp.hpp>
 
-#include <cstdio>
-#include <fstream>
-#include <random>
 #include <stdexcept>
-#include <system_error>
-#include <unistd.h>
 
 namespace pushgrasp::messaging {
 namespace fs = std::filesystem;
@@ -53,45 +48,20 @@ T convertFile(const fs::path& file, const Msg& m) {
 }  // namespace
 
 void writeMessageFile(const fs::path& file, const std::string& channel, const std::string& encoded) {
-  if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
-  // lcm::LogFile writes by path, so write the temporary log and rename it into place
-  fs::path tmp = file;
-  tmp += ".tmp" + std::to_string(::getpid());
-  {
-    lcm::LogFile log(tmp.string(), "w");
-    if (!log.good()) throw std::runtime_error("cannot write " + tmp.string());
-    lcm::LogEvent ev{};
-    ev.eventnum = 0;
-    ev.timestamp = core::creationUtime();
-    ev.channel = channel;
-    ev.datalen = static_cast<int32_t>(encoded.size());
-    ev.data = const_cast<char*>(encoded.data());
-    if (log.writeEvent(&ev) != 0) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
-    std::fflush(log.getFilePtr());
-    ::fsync(fileno(log.getFilePtr()));
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + file.string() + ": " + ec.message());
-  }
+  LogEvent ev;
+  ev.timestamp = core::creationUtime();
+  ev.channel = channel;
+  ev.data = encoded;
+  core::writeFileAtomic(file, encodeLogEvent(ev));
 }
 
 std::string readMessageFile(const fs::path& file, std::string* channel) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw std::invalid_argument(file.string() + ": no such file");
-  lcm::LogFile log(file.string(), "r");
-  if (!log.good()) throw std::invalid_argument(file.string() + ": cannot open");
-  const lcm::LogEvent* ev = log.readNextEvent();
-  if (!ev || ev->datalen < 0 || !ev->data)
+  LogReader log(file);
+  LogEvent ev;
+  if (log.next(ev, false) != LogReader::Next::Event)
     throw std::invalid_argument(file.string() + ": not an LCM log with a message (empty, truncated or corrupt)");
-  if (channel) *channel = ev->channel;
-  return std::string(static_cast<const char*>(ev->data), static_cast<std::size_t>(ev->datalen));
+  if (channel) *channel = ev.channel;
+  return std::move(ev.data);
 }
 
 void saveReachMap(const fs::path& file, const reachability::ReachMap& map) {

@@ -6,6 +6,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <string>
+
 using namespace pushgrasp;
 
 TEST_CASE("LCM URLs stay on this host", "[messaging][bus]") {
@@ -16,6 +19,28 @@ TEST_CASE("LCM URLs stay on this host", "[messaging][bus]") {
   CHECK(messaging::checkLcmUrl("memq://") == "memq://");
   CHECK_THROWS_WITH(messaging::checkLcmUrl("udpm://239.255.76.67:7667?ttl=1"), Catch::Contains("ttl=1"));
   CHECK_THROWS_AS(messaging::checkLcmUrl("tcpq://localhost:7700"), std::invalid_argument);
+}
+
+TEST_CASE("the LCM URL rule: every case of tests/data/lcm_urls.txt (the Python client's too)", "[messaging][bus]") {
+  std::ifstream in(PUSHGRASP_SOURCE_DIR "/tests/data/lcm_urls.txt");
+  REQUIRE(in);
+  int cases = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    ++cases;
+    const std::string refused = " refused";
+    if (line.size() >= refused.size() && line.compare(line.size() - refused.size(), refused.size(), refused) == 0) {
+      const std::string url = line.substr(0, line.size() - refused.size());
+      INFO(url);
+      CHECK_THROWS_AS(messaging::checkLcmUrl(url), std::invalid_argument);
+    } else {
+      const std::size_t arrow = line.find(" -> ");
+      REQUIRE(arrow != std::string::npos);
+      INFO(line);
+      CHECK(messaging::checkLcmUrl(line.substr(0, arrow)) == line.substr(arrow + 4));
+    }
+  }
+  CHECK(cases >= 20);
 }
 
 TEST_CASE("typed subscriptions decode, garbage is counted and ignored", "[messaging][bus]") {

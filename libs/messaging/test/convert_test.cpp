@@ -57,3 +57,64 @@ TEST_CASE("a message that claims more elements than it has bytes is refused befo
     CHECK(d.joint_names.capacity() < 1000);
   }
 }
+
+TEST_CASE("an array count is bounded by the bytes left over an element's smallest encoding", "[messaging][convert]") {
+  // a plan whose num_actions claims as many actions as it has bytes left (each needs ~110)
+  pushgrasp::plan_t m{};
+  m.status = "solved";
+  m.mode = "push";
+  std::string bytes(static_cast<std::size_t>(m.getEncodedSize()), '\0');
+  REQUIRE(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+  bytes += std::string(200000, '\0');  // zeros: they would decode as empty actions
+  // find num_actions: after the three poses and distance (count from the end instead: the tail
+  // of an empty plan is num_actions, num_nodes, num_path_nodes, targets and six doubles)
+  const std::size_t tail = 4 + 4 + 4 + 4 + 6 * 8;
+  const std::size_t at = bytes.size() - 200000 - tail;
+  {
+    pushgrasp::plan_t same;  // the offset is right: with the count untouched the plan decodes
+    CHECK(same.decode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()) - 200000);
+    CHECK(bytes.substr(at, 4) == std::string(4, '\0'));
+  }
+  const std::uint32_t claim = 200000;
+  for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<char>((claim >> (24 - 8 * i)) & 0xff);
+  pushgrasp::plan_t d;
+  CHECK(d.decode(bytes.data(), 0, static_cast<int>(bytes.size())) < 0);
+  CHECK(d.actions.capacity() < 10000);  // 200000 / ~110 bytes at most
+  // and a plan over the semantic bound is refused by fromMsg
+  pushgrasp::plan_t big{};
+  big.status = "solved";
+  big.mode = "push";
+  big.num_actions = planning::kMaxPlanActions + 1;
+  big.actions.resize(static_cast<std::size_t>(big.num_actions));
+  CHECK_THROWS_WITH(messaging::fromMsg(big), Catch::Contains("plan_t.num_actions"));
+}
+
+TEST_CASE("message fields that size work or memory are bounded", "[messaging][convert]") {
+  pushgrasp::object_pose_t p{};
+  p.x = -3e4;
+  p.y = 0.1;
+  CHECK_THROWS_WITH(messaging::fromMsg(p), Catch::Contains("is not on any table"));
+  pushgrasp::object_spec_t s{};
+  s.dims[0] = 0.03;
+  s.dims[1] = 0.10;
+  s.dims[2] = 0.03;
+  s.mass = 0.1;
+  s.friction = 0.5;
+  s.name = std::string(60000, 'n');
+  CHECK_THROWS_WITH(messaging::fromMsg(s), Catch::Contains("object_spec_t.name: 60000 bytes"));
+  // model counts near DBL_MAX would make every probability 1
+  const core::ObjectDims dims = core::canonicalDims(0.03, 0.03, 0.10);
+  learning::PushModel push(dims, 0.03, 0.01);
+  push.add(0, 0, 4, 0, 1);
+  learning::GraspModel grasp(dims, 0.03, 1, 1);
+  pushgrasp::transition_model_t m = messaging::toMsg(&push, &grasp);
+  m.push_count[0] = 1e308;
+  CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("push_count"));
+  m.push_count[0] = 1;
+  m.grasp_total[0] = 1e308;
+  m.grasp_success[0] = 1e308;
+  CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("grasp_total"));
+  m.grasp_total[0] = m.grasp_success[0] = 0;
+  m.push_prior = 1e308;
+  CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("push_prior"));
+}

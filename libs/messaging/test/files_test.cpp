@@ -2,8 +2,17 @@
 
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <iostream>
 
 #include <filesystem>
 #include <fstream>
@@ -178,4 +187,130 @@ TEST_CASE("messages with impossible contents are refused", "[messaging][convert]
   s.class_name = "";
   s.mass = -1;
   CHECK_THROWS_WITH(messaging::fromMsg(s), Catch::Contains("mass"));
+}
+
+// --- the checked file layer (issue 19, causes 1, 2, 3, 5) ------------------------------------------
+
+namespace {
+
+std::string event(const std::string& channel, const std::string& data, std::int64_t n = 0) {
+  messaging::LogEvent ev;
+  ev.eventnum = n;
+  ev.timestamp = 1000 + n;
+  ev.channel = channel;
+  ev.data = data;
+  return messaging::encodeLogEvent(ev);
+}
+
+void putBE32(std::string& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = static_cast<char>((v >> (24 - 8 * i)) & 0xff);
+}
+
+}  // namespace
+
+TEST_CASE("an LCM log written here is read back by liblcm's format, event by event", "[messaging][files]") {
+  const fs::path dir = tempDir("log");
+  std::string bytes;
+  for (int i = 0; i < 5; ++i) bytes += event("CH" + std::to_string(i), std::string(static_cast<std::size_t>(i * 7), 'a' + i), i);
+  core::writeFileAtomic(dir / "five.lcmlog", bytes);
+  messaging::LogReader r(dir / "five.lcmlog");
+  messaging::LogEvent ev;
+  for (int i = 0; i < 5; ++i) {
+    REQUIRE(r.next(ev) == messaging::LogReader::Next::Event);
+    CHECK(ev.channel == "CH" + std::to_string(i));
+    CHECK(ev.data.size() == static_cast<std::size_t>(i * 7));
+    CHECK(ev.eventnum == i);
+  }
+  CHECK(r.next(ev) == messaging::LogReader::Next::End);
+  CHECK(r.damaged() == 0);
+  CHECK_FALSE(r.truncated());
+}
+
+TEST_CASE("a damaged header is skipped to the next sync word and counted; a cut-short tail is counted", "[messaging][files]") {
+  const fs::path dir = tempDir("resync");
+  std::vector<std::size_t> starts;
+  std::string bytes;
+  for (int i = 0; i < 14; ++i) {
+    starts.push_back(bytes.size());
+    bytes += event("PUSHGRASP_ACTION_OUTCOME", std::string(40, static_cast<char>(i)), i);
+  }
+  // one flipped bit in entry 2's sync word
+  std::string flipped = bytes;
+  flipped[starts[1]] ^= 0x01;
+  core::writeFileAtomic(dir / "flip.lcmlog", flipped);
+  messaging::LogReader r(dir / "flip.lcmlog");
+  messaging::LogEvent ev;
+  int n = 0;
+  while (r.next(ev) == messaging::LogReader::Next::Event) ++n;
+  CHECK(n == 13);
+  CHECK(r.damaged() == 1);
+  CHECK(r.skippedBytes() == starts[2] - starts[1]);
+  // strict reading (a message file) refuses it instead, naming the byte
+  messaging::LogReader strict(dir / "flip.lcmlog");
+  REQUIRE(strict.next(ev, false) == messaging::LogReader::Next::Event);
+  CHECK_THROWS_WITH(strict.next(ev, false), Catch::Contains("corrupt LCM log at byte " + std::to_string(starts[1])));
+  // the last entry cut short
+  core::writeFileAtomic(dir / "cut.lcmlog", bytes.substr(0, bytes.size() - 10));
+  messaging::LogReader c(dir / "cut.lcmlog");
+  n = 0;
+  while (c.next(ev) == messaging::LogReader::Next::Event) ++n;
+  CHECK(n == 13);
+  CHECK(c.truncated());
+  CHECK(c.damaged() == 0);
+}
+
+TEST_CASE("a log event claiming 2 GB is refused from the file's size, before any allocation", "[messaging][files]") {
+  const fs::path dir = tempDir("claim");
+  for (const std::uint32_t claim : {0x7fffffffu, 0x7ffffff0u, 0x80000000u, 0xffffffffu}) {
+    std::string bytes = event(messaging::kChannelReachMap, std::string(64, '\0'));
+    putBE32(bytes, 24, claim);  // the data length
+    core::writeFileAtomic(dir / "huge.pgmap", bytes);
+    CHECK_THROWS_WITH(messaging::loadReachMap(dir / "huge.pgmap"), Catch::Contains("huge.pgmap"));
+    putBE32(bytes, 24, 64);
+    putBE32(bytes, 20, claim);  // the channel length
+    core::writeFileAtomic(dir / "huge.pgmap", bytes);
+    CHECK_THROWS_WITH(messaging::loadReachMap(dir / "huge.pgmap"), Catch::Contains("huge.pgmap"));
+  }
+}
+
+TEST_CASE("a map is not written over a FIFO or device; a failed write keeps the old map", "[messaging][files]") {
+  const fs::path dir = tempDir("special");
+  const fs::path fifo = dir / "fifo.pgmap";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(messaging::saveReachMap(fifo, smallMap()), Catch::Contains("not a regular file"));
+  CHECK(fs::is_fifo(fifo));
+  CHECK_THROWS_AS(messaging::loadReachMap(fifo), std::invalid_argument);  // and never blocks
+  CHECK_THROWS_WITH(messaging::saveReachMap("/dev/null", smallMap()), Catch::Contains("not a regular file"));
+  CHECK(fs::is_character_file("/dev/null"));
+  // under a file-size limit the write fails: the learner's old model stays whole
+  const fs::path good = dir / "good.pgmap";
+  messaging::saveReachMap(good, smallMap());
+  const std::string before = slurp(good);
+  reachability::ReachMap big = reachability::ReachMap::ubiquitous(10, 10, 6, 0.03, Eigen::Vector3d::Zero());
+  std::cout.flush();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{static_cast<rlim_t>(before.size() + 100), static_cast<rlim_t>(before.size() + 100)};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      messaging::saveReachMap(good, big);
+    } catch (const std::runtime_error&) {
+      std::_Exit(0);
+    } catch (...) {
+      std::_Exit(3);
+    }
+    std::_Exit(4);  // it claimed success
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(slurp(good) == before);
+  int files = 0;
+  for (auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++files;
+  }
+  CHECK(files == 2);  // fifo and good: no temporary left
 }

@@ -96,14 +96,15 @@ LearnerConfig fromReader(const core::ConfigReader& top, const std::string& text)
     num(p, "grasp_a", c.prior.grasp_a, 0, 1e6);
     num(p, "grasp_b", c.prior.grasp_b, 0, 1e6);
   }
+  top.checkAllRead();  // a key no loader read is refused with its path
   return c;
 }
 
 }  // namespace
 
 LearnerConfig loadLearnerConfig(const std::filesystem::path& file) {
-  const std::string text = core::readFile(file);
-  return fromReader(core::ConfigReader::load(file), text);
+  const std::string text = core::readFile(file, core::kMaxConfigBytes);
+  return fromReader(core::ConfigReader::parse(text, file.string()), text);
 }
 
 LearnerConfig parseLearnerConfig(const std::string& text, const std::string& name) {

@@ -1,5 +1,7 @@
 #include "pushgrasp/planning/params.hpp"
 
+#include "pushgrasp/planning/planner.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -167,12 +169,17 @@ PlannerParams loadPlannerParams(const core::ConfigReader& root) {
     if (m.has("targets")) p.mixed_targets = m.integer("targets", 1, 100000000);
     if (m.has("place_step_m")) p.place_step_m = m.positive("place_step_m");
   }
+  (void)loadObstacles(r);  // validated here too, so the whole section is checked in one place
+  r.checkAllRead();        // a key no loader read is refused with its path
   p.validate();
   return p;
 }
 
 PlannerParams loadPlannerParams(const std::filesystem::path& file) {
-  return loadPlannerParams(core::ConfigReader::load(file));
+  const core::ConfigReader root = core::ConfigReader::load(file);
+  PlannerParams p = loadPlannerParams(root);
+  root.checkAllRead();
+  return p;
 }
 
 }  // namespace pushgrasp::planning

@@ -1,6 +1,7 @@
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace pushgrasp::reachability {
 
@@ -62,6 +63,17 @@ int ReachMap::graspCount(int cell) const {
   int n = 0;
   for (int o = 0; o < orientations; ++o) n += grasp[entry(cell, o)] != 0;
   return n;
+}
+
+std::string gridMismatch(const ReachMap& map, const core::TableConfig& table) {
+  const bool same = map.nx == table.nx() && map.ny == table.ny() && map.nz == table.nz() &&
+                    std::abs(map.cell_size_m - table.cell_size_m) < 1e-9 && map.origin_W.norm() < 1e-9;
+  if (same) return "";
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "the map's grid (%d x %d x %d cells of %.4g m) is not the table's (%d x %d x %d cells of %.4g m)",
+                map.nx, map.ny, map.nz, map.cell_size_m, table.nx(), table.ny(), table.nz(), table.cell_size_m);
+  return buf;
 }
 
 }  // namespace pushgrasp::reachability

@@ -24,7 +24,7 @@ pushgrasp::plan::PlanService& service() {
     params.mixed_targets = 10;
     params.mixed_samples = 2;
     auto* svc = new pg::plan::PlanService(cfg, params);
-    svc->setMap(pg::reachability::ReachMap::ubiquitous(12, 14, 3, 0.03, Eigen::Vector3d(0, 0, 0)));
+    svc->setMap(pg::reachability::ReachMap::ubiquitous(10, 10, 6, 0.03, Eigen::Vector3d(0, 0, 0)));
     const pg::core::ObjectSpec& o = cfg.object(pg::core::classFromName("SSL"));
     svc->setModels(pg::learning::PushModel(o.dims, cfg.table.D_m, 1.0),
                    pg::learning::GraspModel(o.dims, cfg.table.D_m, 1.0, 1.0));

@@ -26,6 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   params.time_limit_s = 0.01;
   params.max_targets = 5;
   pg::plan::PlanService svc(cfg, params);
-  svc.setMap(std::move(map));
+  try {
+    svc.setMap(std::move(map));  // refused unless the grid is the configured table's
+  } catch (const std::invalid_argument&) {
+  }
   return 0;
 }

@@ -10,19 +10,36 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace pushgrasp::core {
 
+/// Limits of a YAML document: its size, and its nodes counted with every alias expanded (an
+/// "alias bomb" of a few lines is refused at once, naming the file and key).
+inline constexpr std::size_t kMaxConfigBytes = 1u << 20;
+inline constexpr std::size_t kMaxConfigNodes = 100000;
+
 /// A node of a YAML file plus where it came from, with typed, validated accessors.
+///
+/// The reader remembers which keys its loader read (every accessor, `has` included, marks its
+/// key). `checkAllRead()` then refuses the first key of the document the loader never read:
+/// "FILE: robot.reach.restrats: unknown key (did you mean 'restarts'?)". A section the loader
+/// entered (`child`, `list`) is checked key by key; one it only tested with `has` or read as a
+/// value counts as read as a whole.
 class ConfigReader {
  public:
-  /// Loads and parses a file. Throws std::invalid_argument for a missing file or bad YAML.
+  /// Loads and parses a regular file of at most kMaxConfigBytes. Throws std::invalid_argument
+  /// for a missing, special or oversized file, bad YAML, duplicate keys or too many nodes.
   static ConfigReader load(const std::filesystem::path& file);
   /// Parses text (for tests); `name` stands in for the file name in messages.
   static ConfigReader parse(const std::string& text, const std::string& name);
+
+  /// Throws std::invalid_argument for the first key below this node that no accessor read.
+  /// Every loader of a whole file calls it on the file's root when it is done.
+  void checkAllRead() const;
 
   bool has(const std::string& key) const;
   ConfigReader child(const std::string& key) const;  // must be a map
@@ -43,12 +60,22 @@ class ConfigReader {
   const std::string& prefix() const { return prefix_; }  // dotted key path of this node
 
  private:
-  ConfigReader(YAML::Node node, std::filesystem::path file, std::string prefix);
+  struct Seen;  // the keys read and the sections entered, shared by a document's readers
+  ConfigReader(YAML::Node node, std::filesystem::path file, std::string prefix, std::shared_ptr<Seen> seen);
   YAML::Node get(const std::string& key) const;
+  std::string full(const std::string& key) const;
+  void checkNode(const YAML::Node& n, const std::string& path) const;
   YAML::Node node_;
   std::filesystem::path file_;
   std::string prefix_;
+  std::shared_ptr<Seen> seen_;
 };
+
+/// Bounds of the table section: a side of at most 10 m, cells of at least 5 mm, and a grid of at
+/// most this many cells (the paper's table has 600).
+inline constexpr double kMaxTableSizeM = 10.0;
+inline constexpr double kMinCellSizeM = 0.005;
+inline constexpr long kMaxGridCells = 200000;
 
 /// The table and its grid (section II-A, V-B). World frame W: a table corner, x and y along
 /// the edges, z up, table top at z = 0.

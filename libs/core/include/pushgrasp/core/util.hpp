@@ -15,11 +15,48 @@
 
 namespace pushgrasp::core {
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// reader never sees a half-written file. Creates parent folders. Throws std::runtime_error.
+// --- the checked file layer ---------------------------------------------------------------------
+// Every file the project reads or writes goes through these. Reads: regular files only (a
+// device, FIFO, socket or folder is refused without blocking), size known before reading and
+// bounded. Writes: a temporary created with mkstemp + O_NOFOLLOW in the target's folder
+// (`.NAME.tmp.PID.XXXXXX`), every result checked (write, fsync, close), renamed over the target
+// only on success, the folder fsynced; a target that exists and is not a regular file is refused;
+// temporaries left by writers that died (their PID is gone) are removed.
+
+/// The default bound of readFile (a map of the iCub is about 1 MB).
+inline constexpr std::uint64_t kMaxReadBytes = 256ull << 20;
+
+/// An open regular file of known size (read-only). Throws std::invalid_argument naming the file:
+/// "cannot read FILE: no such file", "...: is a folder", "...: not a regular file (a device, FIFO
+/// or socket)", "...: N bytes, more than the limit of M".
+class ReadableFile {
+ public:
+  ReadableFile(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxReadBytes);
+  ~ReadableFile();
+  ReadableFile(const ReadableFile&) = delete;
+  ReadableFile& operator=(const ReadableFile&) = delete;
+  std::uint64_t size() const { return size_; }
+  const std::filesystem::path& path() const { return path_; }
+  /// Reads up to n bytes at offset (fewer only at the end of the file). Throws on a read error.
+  std::size_t readAt(std::uint64_t offset, char* out, std::size_t n) const;
+  /// The whole file (size() bytes, or fewer if it shrank meanwhile).
+  std::string readAll() const;
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
+
+/// Writes `bytes` to `path` atomically as described above. Creates parent folders. Throws
+/// std::runtime_error ("cannot write FILE: reason"); the previous file is then untouched.
 void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes);
-/// Reads a whole file. Throws std::invalid_argument ("cannot read FILE: reason").
-std::string readFile(const std::filesystem::path& path);
+/// Reads a whole regular file of at most max_bytes. Throws std::invalid_argument
+/// ("cannot read FILE: reason").
+std::string readFile(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxReadBytes);
+/// Removes the temporaries writeFileAtomic left for `path` when their writer's process is gone;
+/// returns how many were removed (writeFileAtomic calls it before each write).
+int removeStaleTemporaries(const std::filesystem::path& path);
 
 /// "a,b,c" -> numbers; every one finite. Throws std::invalid_argument naming `what` and the text.
 std::vector<double> parseNumbers(std::string_view text, std::string_view what);
@@ -28,6 +65,11 @@ std::vector<double> parseNumbers(std::string_view text, std::string_view what);
 int parseOrientation(std::string_view text);
 /// "X,Y,ORI": metres in the table frame and an orientation as parseOrientation takes it.
 ObjectPose parsePose(std::string_view text);
+/// Command-line checks for CLI11's `->check(...)`: "" when `text` is fine, else why not.
+/// A seed is a plain decimal integer 0..2^64-1 (no sign, exponent or fraction: "-1" and "1e23"
+/// are refused, never wrapped); a thread count a decimal integer 1..1024.
+std::string seedProblem(const std::string& text);
+std::string threadsProblem(const std::string& text);
 /// "K/N" with 0 <= K < N. Throws std::invalid_argument.
 struct Shard {
   int k = 0;

@@ -34,10 +34,15 @@ struct ExecSettings {
   double orientation_weight = core::kDefaultOrientationWeight;  // m per rad
   double push_length_m = 0.03;
   SensingNoise noise;
+  core::TableConfig table;  // every plan is checked against it (planning::planOutsideTable)
 };
 
 /// config/executor.yaml (`executor:` section; every key optional).
 ExecSettings loadExecSettings(const std::filesystem::path& file);
+
+/// Tasks an executor keeps waiting; beyond, a task is refused at once with a "failed" status
+/// ("executor busy: N tasks are waiting").
+inline constexpr std::size_t kMaxQueuedTasks = 100;
 
 /// A task from PUSHGRASP_TASK, decoded and validated (object, poses, mode, rule, engine; empty
 /// mode/rule/engine take push/paper/bullet). Throws std::invalid_argument naming the bad field.

@@ -24,15 +24,16 @@ std::string defaultLcmUrl();
 class Bus {
  public:
   /// Opens LCM on `url` (checked by checkLcmUrl). Throws std::invalid_argument when LCM
-  /// cannot start there.
+  /// cannot start there; what liblcm printed meanwhile is part of that message (or, when LCM
+  /// starts, logged as a warning), never a stray line on stderr.
   explicit Bus(const std::string& url);
 
   template <class Msg>
   void publish(const std::string& channel, const Msg& msg) {
-    lcm_.publish(channel, &msg);
+    lcm_->publish(channel, &msg);
   }
   void publishRaw(const std::string& channel, const void* data, int size) {
-    lcm_.publish(channel, data, static_cast<unsigned int>(size));
+    lcm_->publish(channel, data, static_cast<unsigned int>(size));
   }
 
   /// Calls `handler` with each decoded message on `channel`. A message that does not decode,
@@ -54,7 +55,7 @@ class Bus {
   std::int64_t handled() const { return handled_; }
   std::int64_t rejected() const { return rejected_; }
   const std::string& url() const { return url_; }
-  lcm::LCM& raw() { return lcm_; }
+  lcm::LCM& raw() { return *lcm_; }
 
  private:
   struct Sub {
@@ -64,7 +65,7 @@ class Bus {
   };
   static void dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Sub* sub);
   std::string url_;
-  lcm::LCM lcm_;
+  std::unique_ptr<lcm::LCM> lcm_;
   std::list<Sub> subs_;
   std::int64_t handled_ = 0, rejected_ = 0;
 };

@@ -2,6 +2,7 @@
 // The result of planning (section IV): actions with their expected states, the RRT for
 // drawing, and the statistics of the paper's table IV.
 
+#include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/grid.hpp"
 #include "pushgrasp/core/transforms.hpp"
 
@@ -70,5 +71,18 @@ struct Plan {
   double push_only_cost = -1;   // mixed mode: cost of each alternative (-1: not found)
   double grasp_path_cost = -1;
 };
+
+/// Bounds of a plan that comes from outside (a file or the bus): what an executor may be asked
+/// to do and what a decoder may have to hold.
+inline constexpr int kMaxPlanActions = 10000;       // an executor's max_actions is at most this
+inline constexpr int kMaxPlanTreeNodes = 1000000;   // max_targets is at most 10^6
+inline constexpr std::size_t kMaxReasonBytes = 4096;
+
+/// Why `plan` cannot be executed on `table` ("" when it can): more than kMaxPlanActions
+/// actions; an object pose (start, goal, final, before or expected of an action) off the table
+/// top; a gripper position farther than margin_m outside the table's box (x in [-m, size_x + m],
+/// y likewise, z in [-m, max_height + m]); a push direction that is not a unit vector. Every
+/// motion an executor derives from a plan is then bounded by the table, whatever the plan says.
+std::string planOutsideTable(const Plan& plan, const core::TableConfig& table, double margin_m = 0.3);
 
 }  // namespace pushgrasp::planning

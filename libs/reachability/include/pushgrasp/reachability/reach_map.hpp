@@ -2,6 +2,8 @@
 // Pushability and graspability maps (section II-A, III-A1): a push bit and a grasp bit per
 // (table cell, gripper world orientation 0..71).
 
+#include "pushgrasp/core/config.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -55,5 +57,9 @@ struct ReachMap {
   int pushCount(int cell) const;
   int graspCount(int cell) const;
 };
+
+/// Why `map` does not cover `table`'s grid ("" when it does): the cell counts, the cell size and
+/// the origin (the table corner) must be the table's. A map built for another table is refused.
+std::string gridMismatch(const ReachMap& map, const core::TableConfig& table);
 
 }  // namespace pushgrasp::reachability

@@ -1,0 +1,31 @@
+// The checked file layer on LCM logs: messaging::LogReader with resynchronization (experience
+// files, run logs) and strict reading (message files), over bytes as a file on disk. Every
+// claimed length is checked against the file; nothing may allocate more than the file holds.
+#include "../fuzz_common.hpp"
+
+#include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
+
+#include <stdexcept>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace pg = pushgrasp;
+  static pg::fuzz::ScratchCleanup cleanup{".lcmlog"};
+  const auto& f = pg::fuzz::writeScratch(data, size, ".lcmlog");
+  try {
+    pg::messaging::LogReader r(f);
+    pg::messaging::LogEvent ev;
+    std::size_t bytes = 0;
+    while (r.next(ev) == pg::messaging::LogReader::Next::Event) {
+      bytes += ev.data.size() + ev.channel.size();
+      if (bytes > size) std::abort();  // more than the file holds
+    }
+    if (r.skippedBytes() > size) std::abort();
+  } catch (const std::exception&) {
+  }
+  try {
+    (void)pg::messaging::readMessageFile(f);
+  } catch (const std::exception&) {
+  }
+  return 0;
+}
