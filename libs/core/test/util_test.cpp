@@ -348,7 +348,7 @@ TEST_CASE("a write that fails (file-size limit) throws and leaves the old file w
   CHECK(entries(dir.path) == std::vector<std::string>{"model"});
 }
 
-TEST_CASE("--seed and --threads are parsed strictly", "[util][cli]") {
+TEST_CASE("seeds and thread counts on the command line are parsed strictly", "[util][cli]") {
   CHECK(seedProblem("0").empty());
   CHECK(seedProblem("18446744073709551615").empty());
   for (const char* bad : {"-1", "1e23", "18446744073709551616", "+1", "1.5", "", " 1", "0x10"})

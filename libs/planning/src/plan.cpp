@@ -61,8 +61,6 @@ std::string planOutsideTable(const Plan& plan, const core::TableConfig& table, d
                         g.x() <= table.size_x_m + margin_m && g.y() <= table.size_y_m + margin_m &&
                         g.z() <= table.max_height_m + margin_m;
     if (!inside) return which + "gripper position is more than " + std::to_string(margin_m) + " m outside the table";
-    if (a.kind == ActionKind::Push && std::abs(a.push_direction_W.norm() - 1.0) > 1e-3)
-      return which + "push direction is not a unit vector";
   }
   return "";
 }

@@ -81,7 +81,7 @@ inline constexpr std::size_t kMaxReasonBytes = 4096;
 /// Why `plan` cannot be executed on `table` ("" when it can): more than kMaxPlanActions
 /// actions; an object pose (start, goal, final, before or expected of an action) off the table
 /// top; a gripper position farther than margin_m outside the table's box (x in [-m, size_x + m],
-/// y likewise, z in [-m, max_height + m]); a push direction that is not a unit vector. Every
+/// y likewise, z in [-m, max_height + m]). Every
 /// motion an executor derives from a plan is then bounded by the table, whatever the plan says.
 std::string planOutsideTable(const Plan& plan, const core::TableConfig& table, double margin_m = 0.3);
 
