@@ -54,6 +54,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_package(Java COMPONENTS Development QUIET)
 
+include(GNUInstallDirs)
 include(PushgraspHelpers)
 enable_testing()
 include(CTest)
@@ -74,5 +75,31 @@ foreach(app IN ITEMS reach learn plan exec report sim)
     add_subdirectory(apps/${app})
   endif()
 endforeach()
+
+# the build tree looks like an install prefix to the programs: bin/../share/pushgrasp/config
+# is where core::defaultConfigPath() looks (here a link to the checkout's config/)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/pushgrasp)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/config ${CMAKE_BINARY_DIR}/share/pushgrasp/config SYMBOLIC)
+
+# cmake --install: apps, libraries, headers, generated types, config examples and
+# pushgraspConfig.cmake with the pushgrasp:: targets (tests/install builds a project against it)
+include(CMakePackageConfigHelpers)
+install(EXPORT pushgraspTargets NAMESPACE pushgrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushgrasp)
+configure_package_config_file(tools/cmake/pushgraspConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/cmake/pushgraspConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushgrasp
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/pushgraspConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cmake/pushgraspConfig.cmake ${CMAKE_BINARY_DIR}/cmake/pushgraspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pushgrasp)
+# config examples; the installed pushgrasp.yaml keeps generated data in <prefix>/var/lib/pushgrasp
+# (or $PUSHGRASP_DATA_DIR), not inside the checkout's build/
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pushgrasp/config PATTERN pushgrasp.yaml EXCLUDE)
+install(CODE "
+  file(READ \"${CMAKE_SOURCE_DIR}/config/pushgrasp.yaml\" text)
+  string(REGEX REPLACE \"\ndata_dir: [^\n]*\" \"\ndata_dir: ../../../var/lib/pushgrasp   # <prefix>/var/lib/pushgrasp\" text \"\${text}\")
+  set(dest \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/pushgrasp/config/pushgrasp.yaml\")
+  message(STATUS \"Installing: \${dest}\")
+  file(WRITE \"\${dest}\" \"\${text}\")")
 
 add_subdirectory(tests)

@@ -9,8 +9,8 @@
 robot:
   name: iCubLisboa01
   # "icub-models:<robot>": share/iCub/robots/<robot>/model.urdf of the PyPI package icub-models,
-  # found under $PUSHGRASP_VENV, the build's .venv, or by asking its Python. A plain path works
-  # too (relative to this file).
+  # found under $PUSHGRASP_VENV, $VIRTUAL_ENV, the checkout's .venv (../.venv from this folder),
+  # ~/.local, /usr/local or /usr. A plain path works too (relative to this file).
   urdf: icub-models:iCubLisboa01
   base_link: root_link
   tip_link: r_hand_dh_frame

@@ -8,7 +8,6 @@ pushgrasp_add_library(core
     src/config.cpp
     src/util.cpp
   PUBLIC_LIBS Eigen3::Eigen yaml-cpp)
-target_compile_definitions(pushgrasp_core PRIVATE PUSHGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 pushgrasp_add_test(core_test
   SOURCES

@@ -8,10 +8,14 @@ function(pushgrasp_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(pushgrasp_${name} STATIC ${ARG_SOURCES})
   add_library(pushgrasp::${name} ALIAS pushgrasp_${name})
-  target_include_directories(pushgrasp_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(pushgrasp_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(pushgrasp_${name} PRIVATE ${PUSHGRASP_WARNINGS})
   target_link_libraries(pushgrasp_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
-  set_target_properties(pushgrasp_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(pushgrasp_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  # installed as pushgrasp::<name> (tools/cmake/pushgraspConfig.cmake.in)
+  install(TARGETS pushgrasp_${name} EXPORT pushgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 # pushgrasp_add_app(name SOURCES main.cpp ... LIBS ...) -> executable bin/pushgrasp-<name>
@@ -20,6 +24,7 @@ function(pushgrasp_add_app name)
   add_executable(pushgrasp-${name} ${ARG_SOURCES})
   target_compile_options(pushgrasp-${name} PRIVATE ${PUSHGRASP_WARNINGS})
   target_link_libraries(pushgrasp-${name} PRIVATE ${ARG_LIBS})
+  install(TARGETS pushgrasp-${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 # the Catch2 (v2) main, compiled once
@@ -77,8 +82,14 @@ function(pushgrasp_lcm_types target)
   add_library(${target} INTERFACE)
   add_library(pushgrasp::lcmtypes ALIAS ${target})
   add_dependencies(${target} ${target}_gen)
-  target_include_directories(${target} SYSTEM INTERFACE ${cpp_dir})
+  target_include_directories(${target} SYSTEM INTERFACE $<BUILD_INTERFACE:${cpp_dir}>
+                                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} INTERFACE PkgConfig::LCM)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME lcmtypes)
+  install(TARGETS ${target} EXPORT pushgraspTargets)
+  install(DIRECTORY ${cpp_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY ${py_dir}/pushgrasp DESTINATION ${CMAKE_INSTALL_DATADIR}/pushgrasp/python
+          PATTERN __pycache__ EXCLUDE)
   if(Java_JAVAC_EXECUTABLE AND EXISTS /usr/share/java/lcm.jar)
     set(jar ${CMAKE_BINARY_DIR}/java/pushgrasp_lcmtypes.jar)
     add_custom_command(OUTPUT ${jar}
@@ -87,5 +98,6 @@ function(pushgrasp_lcm_types target)
       COMMAND ${Java_JAR_EXECUTABLE} cf ${jar} -C ${CMAKE_BINARY_DIR}/java/classes .
       DEPENDS ${stamp} COMMENT "javac: ${target}.jar" VERBATIM)
     add_custom_target(${target}_jar ALL DEPENDS ${jar})
+    install(FILES ${jar} DESTINATION ${CMAKE_INSTALL_DATADIR}/pushgrasp/java)
   endif()
 endfunction()

@@ -14,9 +14,6 @@
 #include <stdexcept>
 #include <system_error>
 
-#ifndef PUSHGRASP_SOURCE_DIR
-#error "PUSHGRASP_SOURCE_DIR must be defined (libs/core/CMakeLists.txt)"
-#endif
 
 namespace pushgrasp::core {
 
@@ -355,10 +352,21 @@ const ObjectSpec& Config::object(ObjectClass c) const {
 }
 
 std::filesystem::path defaultConfigPath() {
-  if (const char* env = std::getenv("PUSHGRASP_CONFIG"); env != nullptr && *env != '\0') {
-    return std::filesystem::path(env);
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("PUSHGRASP_CONFIG"); env != nullptr && *env != '\0') return fs::path(env);
+  // beside the running program: <prefix>/bin/../share/pushgrasp/config (an install, or the build
+  // tree, where share/pushgrasp/config links to the checkout's config/), symlinks resolved so
+  // that the file's relative paths are read from its real folder
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path candidate = exe.parent_path() / ".." / "share" / "pushgrasp" / "config" / "pushgrasp.yaml";
+    if (fs::exists(candidate, ec)) {
+      const fs::path real = fs::canonical(candidate, ec);
+      if (!ec) return real;
+    }
   }
-  return std::filesystem::path(PUSHGRASP_SOURCE_DIR) / "config" / "pushgrasp.yaml";
+  return fs::path("config") / "pushgrasp.yaml";  // a checkout's working directory
 }
 
 TableConfig loadTableConfig(const ConfigReader& r) {
@@ -447,6 +455,8 @@ Config loadConfig(const std::filesystem::path& file) {
   c.learner_file = existing("learner");
   // data locations; map_file and model_dir are relative to data_dir unless absolute
   c.data_dir = r.path("data_dir");
+  // $PUSHGRASP_DATA_DIR moves generated data elsewhere (an installed, read-only prefix)
+  if (const char* env = std::getenv("PUSHGRASP_DATA_DIR"); env != nullptr && *env != '\0') c.data_dir = env;
   const std::filesystem::path map_file(r.string("map_file"));
   const std::filesystem::path model_dir(r.string("model_dir"));
   c.map_file = (map_file.is_absolute() ? map_file : c.data_dir / map_file).lexically_normal();

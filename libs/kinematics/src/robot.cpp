@@ -12,25 +12,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#ifndef PUSHGRASP_DEFAULT_VENV
-#define PUSHGRASP_DEFAULT_VENV ""
-#endif
-
 namespace pushgrasp::kinematics {
 namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-std::string runCommand(const std::string& cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  if (!pipe) return {};
-  std::string out;
-  std::array<char, 512> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r' || out.back() == ' ')) out.pop_back();
-  return out;
-}
 
 bool safeName(const std::string& s) {
   if (s.empty()) return false;
@@ -57,29 +43,25 @@ fs::path resolveUrdf(const std::string& reference, const fs::path& config_dir) {
   const std::string robot = reference.substr(prefix.size());
   if (!safeName(robot)) throw std::invalid_argument("URDF reference '" + reference + "': bad robot name");
   const fs::path rel = fs::path("share") / "iCub" / "robots" / robot / "model.urdf";
-  std::vector<fs::path> venvs;
-  if (const char* env = std::getenv("PUSHGRASP_VENV"); env && *env) venvs.emplace_back(env);
-  if (std::string(PUSHGRASP_DEFAULT_VENV).size()) venvs.emplace_back(PUSHGRASP_DEFAULT_VENV);
-  for (const auto& v : venvs)
-    if (fs::exists(v / rel)) return (v / rel).lexically_normal();
-  // ask the package itself (it may live in another prefix)
-  std::vector<std::string> pythons;
-  for (const auto& v : venvs)
-    if (fs::exists(v / "bin" / "python")) pythons.push_back((v / "bin" / "python").string());
-  pythons.push_back("python3");
-  for (const auto& py : pythons) {
-    const std::string out = runCommand("'" + py + "' -c \"import icub_models; print(icub_models.get_model_file('" +
-                                       robot + "'))\" 2>/dev/null");
-    if (!out.empty() && fs::exists(out)) return fs::path(out).lexically_normal();
-  }
+  // where Python packages put their data files: the environments named by the environment, the
+  // project's .venv beside the config folder (a source checkout), then the usual prefixes
+  std::vector<fs::path> prefixes;
+  for (const char* var : {"PUSHGRASP_VENV", "VIRTUAL_ENV"})
+    if (const char* env = std::getenv(var); env && *env) prefixes.emplace_back(env);
+  prefixes.push_back(config_dir / ".." / ".venv");
+  if (const char* home = std::getenv("HOME"); home && *home) prefixes.push_back(fs::path(home) / ".local");
+  prefixes.emplace_back("/usr/local");
+  prefixes.emplace_back("/usr");
   std::string where;
-  for (const auto& v : venvs) {
+  for (const auto& v : prefixes) {
+    std::error_code ec;
+    if (fs::is_regular_file(v / rel, ec)) return fs::absolute(v / rel).lexically_normal();
     where.push_back(' ');
-    where.append((v / rel).string());
+    where.append((v / rel).lexically_normal().string());
   }
   throw std::invalid_argument("URDF '" + reference + "': robot '" + robot +
                               "' not found in the icub-models package (looked in" + where +
-                              " and asked Python's icub_models); run tools/bootstrap");
+                              "); run tools/bootstrap, or set PUSHGRASP_VENV to the environment holding icub-models");
 }
 
 Eigen::Isometry3d readPose(const core::ConfigReader& r, const std::string& key) {

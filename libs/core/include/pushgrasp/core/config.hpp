@@ -115,7 +115,9 @@ struct Config {
   const ObjectSpec& object(ObjectClass c) const;  // throws if missing
 };
 
-/// The default top-level config: $PUSHGRASP_CONFIG if set, else <source>/config/pushgrasp.yaml.
+/// The default top-level config: $PUSHGRASP_CONFIG if set, else share/pushgrasp/config/pushgrasp.yaml
+/// beside the running program's bin/ folder (an install prefix, or the build tree, which links
+/// it to the checkout's config/), else config/pushgrasp.yaml in the working directory.
 std::filesystem::path defaultConfigPath();
 /// Loads and validates the top-level config with its table and objects sections. Paths are
 /// relative to the file's folder; map_file and model_dir relative to data_dir. The robot,

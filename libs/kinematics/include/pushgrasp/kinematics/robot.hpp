@@ -50,8 +50,9 @@ struct Robot {
 };
 
 /// Resolves a URDF reference: "icub-models:<robot>" looks for share/iCub/robots/<robot>/model.urdf
-/// under $PUSHGRASP_VENV, then under the build's default venv, then asks the venv's Python
-/// (`icub_models.get_model_file`); anything else is a path relative to `config_dir`.
+/// (where pip puts icub-models' data) under $PUSHGRASP_VENV, $VIRTUAL_ENV, `config_dir`/../.venv,
+/// ~/.local, /usr/local and /usr; anything else is a path relative to `config_dir`. No path of
+/// the build is compiled in and no process is started.
 /// Throws std::invalid_argument naming the reference when nothing is found.
 std::filesystem::path resolveUrdf(const std::string& reference, const std::filesystem::path& config_dir);
 
