@@ -173,7 +173,7 @@ TEST_CASE("learn merge joins only all the shards of one run", "[cli]") {
   CHECK(run("merge --out " + path("pool.pgmodel") + " " + path("whole.pgmodel") + " " + path("ok.pgmodel")).code == 0);
   const std::pair<std::string, std::string> bad[] = {
       {path("m0.pgmodel"), "shard 1/2 is missing"},
-      {path("m0.pgmodel") + " " + path("m0.pgmodel"), "is in"},
+      {path("m0.pgmodel") + " " + path("m0.pgmodel"), "is given twice"},
       {path("m0.pgmodel") + " " + path("other1.pgmodel"), "seed 5"},
       {path("m0.pgmodel") + " " + path("third1.pgmodel"), "1/3"},
       {path("m0.pgmodel") + " " + path("whole.pgmodel"), "do not mix"}};
