@@ -33,3 +33,14 @@ planner:
   # obstacles:
   #   - {center_m: [0.15, 0.15], half_size_m: [0.02, 0.05], yaw_deg: 0, height_m: 0.1}
   obstacles: []
+
+# The optimal policy (pushgrasp-plan policy; libs/planning policy.hpp): the table as a Markov
+# decision process, solved by value iteration, as the planners' yardstick.
+policy:
+  cell_m: 0.01                          # lattice step of x and y (points at i * cell_m)
+  tolerance: 1.0e-7                     # stop when a sweep changes no value by more than this
+  max_iterations: 20000                 # ... or after this many sweeps (then not converged)
+  unobserved: renormalise               # renormalise: observed outcomes with their observed
+                                        # frequencies (the RRT's rules 'ours' score only those);
+                                        # loss: posterior means, unobserved prior mass lost
+  threads: 0                            # 0: every core (the result does not depend on it)

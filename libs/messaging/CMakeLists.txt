@@ -2,6 +2,7 @@
 # message files (.pgmap, .pgmodel, .pgplan), the bus with heartbeats.
 pushgrasp_add_library(messaging
   SOURCES src/convert.cpp src/files.cpp src/log_file.cpp src/bus.cpp src/task_claims.cpp src/arm_convert.cpp
+          src/policy_convert.cpp
   PUBLIC_LIBS pushgrasp::lcmtypes pushgrasp::core pushgrasp::reachability pushgrasp::learning
               pushgrasp::planning
   PRIVATE_LIBS spdlog::spdlog pushgrasp::physics)

@@ -4,6 +4,7 @@ pushgrasp_add_library(planning
     src/plan.cpp
     src/params.cpp
     src/planner.cpp
+    src/policy.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::learning)
 if(TARGET pushgrasp::reachability)
   target_link_libraries(pushgrasp_planning PUBLIC pushgrasp::reachability)

@@ -13,3 +13,12 @@ if(TARGET pushgrasp::messaging)
     LABELS integration)
   add_dependencies(plan_files_test pushgrasp-plan)
 endif()
+
+# pushgrasp-plan policy and its .pgpolicy file
+if(TARGET pushgrasp::messaging)
+  pushgrasp_add_test(plan_policy_cli_test
+    SOURCES policy_cli_test.cpp
+    LIBS pushgrasp::messaging nlohmann_json::nlohmann_json
+    LABELS integration)
+  add_dependencies(plan_policy_cli_test pushgrasp-plan)
+endif()

@@ -1,5 +1,6 @@
 // pushgrasp-plan: push, grasp and mixed planning (paper section IV) from the command line.
 #include "bench.hpp"
+#include "policy_cmd.hpp"
 #include "resources.hpp"
 #include "solve.hpp"
 #include "serve.hpp"
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
         "  pushgrasp-plan solve --start 0.05,0.05,0 --goal 0.25,0.25,0 --mode mixed --json\n"
         "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.2,0.1,38 --goal 0.1,0.2,24\n"
         "  pushgrasp-plan bench --runs 200 --json\n"
+        "  pushgrasp-plan policy --goal 0.10,0.20,0:-90:0 --start 0.20,0.10,180:0:60   # the optimum\n"
         "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 50");
 
     // solve
@@ -116,6 +118,8 @@ int main(int argc, char** argv) {
     serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
     serve->footer("Example: pushgrasp-plan serve --map build/data/icub.pgmap --model build/data/models/SSL.pgmodel");
 
+    const auto policy = app::addPolicyCommand(cli, addSources, finishSources);
+
     try {
       cli.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -140,6 +144,7 @@ int main(int argc, char** argv) {
       else std::cout << app::planText(plan);
       return plan.status == planning::PlanStatus::Solved ? 0 : 1;
     }
+    if (policy->cmd->parsed()) return policy->run();
     if (serve->parsed()) {
       const core::Config cfg = core::loadConfig(serve_config.empty() ? core::defaultConfigPath() : std::filesystem::path(serve_config));
       const auto planner_yaml = core::ConfigReader::load(cfg.planner_file);

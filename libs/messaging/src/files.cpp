@@ -103,4 +103,12 @@ planning::Plan loadPlan(const fs::path& file) {
   return convertFile<planning::Plan>(file, decodeFile<pushgrasp::plan_t>(file));
 }
 
+void savePolicy(const fs::path& file, const planning::Policy& policy) {
+  writeMessageFile(file, kChannelPolicy, encode(toMsg(policy)));
+}
+
+planning::Policy loadPolicy(const fs::path& file) {
+  return convertFile<planning::Policy>(file, decodeFile<pushgrasp::policy_t>(file));
+}
+
 }  // namespace pushgrasp::messaging

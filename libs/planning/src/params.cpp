@@ -1,6 +1,7 @@
 #include "pushgrasp/planning/params.hpp"
 
 #include "pushgrasp/planning/planner.hpp"
+#include "pushgrasp/planning/policy.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -172,6 +173,7 @@ PlannerParams loadPlannerParams(const core::ConfigReader& root) {
   (void)loadObstacles(r);  // validated here too, so the whole section is checked in one place
   r.checkAllRead();        // a key no loader read is refused with its path
   p.validate();
+  (void)loadPolicyParams(root);  // planner.yaml's policy: section, read and checked with the file
   return p;
 }
 

@@ -9,6 +9,7 @@ inline constexpr const char* kChannelActionOutcome = "PUSHGRASP_ACTION_OUTCOME";
 inline constexpr const char* kChannelTask = "PUSHGRASP_TASK";
 inline constexpr const char* kChannelPlanRequest = "PUSHGRASP_PLAN_REQUEST";
 inline constexpr const char* kChannelPlan = "PUSHGRASP_PLAN";
+inline constexpr const char* kChannelPolicy = "PUSHGRASP_POLICY";
 inline constexpr const char* kChannelExecStatus = "PUSHGRASP_EXEC_STATUS";
 inline constexpr const char* kChannelJointTrajectory = "PUSHGRASP_JOINT_TRAJECTORY";
 inline constexpr const char* kChannelObjectState = "PUSHGRASP_OBJECT_STATE";

@@ -6,11 +6,13 @@
 #include "pushgrasp/core/grid.hpp"
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/plan.hpp"
+#include "pushgrasp/planning/policy.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include "pushgrasp/object_pose_t.hpp"
 #include "pushgrasp/object_spec_t.hpp"
 #include "pushgrasp/plan_t.hpp"
+#include "pushgrasp/policy_t.hpp"
 #include "pushgrasp/reach_map_t.hpp"
 #include "pushgrasp/transition_model_t.hpp"
 
@@ -45,5 +47,12 @@ Models fromMsg(const pushgrasp::transition_model_t& m);
 
 pushgrasp::plan_t toMsg(const planning::Plan& plan);
 planning::Plan fromMsg(const pushgrasp::plan_t& m);
+
+/// Throws std::invalid_argument when two states' grasps of one (face, part, roll) are placed at
+/// different states (the message keeps one place per grasp).
+pushgrasp::policy_t toMsg(const planning::Policy& policy);
+/// Throws for inconsistent sizes, values that are not probabilities, unknown action codes or
+/// mode, and places out of range (planning::Policy::validate).
+planning::Policy fromMsg(const pushgrasp::policy_t& m);
 
 }  // namespace pushgrasp::messaging

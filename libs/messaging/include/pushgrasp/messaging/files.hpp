@@ -6,6 +6,7 @@
 
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/plan.hpp"
+#include "pushgrasp/planning/policy.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <filesystem>
@@ -31,6 +32,10 @@ ModelSections modelSections(const std::filesystem::path& file);
 
 void savePlan(const std::filesystem::path& file, const planning::Plan& plan);
 planning::Plan loadPlan(const std::filesystem::path& file);
+
+/// The optimal policy of one goal (.pgpolicy, channel PUSHGRASP_POLICY).
+void savePolicy(const std::filesystem::path& file, const planning::Policy& policy);
+planning::Policy loadPolicy(const std::filesystem::path& file);
 
 /// Low level: one encoded message as an LCM log file with one event on `channel`.
 void writeMessageFile(const std::filesystem::path& file, const std::string& channel,

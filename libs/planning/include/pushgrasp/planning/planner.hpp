@@ -93,6 +93,8 @@ class Planner {
   bool placeable(const core::ObjectPose& s, int part, int roll) const;
   /// Grippable by the hand's geometry (finger length, opening), see the source for the rule.
   bool grippable(int ori, int part, int roll) const;
+  /// The grasp (part, roll) at `s` when it is grippable and graspable in the map (any rule).
+  std::optional<GraspChoice> graspAt(const core::ObjectPose& s, int part, int roll) const;
 
   /// Nearest node (algorithm 3) of the tree of the last RRT to `target`, by the grid index
   /// (exact; ties to the lowest index). For tests and tools.
@@ -165,7 +167,6 @@ class Planner {
                      const Plan* pre, const core::ObjectPose& hold, const GraspChoice& grasp,
                      const core::ObjectPose& place, const Plan* post, double push_cost, double grasp_cost,
                      int targets) const;
-  std::optional<GraspChoice> graspAt(const core::ObjectPose& s, int part, int roll) const;
 
   Problem problem_;
   PlannerParams params_;
