@@ -62,3 +62,12 @@ learner:
     push_alpha: 0.01             # Dirichlet alpha per outcome (648 per row): 6.5 pseudo-trials per row
     grasp_a: 1                   # Beta(1, 1): uniform prior on grasp success
     grasp_b: 1
+
+  # learning from experience (pushgrasp-learn serve / experience, pushgrasp-exec bench-learning):
+  # an executed outcome is added to its row as this many trials. The simulated rows hold
+  # trials_per_part = 40 push trials and trials_per_roll = 10 grasp trials, so with weight 1 an
+  # executed action barely moves a row.
+  experience:
+    push_weight: 1               # 1: one executed outcome counts as one simulated trial (as before
+    grasp_weight: 1              # this setting); pushgrasp-exec bench-learning --push-weight W
+                                 # --grasp-weight W measures another value against the control

@@ -2,7 +2,7 @@
 // trials in Bullet or ODE (paper sections III-A2, III-A3, V-A), and inspects, compares and merges
 // model files.
 
-#include "compare.hpp"
+#include "pushgrasp/learning/compare.hpp"
 #include "model_store.hpp"
 #include "serve.hpp"
 #include "pushgrasp/messaging/bus.hpp"
@@ -293,7 +293,7 @@ int cmdInfo(const Common& common, const std::string& file, const std::string& ro
   return 0;
 }
 
-json comparisonJson(const pg::learn::Comparison& c) {
+json comparisonJson(const pg::learning::Comparison& c) {
   json rows = json::array();
   for (const auto& r : c.rows)
     rows.push_back({{"ori", r.ori}, {"part", r.part}, {"tv", r.tv}, {"modal_agree", r.modal_agree},
@@ -305,7 +305,7 @@ json comparisonJson(const pg::learn::Comparison& c) {
 
 int cmdCompare(const Common& common, const std::string& a, const std::string& b) {
   const auto ma = pg::learn::store::loadPushModel(a), mb = pg::learn::store::loadPushModel(b);
-  const auto c = pg::learn::comparePushModels(ma, mb);
+  const auto c = pg::learning::comparePushModels(ma, mb);
   if (common.json) {
     std::cout << comparisonJson(c).dump(2) << "\n";
   } else {
@@ -420,7 +420,7 @@ int cmdBench(const Common& common, int threads, int trials, bool all_classes) {
     }
     engines.push_back(e);
   }
-  const auto c = pg::learn::comparePushModels(models[0], models[1]);
+  const auto c = pg::learning::comparePushModels(models[0], models[1]);
   json j = {{"engines", engines}, {"modal_agreement", c.modal_agreement}, {"mean_tv", c.mean_tv},
             {"threads", threads}, {"rows", c.rows.size()}};
   if (common.json) {
@@ -527,7 +527,8 @@ int main(int argc, char** argv) {
     serve->add_option("--model", serve_models, "model files to serve (default: every <model_dir>/<CLASS>.pgmodel)");
     serve->add_option("--out-dir", serve_out_dir, "save updated models here (default: in place)");
     serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
-    serve->footer("Example: pushgrasp-learn serve --model build/data/models/SSL.pgmodel --out-dir build/data/live");
+    serve->footer("Example: pushgrasp-learn serve --model build/data/models/SSL.pgmodel --out-dir build/data/live\n"
+                  "An executed outcome weighs learner.experience.push_weight / grasp_weight trials (config/learner.yaml).");
 
     std::string exp_file, exp_model, exp_out;
     auto* experience = app.add_subcommand("experience", "rebuild a model from a base model and an executor's experience file");
@@ -560,9 +561,9 @@ int main(int argc, char** argv) {
           if (std::filesystem::exists(f)) files.push_back(f);
         }
       }
-      return pg::learn::serveModels(files, serve_out_dir, serve_url);
+      return pg::learn::serveModels(files, serve_out_dir, serve_url, loadAll(common).learner.experience);
     }
-    if (*experience) return pg::learn::rebuildFromExperience(exp_file, exp_model, exp_out);
+    if (*experience) return pg::learn::rebuildFromExperience(exp_file, exp_model, exp_out, loadAll(common).learner.experience);
     return 2;
   });
 }

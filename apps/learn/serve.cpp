@@ -29,36 +29,14 @@ struct ClassModel {
 
 }  // namespace
 
-void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m) {
-  const std::string t = "action_outcome_t";
-  const core::ObjectDims dims = core::canonicalDims(m.dims[0], m.dims[1], m.dims[2]);
-  const core::ObjectDims& md = push.dims();
-  if (std::abs(dims.x - md.x) > 1e-6 || std::abs(dims.y - md.y) > 1e-6 || std::abs(dims.z - md.z) > 1e-6)
-    throw std::invalid_argument(t + ".dims: not the model's object");
-  if (m.ori < 0 || m.ori >= core::kNumOrientations)
-    throw std::invalid_argument(t + ".ori: " + std::to_string(m.ori) + " is outside 0..71");
-  if (m.part < 0 || m.part >= push.parts())
-    throw std::invalid_argument(t + ".part: " + std::to_string(m.part) + " is outside 0.." + std::to_string(push.parts() - 1));
-  if (m.kind == 0) {
-    if (m.cell < 0 || m.cell >= core::kGridCells)
-      throw std::invalid_argument(t + ".cell: " + std::to_string(m.cell) + " is outside 0..8");
-    if (m.outcome_ori < 0 || m.outcome_ori >= core::kNumOrientations)
-      throw std::invalid_argument(t + ".outcome_ori: " + std::to_string(m.outcome_ori) + " is outside 0..71");
-    if (!push.pushable(m.ori, m.part))
-      throw std::invalid_argument(t + ": part " + std::to_string(m.part) + " cannot be pushed in orientation " +
-                                  std::to_string(m.ori));
-    push.add(m.ori, m.part, m.cell, m.outcome_ori, 1.0);
-  } else if (m.kind == 1) {
-    if (!grasp) throw std::invalid_argument(t + ": a grasp outcome, but the model has no grasp section");
-    if (m.gripper_roll < 0 || m.gripper_roll > 3)
-      throw std::invalid_argument(t + ".gripper_roll: " + std::to_string(m.gripper_roll) + " is outside 0..3");
-    grasp->add(m.ori, m.part, m.gripper_roll, m.success, 1.0);
-  } else {
-    throw std::invalid_argument(t + ".kind: " + std::to_string(m.kind) + " (0 push, 1 grasp)");
-  }
+void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m,
+                  const learning::ExperienceSettings& settings) {
+  const learning::ExperienceResult r = learning::applyExperience(push, grasp, messaging::fromMsg(m), settings);
+  if (!r.learned()) throw std::invalid_argument("action_outcome_t." + r.reason);
 }
 
-int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, const std::string& lcm_url) {
+int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, const std::string& lcm_url,
+                const learning::ExperienceSettings& settings) {
   std::map<core::ObjectClass, ClassModel> by_class;
   for (const fs::path& f : models) {
     ClassModel cm{f, out_dir.empty() ? f : out_dir / f.filename(), messaging::loadPushModel(f), std::nullopt};
@@ -84,14 +62,15 @@ int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, co
     auto it = by_class.find(cls);
     if (it == by_class.end()) throw std::invalid_argument("no model of class " + m.class_name + " is served here");
     ClassModel& cm = it->second;
-    applyOutcome(cm.push, cm.grasp ? &*cm.grasp : nullptr, m);
+    applyOutcome(cm.push, cm.grasp ? &*cm.grasp : nullptr, m, settings);
     cm.push.provenance.created_utime = messaging::nowUtime();
     messaging::saveModels(cm.out, &cm.push, cm.grasp ? &*cm.grasp : nullptr);
     publish(cm);
     spdlog::info("learned from task {} action {} ({} part {} ori {}): L_P now {}", m.task_id, m.action_index,
                  m.kind == 0 ? "push" : "grasp", m.part, m.ori, cm.push.trials(m.ori, m.part));
   });
-  spdlog::info("pushgrasp-learn serving {} model(s) on {}", by_class.size(), bus.url());
+  spdlog::info("pushgrasp-learn serving {} model(s) on {} (an executed push weighs {} trials, a grasp {})",
+               by_class.size(), bus.url(), settings.push_weight, settings.grasp_weight);
   for (auto& [cls, cm] : by_class) publish(cm);  // a planner that starts first gets them too
   while (!messaging::stopRequested()) {
     heartbeat.tick("idle");
@@ -101,7 +80,8 @@ int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, co
   return 0;
 }
 
-int rebuildFromExperience(const fs::path& experience, const fs::path& base_model, const fs::path& out) {
+int rebuildFromExperience(const fs::path& experience, const fs::path& base_model, const fs::path& out,
+                          const learning::ExperienceSettings& settings) {
   learning::PushModel push = messaging::loadPushModel(base_model);
   std::optional<learning::GraspModel> grasp;
   try {
@@ -121,7 +101,7 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
     }
     if (ok) {
       try {
-        applyOutcome(push, grasp ? &*grasp : nullptr, m);
+        applyOutcome(push, grasp ? &*grasp : nullptr, m, settings);
         ++used;
       } catch (const std::invalid_argument& e) {
         ok = false;

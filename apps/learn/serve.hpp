@@ -2,6 +2,7 @@
 // Learning from experience: outcomes from the executor update the models (section III-B).
 
 #include "pushgrasp/action_outcome_t.hpp"
+#include "pushgrasp/learning/experience.hpp"
 #include "pushgrasp/learning/models.hpp"
 
 #include <filesystem>
@@ -10,17 +11,19 @@
 
 namespace pushgrasp::learn {
 
-/// Adds one executed outcome to the models. Throws std::invalid_argument for an outcome that
-/// cannot belong to them (other object, part or cell out of range, a part that cannot be pushed).
-void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m);
+/// Adds one executed outcome to the models with the settings' weight (learning::applyExperience).
+/// Throws std::invalid_argument for an outcome that cannot belong to them (other object, part or
+/// cell out of range, a part that cannot be pushed, an unknown kind); the models are unchanged.
+void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m,
+                  const learning::ExperienceSettings& settings = {});
 
 /// `pushgrasp-learn serve`: loads the models, applies every PUSHGRASP_ACTION_OUTCOME, saves the
 /// updated model atomically (to out_dir/<file name>, or in place) and publishes it on PUSHGRASP_MODEL.
 int serveModels(const std::vector<std::filesystem::path>& models, const std::filesystem::path& out_dir,
-                const std::string& lcm_url);
+                const std::string& lcm_url, const learning::ExperienceSettings& settings = {});
 
 /// `pushgrasp-learn experience`: a model rebuilt from a base model and an experience file.
 int rebuildFromExperience(const std::filesystem::path& experience, const std::filesystem::path& base_model,
-                          const std::filesystem::path& out);
+                          const std::filesystem::path& out, const learning::ExperienceSettings& settings = {});
 
 }  // namespace pushgrasp::learn

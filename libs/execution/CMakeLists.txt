@@ -7,6 +7,7 @@ endif()
 pushgrasp_add_library(execution
   SOURCES src/executor.cpp src/point_world.cpp src/plan_source.cpp src/kinematic_arm.cpp src/arm_motion.cpp
           src/arm_world.cpp src/lcm_world.cpp src/worlds.cpp
+          src/bench_tasks.cpp src/learning_bench.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::kinematics pushgrasp::physics pushgrasp::planning
               pushgrasp::messaging
   PRIVATE_LIBS spdlog::spdlog)

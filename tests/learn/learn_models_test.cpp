@@ -1,7 +1,7 @@
 // Whole-model physics checks (issue 4): Bullet and ODE agree on the SSL push model, and a row
 // derived by rotation (section V-A) equals a direct simulation at that yaw within sampling error.
 
-#include "compare.hpp"
+#include "pushgrasp/learning/compare.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
@@ -53,7 +53,7 @@ TEST_CASE("Bullet and ODE agree on the most likely outcome for most rows of the 
   opt.trials = 20;
   const auto bullet = physics::learnPushModel(ssl, f.cfg.table, f.learner, physics::Engine::Bullet, opt);
   const auto ode = physics::learnPushModel(ssl, f.cfg.table, f.learner, physics::Engine::Ode, opt);
-  const auto c = learn::comparePushModels(bullet, ode);
+  const auto c = learning::comparePushModels(bullet, ode);
   INFO("rows " << c.rows.size() << " modal agreement " << c.modal_agreement << " mean TV " << c.mean_tv);
   CHECK(c.rows.size() == 56);  // 6 canonical orientations x pushable parts of the SSL box
   CHECK(c.modal_agreement >= 0.8);

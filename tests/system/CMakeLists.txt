@@ -17,6 +17,12 @@ foreach(case IN ITEMS task client learning replay kill silent garbage)
     ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data};PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
 endforeach()
 
+# pushgrasp-exec bench-learning and pushgrasp-report learning on the fixture
+add_test(NAME exec_bench_learning COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/bench_learning_test.py)
+set_tests_properties(exec_bench_learning PROPERTIES
+  FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
+
 # pushgrasp-exec bench on the fixture: its JSON rows and the modes it compares
 add_test(NAME exec_bench COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_bench_test.py)
 set_tests_properties(exec_bench PROPERTIES

@@ -1,5 +1,7 @@
 #include "bench.hpp"
 
+#include "pushgrasp/execution/bench_tasks.hpp"
+
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/planning/params.hpp"
 
@@ -59,26 +61,10 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
   if (p.modes.empty()) throw std::invalid_argument("bench: no planner mode given");
   for (const std::string& m : p.modes) planning::parseMode(m);
 
-  // table IV's two cases, and random tasks from the seed
-  struct Case {
-    core::ObjectPose start, goal;
-  };
-  const std::vector<Case> table4 = {
-      {{0.20, 0.10, core::parseOrientation("180:0:60")}, {0.10, 0.20, core::parseOrientation("0:-90:0")}},
-      {{0.25, 0.12, core::parseOrientation("90:0:210")}, {0.10, 0.20, core::parseOrientation("90:0:0")}}};
-  std::vector<Case> random;
-  std::mt19937_64 rng(p.seed);
-  const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
-  // move a lying box (one of the X and Y reference axes up or down) to another place and yaw on
-  // the same face: pushes topple a box that stands on its end and seldom turn one face up
-  // exactly, so a random face change would mostly test luck
-  while (static_cast<int>(random.size()) < p.random_tasks) {
-    static const int groups[4] = {1, 2, 4, 5};
-    const int g = 12 * groups[rng() % 4];
-    Case k{{0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)},
-           {0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)}};
-    if (core::poseDistance(k.start, k.goal) > 0.06) random.push_back(k);
-  }
+  // table IV's two cases, and random tasks from the seed (the rule in execution/bench_tasks.hpp)
+  using Case = execution::BenchCase;
+  const std::vector<Case> table4 = execution::table4Cases();
+  const std::vector<Case> random = execution::randomLyingBoxTasks(p.random_tasks, p.seed);
 
   std::vector<BenchTask> tasks;
   const std::string random_name = "random" + std::to_string(p.random_tasks);

@@ -1,6 +1,7 @@
 // pushgrasp-exec: the executor. Takes tasks, asks the planner, executes every action in a world
 // (libs/execution), observes, replans when the object drifts, reports everything on LCM.
 #include "bench.hpp"
+#include "bench_learning_cli.hpp"
 
 #include "pushgrasp/execution/executor.hpp"
 #include "pushgrasp/execution/kinematic_arm.hpp"
@@ -494,6 +495,9 @@ int main(int argc, char** argv) {
     m->add_flag("--json", merge_json, "print JSON (as bench --json)");
     m->footer("Example: pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json");
 
+    exec_app::BenchLearningArgs bla;
+    auto* bl = exec_app::addBenchLearning(app, bla);
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -507,6 +511,10 @@ int main(int argc, char** argv) {
     exec::worldFromName(c.world);
     if (s->parsed()) return serve(c, experience, !no_arm);
     if (r->parsed()) return run(c, ra);
+    if (bl->parsed()) {
+      const core::Config cfg = core::loadConfig(c.config);
+      return exec_app::benchLearning(cfg, loadSettings(cfg), bla);
+    }
     if (m->parsed()) return mergeBench(merge_in, merge_out, merge_json);
     return bench(c, ba);
   });

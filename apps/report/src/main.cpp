@@ -3,6 +3,7 @@
 
 #include "arm.hpp"
 #include "figures.hpp"
+#include "learning_curve.hpp"
 #include "report_io.hpp"
 #include "run_log.hpp"
 
@@ -240,6 +241,15 @@ int main(int argc, char** argv) {
     model_cmd->footer("Writes model_<class>_ori<ORI>_part<PART>.png.\n"
                       "Example: pushgrasp-report model SSL.pgmodel --row 36,0 --out report");
 
+    // learning
+    auto* learning_cmd = app.add_subcommand("learning", "the learning curve of a pushgrasp-exec bench-learning --json result");
+    std::string learning_file;
+    learning_cmd->add_option("RESULT", learning_file, "bench-learning result (.json)")->required();
+    learning_cmd->add_option("--out", common.out, "output folder")->required();
+    learning_cmd->footer("Writes learning.png: success per window of tasks, with learning and without (the control).\n"
+                         "Example: pushgrasp-exec bench-learning --engine ode --json > r.json\n"
+                         "         pushgrasp-report learning r.json --out report");
+
     try {
       app.parse(argc, argv);
     } catch (const CLI::CallForHelp&) {
@@ -325,6 +335,16 @@ int main(int argc, char** argv) {
     } else if (*run_cmd) {
       const core::Config cfg = core::loadConfig(common.config);
       written = runReport(cfg, findObject(cfg, object), run_file, out, width, height);
+    } else if (*learning_cmd) {
+      nlohmann::json result;
+      try {
+        result = nlohmann::json::parse(core::readFile(learning_file));
+      } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument(learning_file + ": not JSON (" + std::string(e.what()) + ")");
+      }
+      const render::Image im = report::drawLearningCurve(result, learning_file);
+      report::prepareOutDir(out);
+      written.push_back(report::writePng(out, "learning.png", render::encodePng(im)));
     } else if (*model_cmd) {
       const auto [ori, part] = parsePair(row_text, "--row");
       const learning::PushModel model = report::readPushModel(model_file);

@@ -1,3 +1,3 @@
 pushgrasp_add_test(learning_test
-  SOURCES models_test.cpp
+  SOURCES models_test.cpp experience_test.cpp
   LIBS pushgrasp::learning)

@@ -117,6 +117,21 @@ pushgrasp::object_spec_t toMsg(const core::ObjectSpec& s) {
   return m;
 }
 
+learning::Experience fromMsg(const pushgrasp::action_outcome_t& m) {
+  learning::Experience e;
+  if (m.kind != 0 && m.kind != 1)
+    throw std::invalid_argument("action_outcome_t.kind: " + std::to_string(m.kind) + " (0 push, 1 grasp)");
+  e.kind = m.kind == 0 ? learning::Experience::Kind::Push : learning::Experience::Kind::Grasp;
+  e.dims = core::ObjectDims{m.dims[0], m.dims[1], m.dims[2]};
+  e.ori = m.ori;
+  e.part = m.part;
+  e.cell = m.cell;
+  e.outcome_ori = m.outcome_ori;
+  e.roll = m.gripper_roll;
+  e.success = m.success;
+  return e;
+}
+
 core::ObjectSpec fromMsg(const pushgrasp::object_spec_t& m) {
   requireLength("object_spec_t", "name", m.name, kMaxNameBytes);
   requireLength("object_spec_t", "class_name", m.class_name, kMaxNameBytes);

@@ -96,6 +96,11 @@ LearnerConfig fromReader(const core::ConfigReader& top, const std::string& text)
     num(p, "grasp_a", c.prior.grasp_a, 0, 1e6);
     num(p, "grasp_b", c.prior.grasp_b, 0, 1e6);
   }
+  if (r.has("experience")) {
+    const auto x = r.child("experience");
+    num(x, "push_weight", c.experience.push_weight, 0, 1e6);
+    num(x, "grasp_weight", c.experience.grasp_weight, 0, 1e6);
+  }
   top.checkAllRead();  // a key no loader read is refused with its path
   return c;
 }

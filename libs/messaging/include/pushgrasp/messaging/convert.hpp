@@ -4,11 +4,13 @@
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/grid.hpp"
+#include "pushgrasp/learning/experience.hpp"
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/plan.hpp"
 #include "pushgrasp/planning/policy.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
+#include "pushgrasp/action_outcome_t.hpp"
 #include "pushgrasp/object_pose_t.hpp"
 #include "pushgrasp/object_spec_t.hpp"
 #include "pushgrasp/plan_t.hpp"
@@ -44,6 +46,10 @@ struct Models {
 };
 /// Throws for unknown class, dims that do not match the class, indices out of range, negative counts.
 Models fromMsg(const pushgrasp::transition_model_t& m);
+
+/// An executed outcome as the learner takes it. Throws for a kind other than 0 (push) / 1 (grasp);
+/// indices and dims are checked against the model by learning::applyExperience.
+learning::Experience fromMsg(const pushgrasp::action_outcome_t& m);
 
 pushgrasp::plan_t toMsg(const planning::Plan& plan);
 planning::Plan fromMsg(const pushgrasp::plan_t& m);

@@ -3,6 +3,7 @@
 // Every value has a comment in the YAML file saying why it was chosen.
 
 #include "pushgrasp/core/config.hpp"
+#include "pushgrasp/learning/experience.hpp"
 
 #include <filesystem>
 #include <string>
@@ -83,6 +84,7 @@ struct LearnerConfig {
   PushSettings push;
   GraspSettings grasp;
   PriorSettings prior;
+  learning::ExperienceSettings experience;  // weight of an executed outcome (learning from experience)
   std::string hash;  // of the learner file's text
 };
 

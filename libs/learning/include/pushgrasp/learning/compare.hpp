@@ -6,7 +6,7 @@
 
 #include <vector>
 
-namespace pushgrasp::learn {
+namespace pushgrasp::learning {
 
 struct RowComparison {
   int ori = 0, part = 0;         // canonical orientation, part
@@ -23,9 +23,13 @@ struct Comparison {
 };
 
 /// Throws std::invalid_argument when the models are of different objects.
-Comparison comparePushModels(const learning::PushModel& a, const learning::PushModel& b);
+Comparison comparePushModels(const PushModel& a, const PushModel& b);
+
+/// Total variation distance between the empirical outcome distributions (counts / trials) of
+/// canonical row (c, part) in two models of the same object; 1 when either row is unobserved.
+double rowTotalVariation(const PushModel& a, const PushModel& b, int canonical, int part);
 
 /// The outcome index with the largest count in canonical row (c, part); ties -> smallest index.
-int modalOutcome(const learning::PushModel& m, int canonical, int part);
+int modalOutcome(const PushModel& m, int canonical, int part);
 
-}  // namespace pushgrasp::learn
+}  // namespace pushgrasp::learning

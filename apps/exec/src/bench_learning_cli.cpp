@@ -1,0 +1,172 @@
+#include "bench_learning_cli.hpp"
+#include "pushgrasp/execution/learning_bench.hpp"
+#include "pushgrasp/execution/plan_source.hpp"
+
+#include "pushgrasp/core/util.hpp"
+#include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/physics/runner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace pushgrasp::exec_app {
+using namespace execution;
+namespace fs = std::filesystem;
+
+CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
+  auto* b = app.add_subcommand("bench-learning",
+                               "learning from experience, measured: a prior model executed in a world, every "
+                               "outcome learned, per window of tasks against the same sequence without learning");
+  b->add_option("--world", a.world, "the world the tasks run in: point (the learning scene's free pusher)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"point"}));
+  b->add_option("--engine", a.engine, "physics engine of the world: bullet or ode")->capture_default_str();
+  b->add_option("--prior", a.prior, "the model the robot starts with (default: <model_dir>/SSL.pgmodel)");
+  b->add_option("--map", a.map, "reach map (default: config's map_file)");
+  b->add_option("--world-model", a.world_model,
+                "the world's own model to measure the distance to (default: learned now in --engine with "
+                "config/learner.yaml's push trials and --seed)");
+  b->add_option("--tasks", a.tasks, "tasks in the sequence")->capture_default_str()->check(CLI::Range(1, 100000));
+  b->add_option("--window", a.window, "tasks per reported window")->capture_default_str()->check(CLI::Range(1, 100000));
+  b->add_option("--seed", a.seed, "seed of the task sequence, planning, sensing and the world's model")->capture_default_str();
+  b->add_option("--mode", a.mode, "planner mode: push, grasp or mixed")->capture_default_str();
+  b->add_option("--rule", a.rule, "planner action rule: paper or ours")->capture_default_str();
+  b->add_option("--push-weight", a.push_weight, "trials one executed push adds (default: learner.experience.push_weight)")
+      ->check(CLI::Range(0.0, 1e6));
+  b->add_option("--grasp-weight", a.grasp_weight, "trials one executed grasp adds (default: learner.experience.grasp_weight)")
+      ->check(CLI::Range(0.0, 1e6));
+  b->add_option("--threads", a.threads, "threads for learning the world's model")->capture_default_str()->check(CLI::Range(1, 256));
+  b->add_flag("--no-control", a.no_control, "do not run the sequence without learning");
+  b->add_flag("--json", a.json, "print JSON: windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], control, final");
+  b->footer(
+      "Examples:\n"
+      "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 200\n"
+      "                               # the Bullet model executed in ODE: does it climb?\n"
+      "  pushgrasp-exec bench-learning --tasks 50 --window 10 --push-weight 5 --json\n"
+      "  pushgrasp-report learning result.json --out report/   # the learning curve as a PNG\n"
+      "Every fourth task is one of table IV's cases, the others random lying-box tasks (the same for a seed).\n"
+      "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"
+      "the pushes the learning run executed in it; tv_all_rows: the mean over all rows.");
+  return b;
+}
+
+namespace {
+
+nlohmann::json windowsJson(const std::vector<LearningWindow>& ws) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& w : ws)
+    out.push_back({{"first_task", w.first_task}, {"tasks", w.tasks}, {"success_rate", w.success_rate},
+                   {"mean_actions", w.mean_actions}, {"tv_to_world", w.tv_to_world}, {"tv_all_rows", w.tv_all_rows}});
+  return out;
+}
+
+}  // namespace
+
+int benchLearning(const core::Config& cfg, const ExecSettings& settings, const BenchLearningArgs& a) {
+  const physics::Engine engine = physics::engineFromName(a.engine);
+  physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
+  planning::parseMode(a.mode);
+  ruleFromName(a.rule);
+  LearningBenchOptions opt;
+  opt.engine = engine;
+  opt.tasks = a.tasks;
+  opt.window = a.window;
+  opt.seed = a.seed;
+  opt.mode = a.mode;
+  opt.rule = a.rule;
+  opt.control = !a.no_control;
+  opt.experience = learner.experience;
+  if (a.push_weight >= 0) opt.experience.push_weight = a.push_weight;
+  if (a.grasp_weight >= 0) opt.experience.grasp_weight = a.grasp_weight;
+
+  const core::ObjectSpec object = cfg.object(core::ObjectClass::SSL);
+  const fs::path map_file = a.map.empty() ? cfg.map_file : fs::path(a.map);
+  if (!fs::exists(map_file)) throw std::invalid_argument("no map at " + map_file.string() + " (make it with: pushgrasp-reach build)");
+  const reachability::ReachMap map = messaging::loadReachMap(map_file);
+  const fs::path prior_file = a.prior.empty() ? cfg.model_dir / (core::className(object.cls) + ".pgmodel") : fs::path(a.prior);
+  if (!fs::exists(prior_file))
+    throw std::invalid_argument("no prior model at " + prior_file.string() + " (make it with: pushgrasp-learn all --class SSL)");
+  const learning::PushModel prior = messaging::loadPushModel(prior_file);
+  learning::checkModelObject(prior, object.dims, "--prior " + prior_file.string());
+  std::optional<learning::GraspModel> prior_grasp;
+  try {
+    prior_grasp = messaging::loadGraspModel(prior_file);
+  } catch (const std::invalid_argument&) {
+    // a push-only prior: grasps and mixed plans will say so
+  }
+
+  // the world's own model
+  learning::PushModel world;
+  if (!a.world_model.empty()) {
+    world = messaging::loadPushModel(a.world_model);
+    learning::checkModelObject(world, object.dims, "--world-model " + a.world_model);
+  } else {
+    physics::RunOptions ro;
+    ro.seed = a.seed;
+    ro.threads = a.threads;
+    core::Progress progress("world model (" + a.engine + ")", physics::pushTrialCount(object, cfg.table, learner, ro), !a.json);
+    ro.progress = [&](std::int64_t n) { progress.advance(n); };
+    world = physics::learnPushModel(object, cfg.table, learner, engine, ro);
+    progress.finish();
+  }
+
+  core::Progress progress("tasks (" + a.world + ", " + a.engine + ")", static_cast<std::int64_t>(a.tasks) * (opt.control ? 2 : 1), !a.json);
+  const LearningBenchResult r = runLearningBench(cfg, settings, learner, map, object, prior, prior_grasp ? &*prior_grasp : nullptr,
+                                                 world, planning::loadPlannerParams(cfg.planner_file), opt,
+                                                 [&] { progress.advance(); });
+  progress.finish();
+
+  const int last = std::min(50, a.tasks);
+  const double last_rate = r.learning.success_rate(a.tasks - last, a.tasks);
+  const double control_last = r.control ? r.control->success_rate(a.tasks - last, a.tasks) : 0.0;
+  if (a.json) {
+    nlohmann::json j{{"world", a.world},
+                     {"engine", a.engine},
+                     {"prior", prior_file.string()},
+                     {"prior_engine", prior.provenance.engine},
+                     {"tasks", a.tasks},
+                     {"window", a.window},
+                     {"seed", a.seed},
+                     {"mode", a.mode},
+                     {"rule", a.rule},
+                     {"experience", {{"push_weight", opt.experience.push_weight}, {"grasp_weight", opt.experience.grasp_weight}}},
+                     {"windows", windowsJson(r.learning.windows)}};
+    if (r.control) j["control"] = {{"windows", windowsJson(r.control->windows)}, {"success_rate", r.control->success_rate(0, a.tasks)}};
+    j["final"] = {{"last_tasks", last},
+                  {"success_rate", last_rate},
+                  {"control_success_rate", r.control ? nlohmann::json(control_last) : nlohmann::json()},
+                  {"overall_success_rate", r.learning.success_rate(0, a.tasks)},
+                  {"prior_tv_to_world", r.prior_tv_to_world},
+                  {"tv_to_world", r.final_tv_to_world},
+                  {"tv_ratio", r.prior_tv_to_world > 0 ? r.final_tv_to_world / r.prior_tv_to_world : 0.0},
+                  {"prior_tv_all_rows", r.prior_tv_all_rows},
+                  {"tv_all_rows", r.final_tv_all_rows},
+                  {"executed_pushes", r.executed_pushes},
+                  {"outcomes_learned", r.learning.outcomes.learned},
+                  {"outcomes_refused", r.learning.outcomes.refused}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("world %s, engine %s, prior %s (%s), push weight %g, grasp weight %g\n", a.world.c_str(), a.engine.c_str(),
+              prior_file.c_str(), prior.provenance.engine.c_str(), opt.experience.push_weight, opt.experience.grasp_weight);
+  std::printf("%-9s | %-30s | %-16s\n", "", "learning", "control");
+  std::printf("%-9s | %8s %8s %12s | %8s %8s\n", "tasks", "reached", "actions", "tv_to_world", "reached", "actions");
+  for (std::size_t k = 0; k < r.learning.windows.size(); ++k) {
+    const LearningWindow& w = r.learning.windows[k];
+    char range[32];
+    std::snprintf(range, sizeof range, "%d-%d", w.first_task + 1, w.first_task + w.tasks);
+    std::printf("%-9s | %7.1f%% %8.2f %12.3f |", range, 100 * w.success_rate, w.mean_actions, w.tv_to_world);
+    if (r.control) std::printf(" %7.1f%% %8.2f", 100 * r.control->windows[k].success_rate, r.control->windows[k].mean_actions);
+    std::printf("\n");
+  }
+  std::printf("last %d tasks: %.1f %% with learning", last, 100 * last_rate);
+  if (r.control) std::printf(", %.1f %% without", 100 * control_last);
+  std::printf("; tv_to_world %.3f -> %.3f (all rows %.3f -> %.3f); %ld outcomes learned, %ld refused\n", r.prior_tv_to_world,
+              r.final_tv_to_world, r.prior_tv_all_rows, r.final_tv_all_rows, r.learning.outcomes.learned,
+              r.learning.outcomes.refused);
+  return 0;
+}
+
+}  // namespace pushgrasp::exec_app

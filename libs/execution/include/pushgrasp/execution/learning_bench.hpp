@@ -1,0 +1,72 @@
+#pragma once
+// Learning from experience, measured (`pushgrasp-exec bench-learning`): a sequence of tasks runs
+// one after another in one world (engine); every executed outcome is folded into the model with
+// learning::applyExperience (the code of `pushgrasp-learn serve`) and the planner replans with
+// the updated model. The same sequence with the prior alone runs beside it as the control.
+// Reported per window of tasks: success rate, mean actions, and the model's total variation
+// distance to a model learned directly in that world.
+
+#include "pushgrasp/execution/bench_tasks.hpp"
+#include "pushgrasp/execution/executor.hpp"
+
+#include "pushgrasp/learning/experience.hpp"
+#include "pushgrasp/learning/models.hpp"
+#include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/reachability/reach_map.hpp"
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace pushgrasp::execution {
+
+struct LearningBenchOptions {
+  physics::Engine engine = physics::Engine::Ode;
+  int tasks = 200;
+  int window = 25;
+  std::uint64_t seed = 1;
+  std::string mode = "mixed";
+  std::string rule = "ours";
+  learning::ExperienceSettings experience;  // the learner's setting (config/learner.yaml)
+  bool control = true;                      // run the same sequence without learning too
+};
+
+/// The bench's sequence: every fourth task is one of table IV's cases (alternating), the others
+/// random lying-box tasks; the same for a seed.
+std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed);
+
+struct LearningWindow {
+  int first_task = 0;  // 0-based index of the window's first task
+  int tasks = 0;
+  double success_rate = 0;
+  double mean_actions = 0;
+  double tv_to_world = 0;  // push rows, weighted by how often the run's executed pushes used them
+  double tv_all_rows = 0;  // mean over every pushable row observed in both models
+};
+
+struct LearningRun {
+  std::vector<LearningWindow> windows;
+  std::vector<bool> reached;  // per task
+  learning::ExperienceCounts outcomes;
+  double success_rate(int from, int to) const;  // tasks [from, to)
+};
+
+struct LearningBenchResult {
+  LearningRun learning;
+  std::optional<LearningRun> control;
+  double prior_tv_to_world = 0, prior_tv_all_rows = 0;  // the prior before any task
+  double final_tv_to_world = 0, final_tv_all_rows = 0;
+  long executed_pushes = 0;
+};
+
+/// Runs the bench. `prior_push` / `prior_grasp` must be of `object` (the caller checks with
+/// learning::checkModelObject); `world` is the push model learned in options.engine.
+/// `progress` is called once per finished task.
+LearningBenchResult runLearningBench(const core::Config& config, const ExecSettings& settings,
+                                     const physics::LearnerConfig& learner, const reachability::ReachMap& map,
+                                     const core::ObjectSpec& object, const learning::PushModel& prior_push,
+                                     const learning::GraspModel* prior_grasp, const learning::PushModel& world,
+                                     const planning::PlannerParams& params, const LearningBenchOptions& options,
+                                     const std::function<void()>& progress = {});
+
+}  // namespace pushgrasp::execution

@@ -1,0 +1,28 @@
+#include "pushgrasp/execution/bench_tasks.hpp"
+
+#include "pushgrasp/core/util.hpp"
+
+#include <random>
+
+namespace pushgrasp::execution {
+
+std::vector<BenchCase> table4Cases() {
+  return {{{0.20, 0.10, core::parseOrientation("180:0:60")}, {0.10, 0.20, core::parseOrientation("0:-90:0")}},
+          {{0.25, 0.12, core::parseOrientation("90:0:210")}, {0.10, 0.20, core::parseOrientation("90:0:0")}}};
+}
+
+std::vector<BenchCase> randomLyingBoxTasks(int n, std::uint64_t seed) {
+  std::vector<BenchCase> out;
+  std::mt19937_64 rng(seed);
+  const auto u = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  while (static_cast<int>(out.size()) < n) {
+    static const int groups[4] = {1, 2, 4, 5};
+    const int g = 12 * groups[rng() % 4];
+    BenchCase k{{0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)},
+                {0.05 + 0.20 * u(), 0.05 + 0.20 * u(), g + static_cast<int>(rng() % 12)}};
+    if (core::poseDistance(k.start, k.goal) > 0.06) out.push_back(k);
+  }
+  return out;
+}
+
+}  // namespace pushgrasp::execution

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""pushgrasp-exec bench-learning and pushgrasp-report learning on the fixture.
+
+  bench_learning_test.py    (environment: PUSHGRASP_BIN_DIR, PUSHGRASP_TEST_DATA)
+
+A short sequence (8 tasks, windows of 4) of the fixture's Bullet SSL model executed in ODE on the
+ubiquitous map, with the world's model given as a file: the JSON shape (windows, control, final),
+the same output for the same seed, every executed action learned (the distance to the
+world's model stays in 0..1, the control's at the prior's), and the learning curve PNG. Then a prior of
+another object class and a result file that is not a bench-learning result are refused with one
+`error:` line, exit 2.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+BIN = os.environ["PUSHGRASP_BIN_DIR"]
+DATA = os.environ["PUSHGRASP_TEST_DATA"]
+EXEC = os.path.join(BIN, "pushgrasp-exec")
+MAP = os.path.join(DATA, "reach.pgmap")
+MODEL = os.path.join(DATA, "SSL.pgmodel")
+
+
+def check(cond, msg):
+    if not cond:
+        raise AssertionError(msg)
+
+
+def usage_error(r, what):
+    check(r.returncode == 2 and r.stderr.startswith("error:") and r.stderr.count("\n") == 1,
+          f"{what}: exit {r.returncode}, stderr {r.stderr!r}")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # the world's own model: a small ODE push model (the bench learns one itself without --world-model)
+    world = os.path.join(tmp, "SSL-ode.pgmodel")
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-learn"), "push", "--class", "SSL", "--engine", "ode", "--trials", "10",
+                        "--quiet", "--out", world], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 0, f"learn push: {r.stderr}")
+    args = [EXEC, "bench-learning", "--world", "point", "--engine", "ode", "--prior", MODEL, "--map", MAP,
+            "--world-model", world, "--tasks", "8", "--window", "4", "--seed", "3", "--push-weight", "20", "--json"]
+    runs = [subprocess.run(args, capture_output=True, text=True, timeout=900) for _ in range(2)]
+    for r in runs:
+        check(r.returncode == 0, f"bench-learning failed ({r.returncode}): {r.stderr[-2000:]}")
+    check(runs[0].stdout == runs[1].stdout, "same seed, different output")
+    res = json.loads(runs[0].stdout)
+    for key in ("windows", "control", "final", "experience", "engine", "world", "tasks"):
+        check(key in res, f"missing {key}")
+    check(res["experience"]["push_weight"] == 20, f"experience {res['experience']}")
+    for part in (res["windows"], res["control"]["windows"]):
+        check([w["first_task"] for w in part] == [0, 4] and all(w["tasks"] == 4 for w in part), f"windows {part}")
+        for w in part:
+            check(set(w) >= {"first_task", "tasks", "success_rate", "mean_actions", "tv_to_world"}, f"keys {w}")
+            check(0 <= w["success_rate"] <= 1 and w["mean_actions"] >= 0 and 0 <= w["tv_to_world"] <= 1, f"window {w}")
+    fin = res["final"]
+    check(fin["outcomes_learned"] > 0 and fin["executed_pushes"] > 0, f"nothing learned: {fin}")
+    check(fin["outcomes_refused"] == 0, f"refused outcomes: {fin}")
+    # on this map mixed plans are mostly grasps: every executed action was learned (a push row that
+    # saw only the outcome it already held keeps its distance), the control kept the prior's distance
+    check(fin["outcomes_learned"] >= fin["executed_pushes"], f"pushes not learned: {fin}")
+    check(0 <= fin["tv_to_world"] <= 1 and 0 <= fin["prior_tv_to_world"] <= 1, f"distances: {fin}")
+    check(all(w["tv_to_world"] == fin["prior_tv_to_world"] for w in res["control"]["windows"]), "control moved")
+
+    result = os.path.join(tmp, "result.json")
+    with open(result, "w") as f:
+        f.write(runs[0].stdout)
+    out = os.path.join(tmp, "report")
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-report"), "learning", result, "--out", out], capture_output=True,
+                       text=True, timeout=120)
+    check(r.returncode == 0, f"report learning: {r.stderr}")
+    png = os.path.join(out, "learning.png")
+    with open(png, "rb") as f:
+        check(f.read(8) == b"\x89PNG\r\n\x1a\n", "learning.png is not a PNG")
+
+    # a prior of another class
+    other = os.path.join(tmp, "MMM.pgmodel")
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-learn"), "push", "--class", "MMM", "--trials", "1", "--quiet",
+                        "--out", other], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 0, f"learn MMM: {r.stderr}")
+    bad = args[:]
+    bad[bad.index(MODEL)] = other
+    r = subprocess.run(bad, capture_output=True, text=True, timeout=120)
+    usage_error(r, "prior of another class")
+    check("MMM" in r.stderr, f"the refusal does not name the class: {r.stderr!r}")
+    # a result that is not one
+    with open(os.path.join(tmp, "bad.json"), "w") as f:
+        f.write('{"results": []}')
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-report"), "learning", os.path.join(tmp, "bad.json"), "--out", out],
+                       capture_output=True, text=True, timeout=60)
+    usage_error(r, "not a bench-learning result")
+    with open(os.path.join(tmp, "corrupt.json"), "w") as f:
+        f.write('{"windows": [')
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-report"), "learning", os.path.join(tmp, "corrupt.json"), "--out", out],
+                       capture_output=True, text=True, timeout=60)
+    usage_error(r, "corrupt JSON")
+print("bench-learning ok")
