@@ -1,4 +1,5 @@
 #include "pushgrasp/planning/params.hpp"
+#include "param_text.hpp"
 
 #include "pushgrasp/planning/planner.hpp"
 #include "pushgrasp/planning/policy.hpp"
@@ -11,30 +12,10 @@ namespace pushgrasp::planning {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-double toNumber(const std::string& name, const std::string& value) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != value.size() || !std::isfinite(v))
-    throw std::invalid_argument("planner parameter " + name + ": expected a number, got '" +
-                                value + "'");
-  return v;
-}
-int toInt(const std::string& name, const std::string& value) {
-  const double v = toNumber(name, value);
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw std::invalid_argument("planner parameter " + name + ": expected an integer, got '" +
-                                value + "'");
-  return static_cast<int>(v);
-}
+double toNumber(const std::string& name, const std::string& value) { return detail::toNumber("planner", name, value); }
+int toInt(const std::string& name, const std::string& value) { return detail::toInt("planner", name, value); }
 void need(bool ok, const std::string& field, double value, const std::string& what) {
-  if (!ok)
-    throw std::invalid_argument("planner." + field + ": " + what + ", got '" +
-                                std::to_string(value) + "'");
+  detail::need(ok, "planner", field, value, what);
 }
 }  // namespace
 

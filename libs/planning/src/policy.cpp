@@ -1,4 +1,5 @@
 #include "pushgrasp/planning/policy.hpp"
+#include "param_text.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 
@@ -15,28 +16,10 @@ namespace pushgrasp::planning {
 
 namespace {
 
-double toNumber(const std::string& name, const std::string& value) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != value.size() || !std::isfinite(v))
-    throw std::invalid_argument("policy parameter " + name + ": expected a number, got '" + value + "'");
-  return v;
-}
-
-int toInt(const std::string& name, const std::string& value) {
-  const double v = toNumber(name, value);
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw std::invalid_argument("policy parameter " + name + ": expected an integer, got '" + value + "'");
-  return static_cast<int>(v);
-}
-
+double toNumber(const std::string& name, const std::string& value) { return detail::toNumber("policy", name, value); }
+int toInt(const std::string& name, const std::string& value) { return detail::toInt("policy", name, value); }
 void need(bool ok, const std::string& field, double value, const std::string& what) {
-  if (!ok) throw std::invalid_argument("policy." + field + ": " + what + ", got '" + std::to_string(value) + "'");
+  detail::need(ok, "policy", field, value, what);
 }
 
 // lattice points along an extent: i * cell for i = 0 .. floor(extent / cell)
