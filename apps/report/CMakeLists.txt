@@ -7,7 +7,7 @@ if(NOT TARGET pushgrasp::core OR NOT TARGET pushgrasp::learning OR NOT TARGET pu
   return()
 endif()
 
-add_library(pushgrasp_report_figures STATIC src/figures.cpp)
+add_library(pushgrasp_report_figures STATIC src/figures.cpp src/policy_page.cpp)
 target_include_directories(pushgrasp_report_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(pushgrasp_report_figures PRIVATE ${PUSHGRASP_WARNINGS})
 target_link_libraries(pushgrasp_report_figures PUBLIC pushgrasp::core pushgrasp::learning pushgrasp::render)

@@ -5,7 +5,7 @@ if(NOT (ompl_FOUND OR OMPL_FOUND))
   message(FATAL_ERROR "libs/execution needs OMPL (Debian: libompl-dev; tools/bootstrap installs it)")
 endif()
 pushgrasp_add_library(execution
-  SOURCES src/executor.cpp src/point_world.cpp src/plan_source.cpp src/kinematic_arm.cpp src/arm_motion.cpp
+  SOURCES src/executor.cpp src/point_world.cpp src/plan_source.cpp src/policy_source.cpp src/kinematic_arm.cpp src/arm_motion.cpp
           src/arm_world.cpp src/lcm_world.cpp src/worlds.cpp
           src/bench_tasks.cpp src/learning_bench.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::kinematics pushgrasp::physics pushgrasp::planning
@@ -19,6 +19,6 @@ list(FILTER execution_ompl_libs INCLUDE REGEX "ompl")
 target_link_libraries(pushgrasp_execution PRIVATE ${execution_ompl_libs})
 
 if(BUILD_TESTING)
-  pushgrasp_add_test(execution_test SOURCES test/execution_test.cpp test/arm_motion_test.cpp
+  pushgrasp_add_test(execution_test SOURCES test/execution_test.cpp test/arm_motion_test.cpp test/policy_source_test.cpp
     LIBS pushgrasp::execution)
 endif()

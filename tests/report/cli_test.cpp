@@ -138,6 +138,36 @@ TEST_CASE("report: report map and model write their figures", "[report][cli]") {
   CHECK(fs::exists(d / "out" / "model_SSL_ori36_part0.png"));
 }
 
+TEST_CASE("report: report policy writes the mean and best-yaw heat maps, bad files exit 2", "[report][cli]") {
+  const fs::path d = scratch("policy");
+  planning::Policy pol;
+  pol.cell_m = 0.05;
+  pol.nx = pol.ny = 7;  // 30 cm table
+  pol.parts = 10;
+  pol.object_class = "SSL";
+  pol.goal = {0.10, 0.20, 24};
+  pol.value.assign(static_cast<std::size_t>(pol.states()), 0.25f);
+  pol.action.assign(static_cast<std::size_t>(pol.states()), {});
+  messaging::savePolicy(d / "p.pgpolicy", pol);
+  const Run r = run("--json policy " + (d / "p.pgpolicy").string() + " --out " + (d / "out").string(), d);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("policy.png") != std::string::npos);
+  CHECK(fs::file_size(d / "out" / "policy.png") > 1000);
+  CHECK(fs::file_size(d / "out" / "policy_best.png") > 1000);
+  const std::string first = core::readFile(d / "out" / "policy.png");
+  REQUIRE(run("policy " + (d / "p.pgpolicy").string() + " --out " + (d / "out").string(), d).code == 0);
+  CHECK(core::readFile(d / "out" / "policy.png") == first);  // the same input, the same bytes
+  // missing, truncated, not a policy
+  checkUsageError(run("policy " + (d / "none.pgpolicy").string() + " --out " + (d / "o").string(), d));
+  const std::string bytes = core::readFile(d / "p.pgpolicy");
+  core::writeFileAtomic(d / "cut.pgpolicy", bytes.substr(0, bytes.size() / 2));
+  checkUsageError(run("policy " + (d / "cut.pgpolicy").string() + " --out " + (d / "o").string(), d));
+  core::writeFileAtomic(d / "junk.pgpolicy", "not an lcm log");
+  checkUsageError(run("policy " + (d / "junk.pgpolicy").string() + " --out " + (d / "o").string(), d));
+  CHECK_FALSE(fs::exists(d / "o"));
+}
+
 TEST_CASE("report: report errors: missing file, bad --row, unwritable --out exit 2 with error:", "[report][cli]") {
   const fs::path d = scratch("errors");
   checkUsageError(run("plan --plan " + (d / "none.pgplan").string() + " --out " + (d / "o").string(), d));

@@ -1,6 +1,7 @@
 // Report figures drawn from structs built here: a known plan shows its colours where the camera
 // math puts the poses; heat maps follow the map counts; bar charts follow the model row.
 #include "figures.hpp"
+#include "policy_page.hpp"
 
 #include "pushgrasp/core/transforms.hpp"
 #include "pushgrasp/core/util.hpp"
@@ -288,4 +289,51 @@ TEST_CASE("report: a push-model row becomes bars of its observed outcomes", "[re
   CHECK_THROWS_AS(report::pushRowChart(model, 72, part), std::invalid_argument);
   CHECK_THROWS_AS(report::pushRowChart(model, ori, model.parts()), std::invalid_argument);
   CHECK_THROWS_AS(report::pushRowChart(model, 0, part), std::invalid_argument);  // no data
+}
+
+TEST_CASE("report: the policy's heat maps show the mean and best yaw of each start class", "[report][policy]") {
+  planning::Policy pol;
+  pol.cell_m = 0.1;
+  pol.table_x_m = 0.3;
+  pol.table_y_m = 0.2;
+  pol.nx = 4;
+  pol.ny = 3;
+  pol.parts = 10;
+  pol.object_class = "SSL";
+  pol.goal = {0.1, 0.1, 27};
+  pol.value.assign(static_cast<std::size_t>(pol.states()), 0.0f);
+  pol.action.assign(static_cast<std::size_t>(pol.states()), {});
+  // class c: value (i + 4 j) / 11 * (c + 1) / 6 at yaw 5, half of it at the other yaws
+  const auto base = [](int i, int j, int c) { return (i + 4 * j) / 11.0 * (c + 1) / 6.0; };
+  for (int ori = 0; ori < 72; ++ori)
+    for (int j = 0; j < pol.ny; ++j)
+      for (int i = 0; i < pol.nx; ++i)
+        pol.value[static_cast<std::size_t>(pol.index(i, j, ori))] =
+            static_cast<float>(base(i, j, ori / 12) * (ori % 12 == 5 ? 1.0 : 0.5));
+  const auto mean = report::policyHeatMaps(pol, report::YawSummary::Mean);
+  const auto best = report::policyHeatMaps(pol, report::YawSummary::Best);
+  for (int c = 0; c < 6; ++c) {
+    INFO("class " << c);
+    const auto& m = mean[static_cast<std::size_t>(c)];
+    REQUIRE(m.cols == 4);
+    REQUIRE(m.rows == 3);
+    CHECK(m.cell_size_m == 0.1);
+    CHECK(m.origin_W.x() == Approx(-0.05));  // lattice points at the cell centres
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) {
+        CHECK(m.values[static_cast<std::size_t>(i + 4 * j)] == Approx(base(i, j, c) * (11 * 0.5 + 1) / 12).epsilon(1e-6));
+        CHECK(best[static_cast<std::size_t>(c)].values[static_cast<std::size_t>(i + 4 * j)] ==
+              Approx(base(i, j, c)).epsilon(1e-6));
+      }
+    // the goal (ori 27: class 2) is outlined in its own class's panel only
+    CHECK(m.marked == (c == 2 ? std::vector<std::pair<int, int>>{{1, 1}} : std::vector<std::pair<int, int>>{}));
+  }
+  const render::HeatMapFigure f = report::drawPolicy(pol, report::YawSummary::Best);
+  REQUIRE(f.panels.size() == 6);
+  core::writeFileAtomic(std::string(PUSHGRASP_BINARY_DIR) + "/report-examples/test_policy.png", render::encodePng(f.image));
+  CHECK(maxDiff(cellPixel(f, 5, 3, 2), render::heatColor(1.0)) <= 2);
+  CHECK(maxDiff(cellPixel(f, 0, 0, 0), render::heatColor(0.0)) <= 2);
+  CHECK(maxDiff(cellPixel(f, 3, 3, 2), render::heatColor(4.0 / 6.0)) <= 2);
+  pol.value.pop_back();
+  CHECK_THROWS_AS(report::policyHeatMaps(pol, report::YawSummary::Mean), std::invalid_argument);
 }

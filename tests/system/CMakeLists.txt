@@ -10,7 +10,7 @@ add_test(NAME system_fixture_model
 set_tests_properties(system_fixture_map system_fixture_model PROPERTIES
   FIXTURES_SETUP system_data LABELS integration TIMEOUT 600)
 
-foreach(case IN ITEMS task client learning replay kill silent garbage)
+foreach(case IN ITEMS task client learning replay kill silent garbage policy)
   add_test(NAME system_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py ${case})
   set_tests_properties(system_${case} PROPERTIES
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
@@ -27,6 +27,12 @@ set_tests_properties(exec_bench_learning PROPERTIES
 add_test(NAME exec_bench COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_bench_test.py)
 set_tests_properties(exec_bench PROPERTIES
   FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
+
+# pushgrasp-exec run --planner policy [--policy FILE] on the fixture, and its refusals
+add_test(NAME exec_policy COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_policy_test.py)
+set_tests_properties(exec_policy PROPERTIES
+  FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600
   ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
 
 # bench --shard K/N + merge: the merged result equals one run

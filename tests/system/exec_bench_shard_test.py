@@ -3,7 +3,8 @@
 
   exec_bench_shard_test.py    (environment: PUSHGRASP_BIN_DIR, PUSHGRASP_TEST_DATA)
 
-Runs a small benchmark (one run per table IV case, three random tasks, mixed mode) on the
+Runs a small benchmark (one run per table IV case, three random tasks, mixed mode, the RRT and the
+optimal policy) on the
 fixture's ubiquitous map and SSL model once in one process and once as three shards, merges the
 shards (given in another order) and compares the printed table, the printed JSON and the --out
 file with the one-process run's. Then merge must refuse, with one `error:` line and exit 2: a
@@ -41,7 +42,7 @@ def refused(args, words):
           f"{args}: expected one error line with '{words}', got {r.returncode} {r.stderr!r}")
 
 
-common = ["--runs", "1", "--random", "3", "--mode", "mixed", "--map", os.path.join(DATA, "reach.pgmap"),
+common = ["--runs", "1", "--random", "3", "--mode", "mixed", "--planner", "rrt,policy", "--map", os.path.join(DATA, "reach.pgmap"),
           "--model", os.path.join(DATA, "SSL.pgmodel")]
 with tempfile.TemporaryDirectory() as tmp:
     one_json = run("bench", *common, "--json", "--out", os.path.join(tmp, "one.json")).stdout
@@ -56,15 +57,18 @@ with tempfile.TemporaryDirectory() as tmp:
     check(open(out, "rb").read() == open(os.path.join(tmp, "one.json"), "rb").read(), "merged --out file differs")
     result = json.loads(one_json)
     rows = result["results"]
-    check(len(rows) == 8 and {r["tasks"] for r in rows} == {"table4", "random3"} and
-          sum(r["runs"] for r in rows) == 4 * (2 + 3), f"rows {rows}")
+    check(len(rows) == 10 and {r["tasks"] for r in rows} == {"table4", "random3"} and
+          sum(r["runs"] for r in rows) == 5 * (2 + 3) and sum(r["planner"] == "policy" for r in rows) == 2,
+          f"rows {rows}")
     prov = result["provenance"]
     check(prov["seed"] == 1 and prov["runs"] == 1 and prov["random_tasks"] == 3 and prov["modes"] == ["mixed"] and
           len(prov["inputs"]["config_hash"]) == 16 and prov["inputs"]["map"]["robot"] == "ubiquitous" and
           prov["inputs"]["model"]["engine"] in ("bullet", "ode"), f"provenance {prov}")
     # the table, printed by a run and by merge
     table = run("merge", *shard_files).stdout
-    check(table.splitlines()[0].split()[:3] == ["tasks", "mode", "rule"] and len(table.splitlines()) == 9, table)
+    check(table.splitlines()[0].split()[:4] == ["tasks", "planner", "mode", "rule"] and len(table.splitlines()) == 11,
+          table)
+    check(prov["planners"] == ["rrt", "policy"], f"provenance {prov}")
     shard = json.load(open(shard_files[1]))
     check(shard["shard"] == "1/3" and all(r[0] % 3 == 1 for r in shard["records"]), f"shard 1/3 {shard}")
 
@@ -74,6 +78,9 @@ with tempfile.TemporaryDirectory() as tmp:
     other = os.path.join(tmp, "other.json")
     run("bench", *common, "--seed", "2", "--shard", "2/3", "--out", other)
     refused(["merge", shard_files[0], shard_files[1], os.path.join(tmp, "other.shard2of3.json")], "another benchmark")
+    rrt_only = os.path.join(tmp, "rrt.json")
+    run("bench", *[a if a != "rrt,policy" else "rrt" for a in common], "--shard", "2/3", "--out", rrt_only)
+    refused(["merge", shard_files[0], shard_files[1], os.path.join(tmp, "rrt.shard2of3.json")], "another benchmark")
     fewer = os.path.join(tmp, "fewer.json")
     run("bench", *[a if a != "3" else "2" for a in common], "--shard", "2/3", "--out", fewer)
     refused(["merge", shard_files[0], shard_files[1], os.path.join(tmp, "fewer.shard2of3.json")], "another benchmark")

@@ -5,9 +5,10 @@
 
 Runs the benchmark once on the ubiquitous map and the fixture's SSL model (one run per table IV
 case) and checks every row: keys, counts, rates in 0..1, and that with every push and grasp
-reachable our rule with replanning reaches the goals of most random tasks in mixed mode. Then a bad
---mode and out-of-range executor settings (config/executor.yaml) must each give one `error:` line
-naming the key, exit 2.
+reachable our rule with replanning reaches the goals of most random tasks in mixed mode. The optimal
+policy's rows (--planner policy, ten random tasks) never replan and reach most goals in mixed mode.
+Then a bad --mode, a bad --planner and out-of-range executor settings (config/executor.yaml) must
+each give one `error:` line naming the key, exit 2.
 """
 import json
 import os
@@ -31,11 +32,12 @@ r = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--runs", "1",
                    capture_output=True, text=True, timeout=900)
 check(r.returncode == 0, f"bench failed ({r.returncode}): {r.stderr[-2000:]}")
 rows = json.loads(r.stdout)["results"]
-keys = {"tasks", "mode", "rule", "replanning", "runs", "reached", "success_rate", "mean_actions", "mean_replans",
+keys = {"tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "success_rate", "mean_actions", "mean_replans",
         "mean_planned_probability"}
 seen = set()
 for row in rows:
     check(set(row) == keys, f"keys {sorted(row)}")
+    check(row["planner"] == "rrt", f"the default planner is the RRT: {row}")
     check(row["tasks"] in ("table4", "random50") and row["mode"] in ("push", "mixed") and
           row["rule"] in ("paper", "ours"), f"row {row}")
     check(row["runs"] == (2 if row["tasks"] == "table4" else 50), f"runs {row}")
@@ -50,10 +52,30 @@ best = next(r for r in rows if r["tasks"] == "random50" and r["mode"] == "mixed"
             and r["replanning"])
 check(best["success_rate"] >= 0.9, f"mixed, ours, replanning on the ubiquitous map: {best}")
 
+# the optimal policy: one row per task set and mode, no rule, never a replan
+r = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--runs", "1", "--random", "10", "--mode", "push,mixed",
+                    "--planner", "policy", "--json", "--map", os.path.join(DATA, "reach.pgmap"),
+                    "--model", os.path.join(DATA, "SSL.pgmodel")], capture_output=True, text=True, timeout=900)
+check(r.returncode == 0, f"policy bench failed ({r.returncode}): {r.stderr[-2000:]}")
+rows = json.loads(r.stdout)["results"]
+check(sorted((row["tasks"], row["mode"]) for row in rows) ==
+      [("random10", "mixed"), ("random10", "push"), ("table4", "mixed"), ("table4", "push")], f"policy rows {rows}")
+for row in rows:
+    check(set(row) == keys and row["planner"] == "policy" and row["rule"] == "-", f"policy row {row}")
+    check(row["mean_replans"] == 0 and 0 < row["mean_planned_probability"] <= 1, f"policy row {row}")
+    check(row["runs"] == (2 if row["tasks"] == "table4" else 10), f"runs {row}")
+mixed = next(row for row in rows if row["tasks"] == "random10" and row["mode"] == "mixed")
+check(mixed["success_rate"] >= 0.9, f"the policy, mixed, on the ubiquitous map: {mixed}")
+
 bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--mode", "push,fly"], capture_output=True,
                      text=True, timeout=60)
 check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1,
       f"bad mode: {bad.returncode} {bad.stderr!r}")
+for planners in ("rrt,mdp", "policy,policy", ""):
+    bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--planner", planners], capture_output=True,
+                         text=True, timeout=60)
+    check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1 and
+          "--planner" in bad.stderr, f"bad planner {planners!r}: {bad.returncode} {bad.stderr!r}")
 # executor settings out of range: one line naming the file and the key, exit 2
 with tempfile.TemporaryDirectory() as tmp:
     cfg = os.path.join(tmp, "config")

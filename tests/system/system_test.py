@@ -2,7 +2,7 @@
 """Integration tests of the whole system: real processes over real LCM (udpm, ttl=0, a private
 port per test), driven from Python with the generated types and PyPI's lcm.
 
-  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client
+  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client, policy
 
 Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
 Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
@@ -375,6 +375,29 @@ def case_client(s):
     check("[reached" in r.stdout and "[executing" in r.stdout, f"client output:\n{r.stdout}")
     r = s.client("task", "--start", "0.1,nan,0", "--goal", CASE1[1])
     check(r.returncode == 2 and r.stderr.startswith("error:"), f"bad pose: {r.returncode} {r.stderr}")
+
+
+def case_policy(s):
+    """exec serve --planner policy: no planner process, the policy's action at every observed state."""
+    cfg = s.config
+    text = open(cfg).read()
+    for key, value in (("data_dir", DATA), ("map_file", "reach.pgmap"), ("model_dir", ".")):
+        lines = [f"{key}: {value}" if line.startswith(key + ":") else line for line in text.splitlines()]
+        check(lines != text.splitlines(), f"{key} is not in config/pushgrasp.yaml")
+        text = "\n".join(lines) + "\n"
+    open(cfg, "w").write(text)
+    s.exec("--planner", "policy")
+    s.wait_beats("pushgrasp-exec")
+    task = task_msg(21, (0.20, 0.10, 38), (0.10, 0.20, 60))
+    task.mode = "mixed"
+    end, statuses = run_task(s, task)
+    seen = [x.state for x in statuses]
+    check(end.state == "reached", f"case 1 with the policy not reached: {end.message}; {seen}")
+    asked = sum(1 for x in statuses if x.state == "planning" and "policy" in x.message)
+    check(asked == end.actions_done and "replanning" not in seen and end.replans == 0,
+          f"{asked} requests for {end.actions_done} actions, states {seen}")
+    check(0 < end.planned_probability <= 1, f"planned probability {end.planned_probability}")
+    check("planner policy" in s.log("exec"), "the executor does not say it follows the policy")
 
 
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}

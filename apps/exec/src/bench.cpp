@@ -1,6 +1,7 @@
 #include "bench.hpp"
 
 #include "pushgrasp/execution/bench_tasks.hpp"
+#include "pushgrasp/execution/policy_source.hpp"
 
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/planning/params.hpp"
@@ -24,8 +25,10 @@ namespace {
 constexpr int kShardFormat = 1;
 
 json paramsJson(const BenchParams& p) {
-  return {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"modes", p.modes}, {"seed", p.seed},
-          {"engine", p.engine}, {"inputs", p.inputs}};
+  json j = {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"modes", p.modes}, {"seed", p.seed},
+            {"engine", p.engine}, {"inputs", p.inputs}};
+  if (p.planners != std::vector<std::string>{"rrt"}) j["planners"] = p.planners;  // older shard files: rrt only
+  return j;
 }
 
 BenchParams paramsFrom(const json& j) {
@@ -36,6 +39,7 @@ BenchParams paramsFrom(const json& j) {
   p.seed = j.at("seed").get<std::uint64_t>();
   p.engine = j.at("engine").get<std::string>();
   p.inputs = j.at("inputs");
+  if (j.contains("planners")) p.planners = j.at("planners").get<std::vector<std::string>>();
   return p;
 }
 
@@ -54,12 +58,22 @@ std::vector<std::string> parseModes(const std::string& text) {
   return modes;
 }
 
+std::vector<std::string> parsePlanners(const std::string& text) {
+  std::vector<std::string> out;
+  for (const execution::PlannerKind k : execution::parsePlannerList(text)) out.push_back(execution::plannerKindName(k));
+  return out;
+}
+
 std::vector<BenchTask> benchTasks(const BenchParams& p) {
   if (p.runs < 1) throw std::invalid_argument("bench: runs must be at least 1, got " + std::to_string(p.runs));
   if (p.random_tasks < 0)
     throw std::invalid_argument("bench: random tasks must be 0 or more, got " + std::to_string(p.random_tasks));
   if (p.modes.empty()) throw std::invalid_argument("bench: no planner mode given");
   for (const std::string& m : p.modes) planning::parseMode(m);
+  if (p.planners.empty()) throw std::invalid_argument("bench: no planner given");
+  std::string planners;
+  for (const std::string& name : p.planners) planners += (planners.empty() ? "" : ",") + name;
+  parsePlanners(planners);  // validates: known, none twice
 
   // table IV's two cases, and random tasks from the seed (the rule in execution/bench_tasks.hpp)
   using Case = execution::BenchCase;
@@ -71,30 +85,37 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
   for (const std::string& set : {std::string("table4"), random_name}) {
     const std::vector<Case>& cases = set == "table4" ? table4 : random;
     const int per_case = set == "table4" ? p.runs : 1;
-    for (const std::string& mode : p.modes)
-      for (const std::string rule : {"paper", "ours"})
-        for (bool replanning : {true, false})
+    for (const std::string& planner : p.planners)
+      for (const std::string& mode : p.modes) {
+        // the RRT with each rule, replanning and open loop; the policy once (no rule, per state)
+        const std::vector<std::pair<std::string, bool>> variants =
+            planner == "rrt" ? std::vector<std::pair<std::string, bool>>{{"paper", true}, {"paper", false},
+                                                                        {"ours", true}, {"ours", false}}
+                             : std::vector<std::pair<std::string, bool>>{{"-", true}};
+        for (const auto& [rule, replanning] : variants)
           for (std::size_t ci = 0; ci < cases.size(); ++ci)
             for (int k = 0; k < per_case; ++k) {
               BenchTask t;
               t.set = set;
+              t.planner = planner;
               t.mode = mode;
               t.rule = rule;
               t.replanning = replanning;
               t.start = cases[ci].start;
               t.goal = cases[ci].goal;
               t.task_id = static_cast<std::int64_t>(ci * 1000 + k + 1);
-              t.seed = p.seed + 104729u * (ci * 1000 + k);
+              t.seed = p.seed + 104729u * (ci * 1000 + k);  // the same noise for every planner
               tasks.push_back(t);
             }
+      }
   }
   return tasks;
 }
 
 std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, const core::Shard& shard,
                                        const core::ObjectSpec& object, physics::Engine engine,
-                                       const ExecSettings& settings, World& world, PlanSource& source,
-                                       bool failures, bool progress) {
+                                       const ExecSettings& settings, World& world, PlanSource& rrt,
+                                       PlanSource* policy, bool failures, bool progress) {
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < tasks.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(shard.n)) == shard.k) mine.push_back(i);
@@ -110,14 +131,16 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
     t.object = object;
     t.start = b.start;
     t.goal = b.goal;
-    t.rule = b.rule;
+    t.rule = b.rule;  // "-" for the policy, which reads no rule
     t.mode = b.mode;
     t.replanning = b.replanning;
     t.engine = engine;
-    const TaskResult r = execution::runTask(t, settings, world, source, {}, nullptr);
+    if (b.planner == "policy" && !policy) throw std::invalid_argument("bench: the policy's tasks need a policy source");
+    const TaskResult r = execution::runTask(t, settings, world, b.planner == "policy" ? *policy : rrt, {}, nullptr);
     if (!r.reached && failures)
-      std::fprintf(stderr, "%s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", b.set.c_str(),
-                   b.mode.c_str(), b.rule.c_str(), b.replanning ? "replan" : "open-loop",
+      std::fprintf(stderr, "%s %s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", b.set.c_str(),
+                   b.planner.c_str(), b.mode.c_str(), b.rule.c_str(),
+                   b.planner == "policy" ? "per-state" : b.replanning ? "replan" : "open-loop",
                    static_cast<long long>(t.task_id), t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y,
                    t.goal.ori, r.message.c_str());
     records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability});
@@ -143,7 +166,8 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
   for (std::size_t b = 0; b < tasks.size();) {
     std::size_t e = b;
     const auto same = [&](const BenchTask& x, const BenchTask& y) {
-      return x.set == y.set && x.mode == y.mode && x.rule == y.rule && x.replanning == y.replanning;
+      return x.set == y.set && x.planner == y.planner && x.mode == y.mode && x.rule == y.rule &&
+             x.replanning == y.replanning;
     };
     while (e < tasks.size() && same(tasks[e], tasks[b])) ++e;
     int total = 0, reached = 0;
@@ -158,7 +182,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
     }
     const double rate = total ? static_cast<double>(reached) / total : 0;
     const BenchTask& t = tasks[b];
-    results.push_back({{"tasks", t.set}, {"mode", t.mode}, {"rule", t.rule}, {"replanning", t.replanning},
+    results.push_back({{"tasks", t.set}, {"planner", t.planner}, {"mode", t.mode}, {"rule", t.rule}, {"replanning", t.replanning},
                        {"runs", total}, {"reached", reached}, {"success_rate", rate},
                        {"mean_actions", actions / total}, {"mean_replans", replans / total},
                        {"mean_planned_probability", planned / total}});
@@ -170,13 +194,15 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
 std::string benchTable(const json& result) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-9s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "mode", "rule",
-                "replanning", "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
+  std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "planner",
+                "mode", "rule", "replanning", "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
   out += line;
   for (const json& r : result.at("results")) {
-    std::snprintf(line, sizeof line, "%-9s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n",
-                  r.at("tasks").get<std::string>().c_str(), r.at("mode").get<std::string>().c_str(),
-                  r.at("rule").get<std::string>().c_str(), r.at("replanning").get<bool>() ? "yes" : "no",
+    const std::string planner = r.value("planner", std::string("rrt"));
+    std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n",
+                  r.at("tasks").get<std::string>().c_str(), planner.c_str(), r.at("mode").get<std::string>().c_str(),
+                  r.at("rule").get<std::string>().c_str(),
+                  planner == "policy" ? "per-state" : r.at("replanning").get<bool>() ? "yes" : "no",
                   r.at("runs").get<int>(), r.at("reached").get<int>(), 100 * r.at("success_rate").get<double>(),
                   r.at("mean_actions").get<double>(), r.at("mean_replans").get<double>(),
                   r.at("mean_planned_probability").get<double>());
@@ -239,7 +265,7 @@ json mergeBenchShards(const std::vector<fs::path>& files) {
       tasks = benchTasks(p);
     } else if (j.at("params") != params_json) {
       throw std::invalid_argument(name + ": another benchmark than " + first +
-                                  " (its seed, runs, modes, engine, config, map or model differ)");
+                                  " (its seed, runs, modes, planners, engine, config, map or model differ)");
     } else if (s.n != n) {
       throw std::invalid_argument(name + ": shard " + shardText(s) + " of " + std::to_string(s.n) + " shards, " +
                                   first + " is one of " + std::to_string(n));

@@ -1,6 +1,7 @@
 #pragma once
 // pushgrasp-exec bench: table IV's two cases and random lying-box tasks, executed in the
-// simulation with and without replanning, for each planner mode and rule. The tasks form one
+// simulation with and without replanning, for each planner mode and rule (the RRT), and with the
+// optimal policy (`--planner policy`: the action of every observed state, no replanning). The tasks form one
 // list in a fixed order; shard K/N executes the tasks i with i mod N == K and writes one record
 // per task, and merge joins the records of all N shards and sums them in the same order as a
 // one-process run, so the merged table equals the one-shot table byte for byte.
@@ -26,6 +27,7 @@ struct BenchParams {
   int runs = 20;                   // runs per table IV case
   int random_tasks = 50;           // random lying-box tasks, each run once
   std::vector<std::string> modes;  // planner modes (push, grasp, mixed)
+  std::vector<std::string> planners{"rrt"};  // rrt (both rules, replanning on and off) and/or policy
   std::uint64_t seed = 1;          // seeds the random tasks and every task's simulation
   std::string engine = "bullet";
   nlohmann::json inputs;           // provenance of the config, map and model (compared by merge)
@@ -34,6 +36,7 @@ struct BenchParams {
 /// One executed task of the list.
 struct BenchTask {
   std::string set;  // "table4" or "random<N>"
+  std::string planner = "rrt";  // rrt or policy (rule "-", replanning true: it follows every state)
   std::string mode, rule;
   bool replanning = true;
   core::ObjectPose start, goal;
@@ -52,19 +55,22 @@ struct BenchRecord {
 
 /// "push,mixed" -> {"push", "mixed"}, each checked. Throws std::invalid_argument.
 std::vector<std::string> parseModes(const std::string& text);
+/// "rrt,policy" -> {"rrt", "policy"}, each checked, none twice. Throws std::invalid_argument.
+std::vector<std::string> parsePlanners(const std::string& text);
 
-/// The whole task list in its fixed order: for each set (table4, random), mode, rule (paper,
-/// ours) and replanning (on, off), the set's tasks. Throws std::invalid_argument on bad params.
+/// The whole task list in its fixed order: for each set (table4, random), planner, mode, and for
+/// the RRT rule (paper, ours) and replanning (on, off), the set's tasks. Throws std::invalid_argument on bad params.
 std::vector<BenchTask> benchTasks(const BenchParams& params);
 
-/// Executes the tasks of `shard` (i mod N == K) in `world` with the in-process planner `source`; returns
-/// their records in list order. `failures` prints each task that missed its goal on stderr.
+/// Executes the tasks of `shard` (i mod N == K) in `world` with the in-process planners (`rrt`,
+/// and `policy` for the policy's tasks: required when there are any); returns their records in
+/// list order. `failures` prints each task that missed its goal on stderr.
 std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, const core::Shard& shard,
                                        const core::ObjectSpec& object, physics::Engine engine,
-                                       const ExecSettings& settings, World& world, PlanSource& source,
-                                       bool failures, bool progress);
+                                       const ExecSettings& settings, World& world, PlanSource& rrt,
+                                       PlanSource* policy, bool failures, bool progress);
 
-/// The result document of a complete run: {"results": [one row per set, mode, rule,
+/// The result document of a complete run: {"results": [one row per set, planner, mode, rule,
 /// replanning], "provenance": params}. `records` must cover every task exactly once.
 nlohmann::json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
                            const std::vector<BenchRecord>& records);

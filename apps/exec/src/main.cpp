@@ -7,6 +7,7 @@
 #include "pushgrasp/execution/kinematic_arm.hpp"
 #include "pushgrasp/execution/plan_source.hpp"
 #include "pushgrasp/execution/point_world.hpp"
+#include "pushgrasp/execution/policy_source.hpp"
 #include "pushgrasp/execution/worlds.hpp"
 
 #include "pushgrasp/core/config.hpp"
@@ -17,6 +18,7 @@
 #include "pushgrasp/messaging/files.hpp"
 #include "pushgrasp/messaging/task_claims.hpp"
 #include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/planning/policy.hpp"
 #include "pushgrasp/task_t.hpp"
 
 #include <CLI/CLI.hpp>
@@ -125,6 +127,40 @@ LocalModels loadLocal(const core::Config& cfg, const std::string& map_file, cons
   return m;
 }
 
+/// The map and the models of every class with a model file in model_dir (serve's policy).
+LocalModels loadAllLocal(const core::Config& cfg) {
+  LocalModels m;
+  for (const core::ObjectSpec& o : cfg.objects) {
+    if (!fs::exists(cfg.model_dir / (core::className(o.cls) + ".pgmodel"))) continue;
+    LocalModels one = loadLocal(cfg, cfg.map_file.string(), "", o.cls);
+    if (m.push.empty()) m.map = std::move(one.map);
+    m.push.insert(one.push.begin(), one.push.end());
+    m.grasp.insert(one.grasp.begin(), one.grasp.end());
+  }
+  if (m.push.empty())
+    throw std::invalid_argument("--planner policy: no model in " + cfg.model_dir.string() + " (make them with: pushgrasp-learn all)");
+  return m;
+}
+
+/// The optimal policy as the plan source, over `m` (which must outlive it), with the policies
+/// of `files` (.pgpolicy) for their goals; others are solved on first use.
+std::unique_ptr<exec::PolicyPlanSource> makePolicySource(const core::Config& cfg, const LocalModels& m,
+                                                         const std::vector<std::string>& files,
+                                                         std::function<void()> tick = {}) {
+  const core::ConfigReader yaml = core::ConfigReader::load(cfg.planner_file);
+  auto source = std::make_unique<exec::PolicyPlanSource>(cfg, m.map, m.push, m.grasp, planning::loadPlannerParams(yaml),
+                                                         planning::loadPolicyParams(yaml), std::move(tick));
+  for (const std::string& f : files) {
+    try {
+      source->usePolicy(messaging::loadPolicy(f));
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      throw std::invalid_argument(what.rfind(f, 0) == 0 ? what : f + ": " + what);
+    }
+  }
+  return source;
+}
+
 nlohmann::json resultJson(const exec::TaskResult& r) {
   return {{"reached", r.reached},
           {"message", r.message},
@@ -137,7 +173,18 @@ nlohmann::json resultJson(const exec::TaskResult& r) {
 
 // --- serve -------------------------------------------------------------------------------------
 
-int serve(const Common& c, const std::string& experience, bool arm_enabled) {
+struct ServeArgs {
+  std::string experience, planner = "rrt";
+  std::vector<std::string> policies;
+  bool no_arm = false;
+};
+
+int serve(const Common& c, const ServeArgs& a) {
+  const std::string& experience = a.experience;
+  const bool arm_enabled = !a.no_arm;
+  const exec::PlannerKind kind = exec::parsePlannerKind(a.planner);
+  if (!a.policies.empty() && kind != exec::PlannerKind::Policy)
+    throw std::invalid_argument("--policy FILE is for --planner policy");
   const core::Config cfg = core::loadConfig(c.config);
   const exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
@@ -223,6 +270,14 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
                                 s.executor = claims.me();
                                 bus.publish(messaging::kChannelExecStatus, s);
                               });
+  // --planner policy: the policies are solved here, from the config's map and models
+  LocalModels local;
+  std::unique_ptr<exec::PolicyPlanSource> policy;
+  if (kind == exec::PlannerKind::Policy) {
+    local = loadAllLocal(cfg);
+    policy = makePolicySource(cfg, local, a.policies, [&] { heartbeat.tick("busy"); });
+  }
+  exec::PlanSource& source = policy ? static_cast<exec::PlanSource&>(*policy) : planner;
   exec::ExecEvents events;
   events.status = [&](const pushgrasp::exec_status_t& status) {
     pushgrasp::exec_status_t s = status;
@@ -242,7 +297,8 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
 
   exec::WorldSetup ws = exec::makeWorld(exec::worldFromName(c.world), cfg, learner, settings, &bus,
                                         [&] { heartbeat.tick("busy"); });
-  spdlog::info("pushgrasp-exec serving on {} (world {}, engine {})", bus.url(), ws.world->name(), c.engine);
+  spdlog::info("pushgrasp-exec serving on {} (world {}, engine {}, planner {})", bus.url(), ws.world->name(), c.engine,
+               a.planner);
   while (!messaging::stopRequested()) {
     heartbeat.tick("idle");
     bus.handle(100);
@@ -252,7 +308,7 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
       if (!claims.mine(t.task_id)) continue;  // an earlier claim was heard meanwhile
       current_task = t.task_id;
       try {
-        exec::runTask(t, settings, *ws.world, planner, events, arm.get(), ws.motions.get());
+        exec::runTask(t, settings, *ws.world, source, events, arm.get(), ws.motions.get());
       } catch (const std::exception& e) {
         spdlog::warn("task {} failed: {}", t.task_id, e.what());
         pushgrasp::exec_status_t s{};
@@ -273,7 +329,8 @@ int serve(const Common& c, const std::string& experience, bool arm_enabled) {
 // --- run ---------------------------------------------------------------------------------------
 
 struct RunArgs {
-  std::string start, goal, object = "SSL", dims, mode = "push", rule = "paper", map, model, experience;
+  std::string start, goal, object = "SSL", dims, mode = "push", rule = "paper", map, model, experience, planner = "rrt",
+      policy;
   std::uint64_t seed = 1;
   bool no_replan = false, local = false, json = false, arm = true;
 };
@@ -320,7 +377,32 @@ int run(const Common& c, const RunArgs& a) {
   std::unique_ptr<messaging::Bus> bus;
   std::unique_ptr<messaging::Heartbeat> hb;
   LocalModels local;
-  if (a.local) {
+  const exec::PlannerKind kind = exec::parsePlannerKind(a.planner);
+  if (!a.policy.empty() && kind != exec::PlannerKind::Policy)
+    throw std::invalid_argument("--policy FILE is for --planner policy");
+  if (kind == exec::PlannerKind::Policy) {  // solved (or loaded) here, from the map and models
+    if (a.no_replan)
+      throw std::invalid_argument("--no-replan: the policy takes the action of every observed state, it has no open-loop run");
+    local = loadLocal(cfg, a.map, a.model, t.object.cls);
+    auto ps = makePolicySource(cfg, local, {});
+    if (!a.policy.empty()) {
+      planning::Policy pol = messaging::loadPolicy(a.policy);
+      if (pol.goal.x != t.goal.x || pol.goal.y != t.goal.y || pol.goal.ori != t.goal.ori ||
+          planning::modeName(pol.mode) != t.mode || pol.object_class != core::className(t.object.cls))
+        throw std::invalid_argument(a.policy + ": the policy is for goal (" + std::to_string(pol.goal.x) + ", " +
+                                    std::to_string(pol.goal.y) + ", " + std::to_string(pol.goal.ori) + "), mode " +
+                                    planning::modeName(pol.mode) + ", class " + pol.object_class +
+                                    "; the task asks for (" + std::to_string(t.goal.x) + ", " + std::to_string(t.goal.y) +
+                                    ", " + std::to_string(t.goal.ori) + "), mode " + t.mode + ", class " +
+                                    core::className(t.object.cls));
+      try {
+        ps->usePolicy(std::move(pol));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(a.policy + ": " + e.what());
+      }
+    }
+    source = std::move(ps);
+  } else if (a.local) {
     local = loadLocal(cfg, a.map, a.model, t.object.cls);
     source = std::make_unique<exec::LocalPlanSource>(cfg, local.map, local.push, local.grasp,
                                                      planning::loadPlannerParams(cfg.planner_file));
@@ -348,7 +430,7 @@ int run(const Common& c, const RunArgs& a) {
       if (outcome) outcome(o);
     };
   }
-  auto arm = makeArm(cfg, a.arm && !a.local);
+  auto arm = makeArm(cfg, a.arm && !a.local && kind == exec::PlannerKind::Rrt);  // trajectories go on LCM
   if (!bus && c.world == "lcm") bus = std::make_unique<messaging::Bus>(c.lcm_url);
   exec::WorldSetup ws = exec::makeWorld(exec::worldFromName(c.world), cfg, learner, settings, bus.get());
   const exec::TaskResult r = exec::runTask(t, settings, *ws.world, *source, events, arm.get(), ws.motions.get());
@@ -361,7 +443,7 @@ int run(const Common& c, const RunArgs& a) {
 struct BenchArgs {
   int runs = 20, random = 50;
   bool json = false, failures = false;
-  std::string map, model, modes = "push,mixed", shard = "0/1", out;
+  std::string map, model, modes = "push,mixed", planners = "rrt", shard = "0/1", out;
   std::uint64_t seed = 1;
 };
 
@@ -374,6 +456,7 @@ int bench(const Common& c, const BenchArgs& a) {
   p.runs = a.runs;
   p.random_tasks = a.random;
   p.modes = exec_app::parseModes(a.modes);
+  p.planners = exec_app::parsePlanners(a.planners);
   p.seed = a.seed;
   p.engine = c.engine;
   const core::Shard shard = core::parseShard(a.shard);
@@ -390,9 +473,12 @@ int bench(const Common& c, const BenchArgs& a) {
                        {"config_hash", local.map.provenance.config_hash}}},
               {"model", {{"engine", mp.engine}, {"config_hash", mp.config_hash}, {"seed", mp.seed}}}};
   exec::LocalPlanSource source(cfg, local.map, local.push, local.grasp, planning::loadPlannerParams(cfg.planner_file));
+  std::unique_ptr<exec::PolicyPlanSource> policy;
+  if (std::find(p.planners.begin(), p.planners.end(), "policy") != p.planners.end())
+    policy = makePolicySource(cfg, local, {});
   exec::PointWorld world(cfg.table, learner, settings.noise);
   const auto records = exec_app::runBenchShard(tasks, shard, ssl, physics::engineFromName(c.engine), settings, world,
-                                               source, a.failures, !a.json);
+                                               source, policy.get(), a.failures, !a.json);
   if (shard.n > 1) {
     const fs::path file = exec_app::benchShardPath(a.out, shard);
     writeBenchOutput(file.string(), exec_app::benchShardJson(p, shard, records));
@@ -424,8 +510,11 @@ int main(int argc, char** argv) {
         "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local\n"
         "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
         "                                             # pushes and grasps: what reaches case 1 on the iCub\n"
+        "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --mode mixed --planner policy\n"
+        "                                             # the optimal policy: the action of every observed state\n"
         "  pushgrasp-exec bench --runs 20 --json      # executed success rate, table IV + 50 random tasks,\n"
         "                                             # push-only and mixed, both rules, with and without replanning\n"
+        "  pushgrasp-exec bench --planner rrt,policy  # ... and the optimal policy's rows beside the RRT's\n"
         "  pushgrasp-exec bench --shard 0/4 --out b.json   # a quarter of the tasks (tools/cluster/submit bench)\n"
         "  pushgrasp-exec merge --out b.json b.shard*of4.json   # the table of one whole run\n"
         "  pushgrasp-exec --world arm run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
@@ -445,10 +534,15 @@ int main(int argc, char** argv) {
     app.fallthrough();  // --config, --engine also after the subcommand
 
     auto* s = app.add_subcommand("serve", "execute tasks from PUSHGRASP_TASK until SIGINT/SIGTERM");
-    std::string experience;
-    bool no_arm = false;
-    s->add_option("--experience", experience, "append outcomes to this LCM log (default <data_dir>/experience.lcmlog)");
-    s->add_flag("--no-arm", no_arm, "do not solve and publish arm joint trajectories");
+    ServeArgs sa;
+    s->add_option("--experience", sa.experience, "append outcomes to this LCM log (default <data_dir>/experience.lcmlog)");
+    s->add_flag("--no-arm", sa.no_arm, "do not solve and publish arm joint trajectories");
+    s->add_option("--planner", sa.planner,
+                  "rrt (ask pushgrasp-plan serve over LCM, replan on drift) or policy (solve each task's optimal "
+                  "policy here from the config's map and models, take the action of every observed state)")
+        ->capture_default_str();
+    s->add_option("--policy", sa.policies, ".pgpolicy file(s) of pushgrasp-plan policy --out, used for their goal and "
+                                           "mode (with --planner policy; other goals are solved)");
 
     auto* r = app.add_subcommand("run", "execute one task given on the command line");
     RunArgs ra;
@@ -465,6 +559,12 @@ int main(int argc, char** argv) {
     r->add_option("--model", ra.model, "model file for --local (default: <model_dir>/<CLASS>.pgmodel)");
     r->add_option("--experience", ra.experience, "append outcomes to this LCM log");
     r->add_flag("--json", ra.json, "print the result as JSON");
+    r->add_option("--planner", ra.planner,
+                  "rrt (plan, execute, replan on drift; --local or over LCM) or policy (the optimal policy, solved "
+                  "in this process from --map/--model: every observed state takes its action, --rule is not read)")
+        ->capture_default_str();
+    r->add_option("--policy", ra.policy, "with --planner policy: a .pgpolicy of pushgrasp-plan policy --out for this "
+                                         "task's goal, mode and class (instead of solving it)");
 
     auto* b = app.add_subcommand("bench", "executed success rate: table IV's cases and 50 random tasks");
     BenchArgs ba;
@@ -475,12 +575,16 @@ int main(int argc, char** argv) {
     b->add_option("--seed", ba.seed, "seed")->check(core::seedProblem)->capture_default_str();
     b->add_flag("--json", ba.json, "print JSON");
     b->add_option("--mode", ba.modes, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
+    b->add_option("--planner", ba.planners, "planners to compare, comma-separated: rrt (both rules, replanning on and "
+                                            "off) and/or policy (the optimal policy, per state)")
+        ->capture_default_str();
     b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason");
     b->add_option("--shard", ba.shard, "K/N: execute only tasks i with i mod N == K and write their records to "
                                        "--out with .shardKofN (join them with merge)")->capture_default_str();
     b->add_option("--out", ba.out, "also write the result JSON to this file (with --shard: the shard's records)");
     b->footer("Examples:\n"
               "  pushgrasp-exec bench --runs 20 --json\n"
+              "  pushgrasp-exec bench --planner rrt,policy --mode mixed   # the RRT's rows and the policy's\n"
               "  pushgrasp-exec bench --shard 0/2 --out bench.json   # -> bench.shard0of2.json, on one machine ...\n"
               "  pushgrasp-exec bench --shard 1/2 --out bench.json   # -> bench.shard1of2.json, ... and another\n"
               "  pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json\n"
@@ -509,7 +613,7 @@ int main(int argc, char** argv) {
     }
     physics::engineFromName(c.engine);
     exec::worldFromName(c.world);
-    if (s->parsed()) return serve(c, experience, !no_arm);
+    if (s->parsed()) return serve(c, sa);
     if (r->parsed()) return run(c, ra);
     if (bl->parsed()) {
       const core::Config cfg = core::loadConfig(c.config);

@@ -4,10 +4,12 @@
 #include "arm.hpp"
 #include "figures.hpp"
 #include "learning_curve.hpp"
+#include "policy_page.hpp"
 #include "report_io.hpp"
 #include "run_log.hpp"
 
 #include "pushgrasp/core/util.hpp"
+#include "pushgrasp/messaging/files.hpp"
 #include "pushgrasp/render/image.hpp"
 
 #include <CLI/CLI.hpp>
@@ -178,6 +180,7 @@ int main(int argc, char** argv) {
         "  pushgrasp-report map data/icub.pgmap --compare data/ubiquitous.pgmap --cell 4,3 --out r\n"
         "  pushgrasp-report model data/models/SSL.pgmodel --row 36,0 --out data/report\n"
         "  pushgrasp-report run data/runs/demo.lcmlog --out data/report/demo\n"
+        "  pushgrasp-report policy data/case1.pgpolicy --out data/report   # pushgrasp-plan policy --out\n"
         "Distances in the figures are in cm, orientations are table II indices with their\n"
         "fixed-XYZ angles. The same input always gives byte-identical PNGs.");
 
@@ -249,6 +252,17 @@ int main(int argc, char** argv) {
     learning_cmd->footer("Writes learning.png: success per window of tasks, with learning and without (the control).\n"
                          "Example: pushgrasp-exec bench-learning --engine ode --json > r.json\n"
                          "         pushgrasp-report learning r.json --out report");
+
+    // policy
+    auto* policy_cmd = app.add_subcommand("policy", "the optimal policy's success probability over the table, per "
+                                                    "orientation class of the start (fig. 8's layout)");
+    std::string policy_file;
+    policy_cmd->add_option("FILE", policy_file, "policy file (.pgpolicy of pushgrasp-plan policy --out)")->required();
+    policy_cmd->add_option("--out", common.out, "output folder")->required();
+    policy_cmd->footer("Writes policy.png (per class of start orientations: the mean over its 12 yaws at each table\n"
+                       "point) and policy_best.png (the best yaw); the goal's point is outlined in red.\n"
+                       "Example: pushgrasp-plan policy --goal 0.10,0.20,0:-90:0 --out case1.pgpolicy\n"
+                       "         pushgrasp-report policy case1.pgpolicy --out report");
 
     try {
       app.parse(argc, argv);
@@ -345,6 +359,13 @@ int main(int argc, char** argv) {
       const render::Image im = report::drawLearningCurve(result, learning_file);
       report::prepareOutDir(out);
       written.push_back(report::writePng(out, "learning.png", render::encodePng(im)));
+    } else if (*policy_cmd) {
+      const planning::Policy pol = messaging::loadPolicy(policy_file);
+      const render::HeatMapFigure mean = report::drawPolicy(pol, report::YawSummary::Mean);
+      const render::HeatMapFigure best = report::drawPolicy(pol, report::YawSummary::Best);
+      report::prepareOutDir(out);
+      written.push_back(report::writePng(out, "policy.png", render::encodePng(mean.image)));
+      written.push_back(report::writePng(out, "policy_best.png", render::encodePng(best.image)));
     } else if (*model_cmd) {
       const auto [ori, part] = parsePair(row_text, "--row");
       const learning::PushModel model = report::readPushModel(model_file);

@@ -199,7 +199,11 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
   // plan (or replan) from what the robot sees now
   planning::Plan plan;
   const auto requestPlan = [&](const std::string& state) -> std::optional<std::string> {
-    report(state, state == "planning" ? "asking the planner" : "the object drifted: replanning", 0, seen.pose);
+    report(state,
+           planner.perState()    ? "asking the policy for the observed state's action"
+           : state == "planning" ? "asking the planner"
+                                 : "the object drifted: replanning",
+           0, seen.pose);
     std::string why;
     std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans, settings.plan_max_targets), why);
     if (!p) return why.empty() ? std::string("no plan") : why;
@@ -220,7 +224,8 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
   // replans are left (a replan's request id and seed follow from the replan count)
   const auto planWithRetries = [&](const std::string& state) -> std::optional<std::string> {
     std::optional<std::string> err = requestPlan(state);
-    for (int retry = 0; err && retry < settings.search_retries && task.replanning && result.replans < settings.max_replans &&
+    for (int retry = 0; err && !planner.perState() && retry < settings.search_retries && task.replanning &&
+                        result.replans < settings.max_replans &&
                         plan.actions.empty() && plan.status == planning::PlanStatus::Failed && !result.plans.empty();
          ++retry) {
       ++result.replans;
@@ -231,11 +236,17 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
   if (auto err = planWithRetries("planning")) return finish(false, *err);
 
   std::size_t next = 0;
+  int planned_at = 0;  // actions done when the current plan came
   while (true) {
     if (dist(seen.pose, task.goal) <= settings.goal_threshold_m)
       return finish(true, "reached the goal after " + std::to_string(result.actions) + " actions");
     if (result.actions >= settings.max_actions)
       return finish(false, "gave up after " + std::to_string(result.actions) + " actions");
+    if (planner.perState() && result.actions > planned_at) {  // the action of the state seen now
+      if (auto err = requestPlan("planning")) return finish(false, *err);
+      planned_at = result.actions;
+      next = 0;
+    }
     if (next >= plan.actions.size()) {
       if (!task.replanning || result.replans >= settings.max_replans)
         return finish(false, "the plan ended " + std::to_string(dist(seen.pose, task.goal)) +
@@ -345,7 +356,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
 
     // drifted from the plan?
     if (dist(seen.pose, expected) > settings.drift_tolerance_m &&
-        dist(seen.pose, task.goal) > settings.goal_threshold_m && task.replanning) {
+        dist(seen.pose, task.goal) > settings.goal_threshold_m && task.replanning && !planner.perState()) {
       if (result.replans >= settings.max_replans)
         return finish(false, "the object drifted and the replan limit (" + std::to_string(settings.max_replans) +
                                  ") is reached");

@@ -73,6 +73,10 @@ class PlanSource {
   virtual ~PlanSource() = default;
   /// A plan for the request, or nullopt with `why` set (no answer, planner silent, ...).
   virtual std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) = 0;
+  /// True for a source that answers with the action of the observed state (the optimal policy,
+  /// policy_source.hpp): the executor asks it again after every action, which is not a replan,
+  /// and neither drift nor the task's replanning flag matter.
+  virtual bool perState() const { return false; }
 };
 
 /// Everything the executor reports, as the LCM messages it publishes.
