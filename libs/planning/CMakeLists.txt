@@ -5,6 +5,8 @@ pushgrasp_add_library(planning
     src/params.cpp
     src/planner.cpp
     src/policy.cpp
+    src/service.cpp
+    src/termination.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::learning)
 if(TARGET pushgrasp::reachability)
   target_link_libraries(pushgrasp_planning PUBLIC pushgrasp::reachability)

@@ -204,7 +204,7 @@ def burst(s, first, count, goal, time_limit, per_ms):
     s.lc.unsubscribe(sub)
     missing = [r for r in ids if r not in answers]
     check(not missing, f"{len(missing)} of {count} requests unanswered after resends (first {missing[:5]})")
-    bad = [p for p in answers.values() if p.status in ("failed", "invalid") and not p.reason]
+    bad = [p for p in answers.values() if p.status in (pushgrasp.plan_t.FAILED, pushgrasp.plan_t.INVALID_START, pushgrasp.plan_t.INVALID_GOAL) and not p.reason]
     check(not bad, f"{len(bad)} refusals without a reason")
     served = [r for r in first_pass if not answers[r].reason.startswith("planner busy")]
     check(served == sorted(served), "answers out of order")
@@ -225,7 +225,7 @@ def case_burst(s):
     after = rss_kb(plan.pid)
     check(after - before < 100 * 1024, f"planner RSS grew {before} -> {after} kB")
     check(plan.poll() is None, "planner died")
-    solved = sum(1 for p in answers.values() if p.status in ("solved", "approximate"))
+    solved = sum(1 for p in answers.values() if p.status in (pushgrasp.plan_t.SOLVED, pushgrasp.plan_t.APPROXIMATE))
     return (f"1000/1000 answered in order ({solved} solved, {busy} refused 'planner busy', "
             f"{lost} lost by UDP in the burst and answered when resent); "
             f"VmRSS {before // 1024} -> {after // 1024} MB")

@@ -175,7 +175,7 @@ TEST_CASE("a message claiming a huge array is refused before allocating it", "[l
   SECTION("plan_t: 3 MB of zeros claiming an action per byte (cause 11)") {
     const Cost c = cost([] {
       pushgrasp::plan_t m{};
-      m.status = "solved";
+      m.status = pushgrasp::plan_t::SOLVED;
       m.mode = "push";
       std::string b = encodeMsg(m);
       const std::size_t at = b.size() - (4 + 4 + 4 + 4 + 6 * 8);  // num_actions of an empty plan
@@ -292,7 +292,7 @@ TEST_CASE("a plan request with absurd parameters is refused with a reason", "[li
   const auto refused = [](pushgrasp::plan_request_t r, const std::string& field) {
     const pushgrasp::plan_t p = service().answer(r);
     CHECK(p.request_id == r.request_id);
-    CHECK(p.status == "failed");
+    CHECK(p.status == pushgrasp::plan_t::FAILED);
     CHECK(p.reason.find(field) != std::string::npos);
   };
   pushgrasp::plan_request_t r = request();

@@ -15,7 +15,7 @@ def main(plan_path, task_path):
         plan = pushgrasp.plan_t.decode(f.read())
     checks = [
         (plan.request_id, 123456789012),
-        (plan.status, "solved"),
+        (plan.status, pushgrasp.plan_t.SOLVED),
         (plan.num_actions, 2),
         (plan.actions[1].part, 13),
         (plan.actions[1].expected.ori, 60),

@@ -19,7 +19,7 @@ TEST_CASE("C++ and Python read each other's LCM messages", "[lcm][python]") {
 
   pushgrasp::plan_t plan{};
   plan.request_id = 123456789012;
-  plan.status = "solved";
+  plan.status = pushgrasp::plan_t::SOLVED;
   plan.reason = "r\xc3\xa9sum\xc3\xa9";
   plan.mode = "push";
   plan.actions.resize(2);

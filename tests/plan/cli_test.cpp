@@ -81,11 +81,11 @@ TEST_CASE("plan solve: mixed mode reports both alternatives", "[plan][cli]") {
   CHECK(j.contains("grasp_path_cost"));
 }
 
-TEST_CASE("plan solve: invalid goal exits 1 with status invalid", "[plan][cli]") {
+TEST_CASE("plan solve: invalid goal exits 1 with status invalid_goal", "[plan][cli]") {
   const auto r = run("solve" + kBuiltIn + "--start 0.1,0.1,0 --goal 0.5,0.1,0 --json");
   CHECK(r.code == 1);
   const auto j = nlohmann::json::parse(r.out);
-  CHECK(j["status"] == "invalid");
+  CHECK(j["status"] == "invalid_goal");
   CHECK(j["reason"].get<std::string>().find("goal") != std::string::npos);
 }
 

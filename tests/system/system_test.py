@@ -352,7 +352,7 @@ def case_garbage(s):
         if answered:
             break
         s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
-    check(answered and answered[0].status in ("failed", "invalid") and answered[0].reason,
+    check(answered and answered[0].status in (pushgrasp.plan_t.FAILED, pushgrasp.plan_t.INVALID_START, pushgrasp.plan_t.INVALID_GOAL) and answered[0].reason,
           "a garbage request got no failed plan with a reason")
     for name, p in s.procs.items():
         check(p.poll() is None, f"{name} died on garbage:\n{s.log(name)}")

@@ -68,7 +68,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   const physics::Engine engine = physics::engineFromName(a.engine);
   physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   planning::parseMode(a.mode);
-  ruleFromName(a.rule);
+  planning::withRuleName({}, a.rule);  // validates
   LearningBenchOptions opt;
   opt.engine = engine;
   opt.tasks = a.tasks;
@@ -114,7 +114,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
 
   core::Progress progress("tasks (" + a.world + ", " + a.engine + ")", static_cast<std::int64_t>(a.tasks) * (opt.control ? 2 : 1), !a.json);
   const LearningBenchResult r = runLearningBench(cfg, settings, learner, map, object, prior, prior_grasp ? &*prior_grasp : nullptr,
-                                                 world, planning::loadPlannerParams(cfg.planner_file), opt,
+                                                 world, planning::loadPlannerConfig(cfg.planner_file), opt,
                                                  [&] { progress.advance(); });
   progress.finish();
 

@@ -363,7 +363,7 @@ int run(const Common& c, const RunArgs& a) {
   t.mode = a.mode;
   planning::parseMode(t.mode);
   t.rule = a.rule;
-  exec::ruleFromName(t.rule);
+  planning::withRuleName({}, t.rule);  // validates
   t.replanning = !a.no_replan;
   t.engine = physics::engineFromName(c.engine);
 
@@ -404,8 +404,7 @@ int run(const Common& c, const RunArgs& a) {
     source = std::move(ps);
   } else if (a.local) {
     local = loadLocal(cfg, a.map, a.model, t.object.cls);
-    source = std::make_unique<exec::LocalPlanSource>(cfg, local.map, local.push, local.grasp,
-                                                     planning::loadPlannerParams(cfg.planner_file));
+    source = std::make_unique<exec::LocalPlanSource>(cfg, local.map, local.push, local.grasp);
   } else {
     bus = std::make_unique<messaging::Bus>(c.lcm_url);
     hb = std::make_unique<messaging::Heartbeat>(*bus, "pushgrasp-exec");
@@ -472,7 +471,7 @@ int bench(const Common& c, const BenchArgs& a) {
               {"map", {{"robot", local.map.provenance.robot}, {"urdf_hash", local.map.provenance.urdf_hash},
                        {"config_hash", local.map.provenance.config_hash}}},
               {"model", {{"engine", mp.engine}, {"config_hash", mp.config_hash}, {"seed", mp.seed}}}};
-  exec::LocalPlanSource source(cfg, local.map, local.push, local.grasp, planning::loadPlannerParams(cfg.planner_file));
+  exec::LocalPlanSource source(cfg, local.map, local.push, local.grasp);
   std::unique_ptr<exec::PolicyPlanSource> policy;
   if (std::find(p.planners.begin(), p.planners.end(), "policy") != p.planners.end())
     policy = makePolicySource(cfg, local, {});

@@ -42,9 +42,8 @@ nlohmann::json stats(std::vector<double> v) {
   return {{"min", v.front()}, {"median", med}, {"max", v.back()}};
 }
 
-nlohmann::json summarize(const std::string& cs, const std::string& planner,
-                         const std::string& rule, const std::string& map,
-                         const std::vector<Run>& runs) {
+nlohmann::json summarize(const std::string& cs, const std::string& planner, const std::string& mode,
+                         const std::string& rule, const std::string& map, const std::vector<Run>& runs) {
   std::vector<double> targets, tree, path, failed_tree, times, sp;
   int ok = 0;
   for (const auto& r : runs) {
@@ -62,6 +61,7 @@ nlohmann::json summarize(const std::string& cs, const std::string& planner,
   const auto t = stats(times);
   return {{"case", cs},
           {"planner", planner},
+          {"mode", mode},
           {"rule", rule},
           {"map", map},
           {"runs", runs.size()},
@@ -80,7 +80,8 @@ nlohmann::json summarize(const std::string& cs, const std::string& planner,
 nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const BenchOptions& o) {
   nlohmann::json results = nlohmann::json::array();
   const auto cases = paperCases();
-  const int planners = o.ompl ? 3 : 2;
+  const bool push_mode = std::find(o.modes.begin(), o.modes.end(), planning::PlanMode::Push) != o.modes.end();
+  const int planners = 2 * static_cast<int>(o.modes.size()) + (o.ompl && push_mode ? 1 : 0);
   core::Progress progress("bench", static_cast<std::int64_t>(o.maps.size()) * cases.size() *
                                        planners * o.runs,
                           o.progress);
@@ -89,35 +90,34 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
 #endif
   for (const auto& map : o.maps) {
     const Resources& res = map == "icub" ? icub : ubiq;
+    // the service pushgrasp-plan serve runs: requests with the rule names it reads
+    planning::PlanningService service = res.service();
+    const core::ObjectClass cls = res.push->objectClass();
     for (const auto& cs : cases) {
-      for (const std::string rule : {"paper", "ours"}) {
-        auto planner = res.planner();
-        // "paper": algorithm 5 as published, each node may be extended to the goal repeatedly;
-        // "ours": the config's rule when it is not the paper's (else progress), goal_once on
-        if (rule == "paper") {
-          planner.params().rule = planning::ActionRule::Paper;
-          planner.params().goal_once = false;
-        } else {
-          planner.params().rule = res.params.rule == planning::ActionRule::Paper
-                                      ? planning::ActionRule::Progress
-                                      : res.params.rule;
-          planner.params().goal_once = true;
+      for (const planning::PlanMode mode : o.modes)
+        for (const std::string rule : {"paper", "ours"}) {
+          // "paper": algorithm 5 as published, each node may be extended to the goal repeatedly;
+          // "ours": the config's rule when it is not the paper's (else progress), goal_once on
+          std::vector<Run> runs;
+          for (int i = 0; i < o.runs; ++i) {
+            planning::PlanRequest req;
+            req.object = cls;
+            req.start = cs.start;
+            req.goal = cs.goal;
+            req.mode = mode;
+            req.rule = rule;
+            req.seed = o.seed * 1000003ull + static_cast<std::uint64_t>(i);
+            const auto plan = service.plan(req);
+            runs.push_back({plan.status == planning::PlanStatus::Solved, plan.targets,
+                            static_cast<int>(plan.tree.size()), static_cast<int>(plan.path_nodes.size()),
+                            plan.time_ms, plan.success_probability});
+            progress.advance();
+          }
+          results.push_back(summarize(cs.name, "pushgrasp", planning::modeName(mode), rule, map, runs));
         }
-        std::vector<Run> runs;
-        for (int i = 0; i < o.runs; ++i) {
-          const auto plan = planner.solve(cs.start, cs.goal, planning::PlanMode::Push,
-                                          o.seed * 1000003ull + static_cast<std::uint64_t>(i));
-          runs.push_back({plan.status == planning::PlanStatus::Solved, plan.targets,
-                          static_cast<int>(plan.tree.size()),
-                          static_cast<int>(plan.path_nodes.size()), plan.time_ms,
-                          plan.success_probability});
-          progress.advance();
-        }
-        results.push_back(summarize(cs.name, "pushgrasp", rule, map, runs));
-      }
 #ifdef PUSHGRASP_HAVE_OMPL
-      if (o.ompl) {
-        const auto planner = res.planner();
+      if (o.ompl && push_mode) {
+        const planning::Planner& planner = service.planner(cls);
         std::vector<Run> runs;
         for (int i = 0; i < o.runs; ++i) {
           const auto r = omplSolve(planner, cs.start, cs.goal,
@@ -125,7 +125,7 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
           runs.push_back({r.solved, r.targets, r.tree_nodes, r.path_nodes, r.time_ms});
           progress.advance();
         }
-        results.push_back(summarize(cs.name, "ompl_rrt", "paper", map, runs));
+        results.push_back(summarize(cs.name, "ompl_rrt", "push", "paper", map, runs));
       }
 #endif
     }
@@ -157,8 +157,9 @@ std::string benchTable(const nlohmann::json& j) {
     for (const auto& col : cols) {
       const std::string head = col["map"].get<std::string>().substr(0, 4) + "/" +
                                (col["planner"] == "ompl_rrt" ? std::string("ompl")
-                                                             : col["rule"].get<std::string>());
-      std::snprintf(buf, sizeof buf, " %11s", head.c_str());
+                                                             : col["mode"].get<std::string>().substr(0, 3) + "/" +
+                                                                   col["rule"].get<std::string>());
+      std::snprintf(buf, sizeof buf, " %15s", head.c_str());
       out << buf;
     }
     out << "\n";
@@ -172,7 +173,7 @@ std::string benchTable(const nlohmann::json& j) {
       std::snprintf(buf, sizeof buf, "%-26s %8s", label, p < 0 ? "-" : std::to_string(p).c_str());
       out << buf;
       for (const auto& col : cols) {
-        std::snprintf(buf, sizeof buf, " %11s", num(get(col)).c_str());
+        std::snprintf(buf, sizeof buf, " %15s", num(get(col)).c_str());
         out << buf;
       }
       out << "\n";

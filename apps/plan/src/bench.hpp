@@ -16,12 +16,14 @@ struct BenchOptions {
   int runs = 200;
   std::uint64_t seed = 0;
   std::vector<std::string> maps{"icub", "ubiquitous"};
+  std::vector<planning::PlanMode> modes{planning::PlanMode::Push};  // push and/or mixed
   bool ompl = true;
   bool progress = true;
 };
 
-/// Runs the benchmark; `icub` uses `icub` resources' map, `ubiquitous` the ubiquitous map over
-/// the same table. Returns {"results": [...]} as issue 5 specifies.
+/// Runs the benchmark through planning::PlanningService (requests as serve answers them), per
+/// map, case, mode and rule; `icub` uses `icub` resources' map, `ubiquitous` the ubiquitous map
+/// over the same table. Returns {"results": [...]}, one row per case, planner, mode, rule, map.
 nlohmann::json runBench(const Resources& icub, const Resources& ubiquitous,
                         const BenchOptions& options);
 /// The table: each row of table IV, with the paper's numbers beside ours.

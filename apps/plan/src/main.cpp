@@ -34,8 +34,9 @@ void addSources(CLI::App* cmd, app::Sources& s, std::string& dims) {
                                         "object comes from config/objects.yaml")
       ->default_str("SSL");
   cmd->add_option("--dims", dims, "box sides a,b,c in metres (instead of --object)");
-  cmd->add_option("--set", s.set, "override a planner parameter, name=value (repeatable), e.g. "
-                                  "--set rule=progress --set time_limit_s=0.5");
+  cmd->add_option("--set", s.set, "override a planner parameter, NAME=VALUE (repeatable; the names and "
+                                  "ranges of planner.yaml, listed below), e.g. --set rule=progress --set "
+                                  "mixed.samples=24");
 }
 
 void finishSources(app::Sources& s, const std::string& dims) {
@@ -78,18 +79,21 @@ int main(int argc, char** argv) {
     solve->footer(
         "JSON: {status, actions: [{type, part, gripper_roll, gripper_world_ori, expected: {x, y, "
         "ori}, probability, ...}], final, distance, targets, tree_nodes, path_nodes, cost, "
-        "success_probability, time_ms}.\nStatus: solved | approximate | failed | invalid.\n\n"
+        "success_probability, time_ms}.\nStatus: solved | approximate | failed | invalid_start | invalid_goal.\n\n"
         "Examples:\n"
         "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 3\n"
         "  pushgrasp-plan solve --object SML --start 0.1,0.1,0 --goal 0.2,0.2,6 --mode grasp\n"
         "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.05,0.05,0 "
-        "--goal 0.25,0.25,0 --mode mixed --json");
+        "--goal 0.25,0.25,0 --mode mixed --json\n"
+        "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --mode mixed "
+        "--set rule=progress --set goal_once=true --set time_limit_s=0.2\n\n" +
+        planning::plannerParametersHelp());
 
     // bench
     auto* bench = cli.add_subcommand("bench", "the paper's table IV: 2 cases x N runs per "
                                               "planner, rule and map, with OMPL's control::RRT");
     app::Sources bs;
-    std::string bdims, maps = "icub,ubiquitous";
+    std::string bdims, maps = "icub,ubiquitous", bmodes = "push";
     app::BenchOptions bo;
     bool bjson = false, no_ompl = false;
     addSources(bench, bs, bdims);
@@ -97,16 +101,21 @@ int main(int argc, char** argv) {
         ->default_str("200")->check(CLI::Range(1, 1000000));
     bench->add_option("--maps", maps, "comma-separated: icub (the --map file) and/or ubiquitous")
         ->default_str("icub,ubiquitous");
+    bench->add_option("--mode", bmodes, "comma-separated planner modes: push and/or mixed (rows carry a mode key)")
+        ->default_str("push");
     bench->add_option("--seed", bo.seed, "base seed (run i uses seed*1000003+i)")->check(core::seedProblem)->default_str("0");
     bench->add_flag("--no-ompl", no_ompl, "skip the OMPL control::RRT baseline");
     bench->add_flag("--json", bjson, "print {\"results\": [...]} as JSON");
     bench->footer(
         "Rows: successes, failures, targets / RRT nodes / path nodes when successful (max, min, "
         "median), RRT nodes when failed, planning time; beside the paper's numbers.\n"
-        "rule 'ours' is the config's rule when it is not 'paper', else 'progress'.\n\n"
+        "rule 'ours' is the config's rule when it is not 'paper', else 'progress', with goal_once on; "
+        "every run is a request to the planning service, as pushgrasp-plan serve answers it.\n\n"
         "Examples:\n"
         "  pushgrasp-plan bench\n"
-        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json");
+        "  pushgrasp-plan bench --mode push,mixed --maps icub --no-ompl --runs 200\n"
+        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json\n\n" +
+        planning::plannerParametersHelp());
 
     std::string serve_config, serve_map, serve_url = messaging::defaultLcmUrl();
     std::vector<std::string> serve_models;
@@ -133,7 +142,7 @@ int main(int argc, char** argv) {
     if (solve->parsed()) {
       finishSources(ss, sdims);
       const auto res = app::loadResources(ss);
-      app::SolveRequest req;
+      planning::PlanRequest req;
       req.start = core::parsePose(start);
       req.goal = core::parsePose(goal);
       req.mode = planning::parseMode(mode);
@@ -147,11 +156,9 @@ int main(int argc, char** argv) {
     if (policy->cmd->parsed()) return policy->run();
     if (serve->parsed()) {
       const core::Config cfg = core::loadConfig(serve_config.empty() ? core::defaultConfigPath() : std::filesystem::path(serve_config));
-      const auto planner_yaml = core::ConfigReader::load(cfg.planner_file);
-      const planning::PlannerParams params = planning::loadPlannerParams(planner_yaml);
-      planner_yaml.checkAllRead();
-      const auto obstacles = planner_yaml.has("planner") ? planning::loadObstacles(planner_yaml.child("planner"))
-                                                         : std::vector<planning::Obstacle>{};
+      const planning::PlannerConfig planner_config = planning::loadPlannerConfig(cfg.planner_file);
+      const planning::PlannerParams& params = planner_config.params;
+      const auto& obstacles = planner_config.obstacles;
       std::vector<std::filesystem::path> models(serve_models.begin(), serve_models.end());
       if (models.empty())
         for (const auto& obj : cfg.objects) {
@@ -169,6 +176,13 @@ int main(int argc, char** argv) {
         if (m != "icub" && m != "ubiquitous")
           throw std::invalid_argument("--maps: expected icub and/or ubiquitous, got '" + m + "'");
         bo.maps.push_back(m);
+      }
+      bo.modes.clear();
+      std::stringstream mlist(bmodes);
+      for (std::string m; std::getline(mlist, m, ',');) {
+        if (m != "push" && m != "mixed")
+          throw std::invalid_argument("--mode: expected push and/or mixed, got '" + m + "'");
+        bo.modes.push_back(planning::parseMode(m));
       }
       bo.ompl = !no_ompl;
       bo.progress = !bjson;

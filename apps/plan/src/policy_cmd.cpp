@@ -120,13 +120,15 @@ int PolicyCommand::run() {
   const core::ObjectPose g = core::parsePose(goal);
   std::optional<core::ObjectPose> s;
   if (!start.empty()) s = core::parsePose(start);
-  const planning::Planner planner = res.planner();
+  planning::PlanningService service = res.service();
+  const planning::Planner& planner = service.planner(res.push->objectClass());
   if (s) {
-    const std::string bad = planner.stateProblem(*s);
+    const planning::StateCheck bad = planner.checkState(*s);
     // the start is where the object is: a footprint over the edge is still a start
-    if (!bad.empty() && !(bad == "footprint off the table" && s->x >= 0 && s->y >= 0 &&
-                          s->x <= res.config.table.size_x_m && s->y <= res.config.table.size_y_m))
-      throw std::invalid_argument("--start: " + bad);
+    if (bad != planning::StateCheck::Valid &&
+        !(bad == planning::StateCheck::OffTable && s->x >= 0 && s->y >= 0 && s->x <= res.config.table.size_x_m &&
+          s->y <= res.config.table.size_y_m))
+      throw std::invalid_argument("--start: " + planner.stateProblem(*s));
   }
   planning::Policy pol = planning::solvePolicy(planner, g, m, pp);  // about a second: no progress bar
   pol.map_name = res.map_name;

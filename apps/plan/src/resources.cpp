@@ -71,24 +71,19 @@ reachability::ReachMap ubiquitousMap(const core::TableConfig& t) {
                                             Eigen::Vector3d::Zero());
 }
 
-planning::Planner Resources::planner(const std::vector<planning::Obstacle>& extra) const {
-  planning::Problem p;
-  p.table = config.table;
-  p.obstacles = obstacles;
-  p.obstacles.insert(p.obstacles.end(), extra.begin(), extra.end());
-  p.push_model = push.get();
-  p.grasp_model = grasp.get();
-  p.map = map.get();
-  return planning::Planner(p, params);
+planning::PlanningService Resources::service() const {
+  planning::PlanningService s(config.table, planning::PlannerConfig{params, obstacles});
+  s.setMap(map);
+  s.setModels(*push, grasp ? std::optional<learning::GraspModel>(*grasp) : std::nullopt);
+  return s;
 }
 
 Resources loadResources(const Sources& s) {
   Resources r;
   r.config = core::loadConfig(s.config_file);
-  const auto planner_yaml = core::ConfigReader::load(r.config.planner_file);
-  r.params = planning::loadPlannerParams(planner_yaml);
-  planner_yaml.checkAllRead();
-  r.obstacles = planning::loadObstacles(planner_yaml.child("planner"));
+  planning::PlannerConfig planner_config = planning::loadPlannerConfig(r.config.planner_file);
+  r.params = planner_config.params;
+  r.obstacles = std::move(planner_config.obstacles);
   for (const auto& kv : s.set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos)
@@ -127,10 +122,8 @@ Resources loadResources(const Sources& s) {
     const std::filesystem::path file =
         s.model.empty() ? r.config.model_dir / (cls + ".pgmodel") : std::filesystem::path(s.model);
     r.push = std::make_shared<learning::PushModel>(loadPushModelFile(file, cls));
-    auto g = loadGraspModelFile(file);
-    // no grasp section: a flat Beta(1, 1) prior (every grasp 0.5)
-    r.grasp = std::make_shared<learning::GraspModel>(
-        g ? *g : learning::GraspModel(r.push->dims(), r.config.table.D_m, 1.0, 1.0));
+    // no grasp section: no grasp model (grasp and mixed modes say so), as the service has none
+    if (auto g = loadGraspModelFile(file)) r.grasp = std::make_shared<learning::GraspModel>(std::move(*g));
     r.model_name = file.string();
     r.dims = r.push->dims();
   }

@@ -7,6 +7,7 @@
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/planning/planner.hpp"
+#include "pushgrasp/planning/service.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <filesystem>
@@ -52,9 +53,9 @@ struct Resources {
   std::string model_name;  // "kinematic", or the model file
   std::shared_ptr<reachability::ReachMap> map;
   std::shared_ptr<learning::PushModel> push;
-  std::shared_ptr<learning::GraspModel> grasp;  // may be a flat prior when the file has none
-  /// A planner over these resources (and extra obstacles from a request).
-  planning::Planner planner(const std::vector<planning::Obstacle>& extra = {}) const;
+  std::shared_ptr<learning::GraspModel> grasp;  // none when the file has no grasp section
+  /// The planning service over these resources, as pushgrasp-plan serve would run it.
+  planning::PlanningService service() const;
 };
 
 Resources loadResources(const Sources& sources);

@@ -19,23 +19,16 @@ namespace fs = std::filesystem;
 
 constexpr std::size_t kMaxQueue = 1000;  // requests waiting; more are refused with a reason
 
-PlanService::PlanService(core::Config config, planning::PlannerParams params,
+PlanService::PlanService(const core::Config& config, planning::PlannerParams params,
                          std::vector<planning::Obstacle> obstacles)
-    : config_(std::move(config)), params_(params), obstacles_(std::move(obstacles)) {}
+    : service_(config.table, planning::PlannerConfig{params, std::move(obstacles)}) {}
 
 void PlanService::setMap(reachability::ReachMap map) {
-  if (const std::string bad = reachability::gridMismatch(map, config_.table); !bad.empty())
-    throw std::invalid_argument(bad);  // the old map is kept
-  map_ = std::move(map);
-  planners_.clear();
+  service_.setMap(std::make_shared<const reachability::ReachMap>(std::move(map)));
 }
 
 void PlanService::setModels(learning::PushModel push, std::optional<learning::GraspModel> grasp) {
-  const core::ObjectClass cls = push.objectClass();
-  push.prepare();
-  push_.insert_or_assign(cls, std::move(push));
-  if (grasp) grasp_.insert_or_assign(cls, std::move(*grasp));
-  planners_.erase(cls);
+  service_.setModels(std::move(push), std::move(grasp));
   ++model_updates_;
 }
 
@@ -45,7 +38,7 @@ pushgrasp::plan_t failedPlan(const pushgrasp::plan_request_t& request, const std
   failed.request_id = request.request_id;
   failed.task_id = request.task_id;
   failed.seed = request.seed;
-  failed.status = "failed";
+  failed.status = pushgrasp::plan_t::FAILED;
   failed.reason = reason;
   failed.mode = request.mode == "grasp" || request.mode == "mixed" ? request.mode : "push";
   failed.start = request.start;
@@ -57,51 +50,10 @@ pushgrasp::plan_t failedPlan(const pushgrasp::plan_request_t& request, const std
 
 pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) {
   try {
-    const core::ObjectSpec object = messaging::fromMsg(request.object);
-    const core::ObjectPose start = messaging::fromMsg(request.start);
-    const core::ObjectPose goal = messaging::fromMsg(request.goal);
-    const planning::PlanMode mode = planning::parseMode(request.mode);
-    if (!map_) throw std::invalid_argument("the planner has no reach map yet");
-    auto pm = push_.find(object.cls);
-    if (pm == push_.end()) throw std::invalid_argument("no model for class " + core::className(object.cls));
-    auto it = planners_.find(object.cls);
-    if (it == planners_.end()) {
-      planning::Problem problem;
-      problem.table = config_.table;
-      problem.push_model = &pm->second;
-      auto gm = grasp_.find(object.cls);
-      problem.grasp_model = gm == grasp_.end() ? nullptr : &gm->second;
-      problem.map = &*map_;
-      problem.obstacles = obstacles_;
-      it = planners_.emplace(object.cls, std::make_unique<planning::Planner>(problem, params_)).first;
-    }
-    if (request.num_obstacles < 0 || request.num_obstacles > 1000 ||
-        static_cast<std::size_t>(request.num_obstacles) != request.obstacles.size())
-      throw std::invalid_argument("num_obstacles " + std::to_string(request.num_obstacles) + " is outside 0..1000");
-    std::unique_ptr<planning::Planner> with_obstacles;
-    if (request.num_obstacles > 0) {
-      // a request's own obstacles: a planner for this request only
-      planning::Problem problem = it->second->problem();
-      for (const pushgrasp::obstacle_t& o : request.obstacles) {
-        for (double v : {o.center[0], o.center[1], o.half_size[0], o.half_size[1], o.yaw, o.height})
-          if (!std::isfinite(v)) throw std::invalid_argument("an obstacle has a non-finite field");
-        if (o.half_size[0] <= 0 || o.half_size[1] <= 0) throw std::invalid_argument("an obstacle has no size");
-        planning::Obstacle ob;
-        ob.center_W = {o.center[0], o.center[1]};
-        ob.half_size = {o.half_size[0], o.half_size[1]};
-        ob.yaw = o.yaw;
-        ob.height_m = o.height;
-        problem.obstacles.push_back(ob);
-      }
-      with_obstacles = std::make_unique<planning::Planner>(problem, params_);
-    }
-    planning::Planner& planner = with_obstacles ? *with_obstacles : *it->second;
-    planner.params() = planning::paramsForRequest(params_, request.rule, request.time_limit, request.max_targets);
-    planning::Plan plan = planner.solve(start, goal, mode, static_cast<std::uint64_t>(request.seed));
-    plan.request_id = request.request_id;
-    pushgrasp::plan_t msg = messaging::toMsg(plan);
+    const planning::PlanRequest req = messaging::fromMsg(request);
+    pushgrasp::plan_t msg = messaging::toMsg(service_.plan(req));
     msg.task_id = request.task_id;
-    const learning::PushModel& model = pm->second;
+    const learning::PushModel& model = *service_.pushModel(req.object);
     for (int c = 0; c < learning::kCanonical; ++c)
       for (int p = 0; p < model.parts(); ++p) msg.model_trials += model.trials(12 * c, p);
     return msg;
@@ -173,7 +125,7 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
     queue.pop_front();
     const pushgrasp::plan_t plan = service.answer(req);
     bus.publish(messaging::kChannelPlan, plan);
-    spdlog::info("request {}: {} ({} actions, {:.1f} ms){}", req.request_id, plan.status, plan.num_actions,
+    spdlog::info("request {}: {} ({} actions, {:.1f} ms){}", req.request_id, planning::statusName(static_cast<planning::PlanStatus>(plan.status)), plan.num_actions,
                  plan.time_ms, plan.reason.empty() ? "" : " - " + plan.reason);
   }
   heartbeat.tick("stopping", true);

@@ -7,6 +7,7 @@
 #include "pushgrasp/plan_t.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/planning/planner.hpp"
+#include "pushgrasp/planning/service.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <filesystem>
@@ -18,11 +19,10 @@
 
 namespace pushgrasp::plan {
 
-/// The planner's state between requests: the map, the models per class, a Planner per class
-/// (rebuilt when a map or model is swapped in).
+/// The LCM edge of planning::PlanningService: plan_request_t in, plan_t out.
 class PlanService {
  public:
-  PlanService(core::Config config, planning::PlannerParams params, std::vector<planning::Obstacle> obstacles = {});
+  PlanService(const core::Config& config, planning::PlannerParams params, std::vector<planning::Obstacle> obstacles = {});
   void setMap(reachability::ReachMap map);
   void setModels(learning::PushModel push, std::optional<learning::GraspModel> grasp);
   /// Answers a request. Never throws: bad requests give a failed or invalid plan with a reason.
@@ -31,13 +31,7 @@ class PlanService {
   int modelUpdates() const { return model_updates_; }
 
  private:
-  core::Config config_;
-  planning::PlannerParams params_;
-  std::vector<planning::Obstacle> obstacles_;  // from the config, on every plan
-  std::optional<reachability::ReachMap> map_;
-  std::map<core::ObjectClass, learning::PushModel> push_;
-  std::map<core::ObjectClass, learning::GraspModel> grasp_;
-  std::map<core::ObjectClass, std::unique_ptr<planning::Planner>> planners_;
+  planning::PlanningService service_;
   int model_updates_ = -1;
 };
 

@@ -8,11 +8,10 @@
 
 namespace pushgrasp::app {
 
-planning::Plan solveRequest(const Resources& resources, const SolveRequest& request) {
-  planning::Planner planner = resources.planner(request.obstacles);
-  planning::Plan plan = planner.solve(request.start, request.goal, request.mode, request.seed);
-  plan.request_id = request.request_id;
-  return plan;
+planning::Plan solveRequest(const Resources& resources, planning::PlanRequest request) {
+  planning::PlanningService service = resources.service();
+  request.object = resources.push->objectClass();
+  return service.plan(request);
 }
 
 std::string actionName(planning::ActionKind k) {

@@ -1,6 +1,6 @@
 #pragma once
-// One planning request -> a plan, and the plan as JSON / text. Shared by `solve` and (later)
-// the `serve` loop, which decodes a PUSHGRASP_PLAN_REQUEST into a SolveRequest.
+// One planning request -> a plan (through planning::PlanningService, as `serve` plans), and the
+// plan as JSON / text.
 
 #include "resources.hpp"
 
@@ -12,16 +12,8 @@
 
 namespace pushgrasp::app {
 
-struct SolveRequest {
-  std::int64_t request_id = 0;
-  core::ObjectPose start, goal;
-  planning::PlanMode mode = planning::PlanMode::Push;
-  std::uint64_t seed = 0;
-  std::vector<planning::Obstacle> obstacles;  // in addition to the config's
-};
-
-/// Plans one request over the resources.
-planning::Plan solveRequest(const Resources& resources, const SolveRequest& request);
+/// Plans one request over the resources (the request's object is the resources' class).
+planning::Plan solveRequest(const Resources& resources, planning::PlanRequest request);
 
 std::string actionName(planning::ActionKind k);
 

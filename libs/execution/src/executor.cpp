@@ -377,7 +377,7 @@ TaskSpec taskFromMsg(const pushgrasp::task_t& m) {
   t.mode = m.mode.empty() ? "push" : m.mode;
   planning::parseMode(t.mode);  // validates
   t.rule = m.rule.empty() ? "paper" : m.rule;
-  ruleFromName(t.rule);
+  planning::withRuleName({}, t.rule);  // validates
   t.replanning = m.replanning;
   t.engine = physics::engineFromName(m.engine.empty() ? "bullet" : m.engine);
   return t;

@@ -18,15 +18,15 @@ namespace {
 class LearningPlanSource : public PlanSource {
  public:
   LearningPlanSource(const core::Config& config, const reachability::ReachMap& map, core::ObjectClass cls,
-                     const learning::PushModel& push, const learning::GraspModel* grasp, planning::PlannerParams params)
-      : config_(config), map_(map), cls_(cls), push_(push), grasp_(grasp), params_(params) {}
+                     const learning::PushModel& push, const learning::GraspModel* grasp, planning::PlannerConfig planner)
+      : config_(config), map_(map), cls_(cls), push_(push), grasp_(grasp), planner_(std::move(planner)) {}
   void modelsChanged() { inner_.reset(); }
   std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) override {
     if (!inner_) {
       std::map<core::ObjectClass, learning::PushModel> push{{cls_, push_}};
       std::map<core::ObjectClass, learning::GraspModel> grasp;
       if (grasp_) grasp.emplace(cls_, *grasp_);
-      inner_ = std::make_unique<LocalPlanSource>(config_, map_, std::move(push), std::move(grasp), params_);
+      inner_ = std::make_unique<LocalPlanSource>(config_, map_, std::move(push), std::move(grasp), planner_);
     }
     return inner_->plan(request, why);
   }
@@ -37,7 +37,7 @@ class LearningPlanSource : public PlanSource {
   core::ObjectClass cls_;
   const learning::PushModel& push_;
   const learning::GraspModel* grasp_;
-  planning::PlannerParams params_;
+  planning::PlannerConfig planner_;
   std::unique_ptr<LocalPlanSource> inner_;
 };
 
@@ -85,7 +85,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
                                      const physics::LearnerConfig& learner, const reachability::ReachMap& map,
                                      const core::ObjectSpec& object, const learning::PushModel& prior_push,
                                      const learning::GraspModel* prior_grasp, const learning::PushModel& world,
-                                     const planning::PlannerParams& params, const LearningBenchOptions& options,
+                                     const planning::PlannerConfig& planner, const LearningBenchOptions& options,
                                      const std::function<void()>& progress) {
   if (options.tasks < 1) throw std::invalid_argument("bench-learning: --tasks must be at least 1");
   if (options.window < 1) throw std::invalid_argument("bench-learning: the window must be at least 1 task");
@@ -103,7 +103,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
     learning::PushModel push = prior_push;
     std::optional<learning::GraspModel> grasp;
     if (prior_grasp) grasp = *prior_grasp;
-    LearningPlanSource source(config, map, object.cls, push, grasp ? &*grasp : nullptr, params);
+    LearningPlanSource source(config, map, object.cls, push, grasp ? &*grasp : nullptr, planner);
     ExecEvents events;
     events.outcome = [&](const pushgrasp::action_outcome_t& o) {
       if (learn && o.kind == 0 && o.ori >= 0 && o.ori < core::kNumOrientations && o.part >= 0 &&

@@ -12,11 +12,6 @@
 
 namespace pushgrasp::execution {
 
-planning::ActionRule ruleFromName(const std::string& name) {
-  if (name == "ours" || name.empty()) return name.empty() ? planning::ActionRule::Paper : planning::ActionRule::Progress;
-  return planning::parseActionRule(name);
-}
-
 LcmPlanSource::LcmPlanSource(messaging::Bus& bus, messaging::Heartbeat& heartbeat, double timeout_s, int attempts,
                              std::function<void(const std::string&)> notify)
     : bus_(bus), heartbeat_(heartbeat), timeout_s_(timeout_s), attempts_(attempts), notify_(std::move(notify)) {
@@ -83,35 +78,25 @@ std::optional<planning::Plan> LcmPlanSource::plan(const pushgrasp::plan_request_
 
 LocalPlanSource::LocalPlanSource(const core::Config& config, const reachability::ReachMap& map,
                                  std::map<core::ObjectClass, learning::PushModel> push,
-                                 std::map<core::ObjectClass, learning::GraspModel> grasp,
-                                 planning::PlannerParams params)
-    : config_(config), map_(map), push_(std::move(push)), grasp_(std::move(grasp)), params_(params) {}
+                                 std::map<core::ObjectClass, learning::GraspModel> grasp)
+    : LocalPlanSource(config, map, std::move(push), std::move(grasp), planning::loadPlannerConfig(config.planner_file)) {}
+
+LocalPlanSource::LocalPlanSource(const core::Config& config, const reachability::ReachMap& map,
+                                 std::map<core::ObjectClass, learning::PushModel> push,
+                                 std::map<core::ObjectClass, learning::GraspModel> grasp, planning::PlannerConfig planner)
+    : service_(config.table, std::move(planner)) {
+  service_.setMap(std::make_shared<const reachability::ReachMap>(map));
+  for (auto& [cls, model] : push) {
+    auto g = grasp.find(cls);
+    std::optional<learning::GraspModel> gm;
+    if (g != grasp.end()) gm = std::move(g->second);
+    service_.setModels(std::move(model), std::move(gm));
+  }
+}
 
 std::optional<planning::Plan> LocalPlanSource::plan(const pushgrasp::plan_request_t& request, std::string& why) {
   try {
-    const core::ObjectSpec object = messaging::fromMsg(request.object);
-    auto it = planners_.find(object.cls);
-    if (it == planners_.end()) {
-      auto pm = push_.find(object.cls);
-      if (pm == push_.end()) {
-        why = "no push model for class " + core::className(object.cls);
-        return std::nullopt;
-      }
-      planning::Problem problem;
-      problem.table = config_.table;
-      problem.push_model = &pm->second;
-      auto gm = grasp_.find(object.cls);
-      problem.grasp_model = gm == grasp_.end() ? nullptr : &gm->second;
-      problem.map = &map_;
-      it = planners_.emplace(object.cls, std::make_unique<planning::Planner>(problem, params_)).first;
-    }
-    planning::Planner& planner = *it->second;
-    // the planner service's reading of a request (rule "ours", time limit, target budget)
-    planner.params() = planning::paramsForRequest(params_, request.rule, request.time_limit, request.max_targets);
-    planning::Plan plan = planner.solve(messaging::fromMsg(request.start), messaging::fromMsg(request.goal),
-                                        planning::parseMode(request.mode), static_cast<std::uint64_t>(request.seed));
-    plan.request_id = request.request_id;
-    return plan;
+    return service_.plan(messaging::fromMsg(request));
   } catch (const std::exception& e) {
     why = e.what();
     return std::nullopt;

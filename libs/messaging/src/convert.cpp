@@ -64,15 +64,20 @@ planning::PlanMode modeFromName(const std::string& s) {
   }
 }
 
-planning::PlanStatus statusFromName(const std::string& s, const std::string& reason) {
-  if (s == "solved") return planning::PlanStatus::Solved;
-  if (s == "approximate") return planning::PlanStatus::Approximate;
-  if (s == "failed") return planning::PlanStatus::Failed;
-  if (s == "invalid")
-    return reason.rfind("start", 0) == 0 ? planning::PlanStatus::InvalidStart
-                                          : planning::PlanStatus::InvalidGoal;
-  bad("plan_t", "status", "unknown status '" + s + "'");
+planning::PlanStatus statusFromMsg(int status) {
+  requireRange("plan_t", "status", status, pushgrasp::plan_t::SOLVED, pushgrasp::plan_t::INVALID_GOAL);
+  return static_cast<planning::PlanStatus>(status);
 }
+
+// the wire's constants are the enum's values
+static_assert(pushgrasp::plan_t::SOLVED == static_cast<int>(planning::PlanStatus::Solved));
+static_assert(pushgrasp::plan_t::APPROXIMATE == static_cast<int>(planning::PlanStatus::Approximate));
+static_assert(pushgrasp::plan_t::FAILED == static_cast<int>(planning::PlanStatus::Failed));
+static_assert(pushgrasp::plan_t::INVALID_START == static_cast<int>(planning::PlanStatus::InvalidStart));
+static_assert(pushgrasp::plan_t::INVALID_GOAL == static_cast<int>(planning::PlanStatus::InvalidGoal));
+static_assert(pushgrasp::plan_action_t::PUSH == static_cast<int>(planning::ActionKind::Push));
+static_assert(pushgrasp::plan_action_t::GRASP == static_cast<int>(planning::ActionKind::Grasp));
+static_assert(pushgrasp::plan_action_t::PLACE == static_cast<int>(planning::ActionKind::Place));
 
 }  // namespace
 
@@ -346,7 +351,7 @@ pushgrasp::plan_t toMsg(const planning::Plan& plan) {
   m.request_id = plan.request_id;
   m.task_id = 0;
   m.seed = static_cast<int64_t>(plan.seed);
-  m.status = planning::statusName(plan.status);
+  m.status = static_cast<int8_t>(plan.status);
   m.reason = plan.reason;
   m.mode = planning::modeName(plan.mode);
   m.start = toMsg(plan.start);
@@ -388,6 +393,35 @@ pushgrasp::plan_t toMsg(const planning::Plan& plan) {
   return m;
 }
 
+planning::PlanRequest fromMsg(const pushgrasp::plan_request_t& m) {
+  const std::string t = "plan_request_t";
+  planning::PlanRequest r;
+  r.request_id = m.request_id;
+  r.seed = static_cast<std::uint64_t>(m.seed);
+  r.object = fromMsg(m.object).cls;
+  r.start = fromMsg(m.start);
+  r.goal = fromMsg(m.goal);
+  try {
+    r.mode = planning::parseMode(m.mode);
+  } catch (const std::invalid_argument& e) {
+    bad(t, "mode", e.what());
+  }
+  r.rule = m.rule;
+  r.time_limit_s = m.time_limit;
+  r.max_targets = m.max_targets;
+  if (m.num_obstacles < 0 || m.num_obstacles > 1000 || static_cast<std::size_t>(m.num_obstacles) != m.obstacles.size())
+    bad(t, "num_obstacles", std::to_string(m.num_obstacles) + " is outside 0..1000");
+  for (const pushgrasp::obstacle_t& o : m.obstacles) {
+    planning::Obstacle ob;
+    ob.center_W = {o.center[0], o.center[1]};
+    ob.half_size = {o.half_size[0], o.half_size[1]};
+    ob.yaw = o.yaw;
+    ob.height_m = o.height;
+    r.obstacles.push_back(ob);
+  }
+  return r;
+}
+
 planning::Plan fromMsg(const pushgrasp::plan_t& m) {
   const std::string t = "plan_t";
   // what a plan may hold (the decoder itself only bounds counts by the message's size)
@@ -398,7 +432,7 @@ planning::Plan fromMsg(const pushgrasp::plan_t& m) {
   plan.request_id = m.request_id;
   plan.seed = static_cast<std::uint64_t>(m.seed);
   plan.reason = m.reason;
-  plan.status = statusFromName(m.status, m.reason);
+  plan.status = statusFromMsg(m.status);
   plan.mode = modeFromName(m.mode);
   plan.start = fromMsg(m.start);
   plan.goal = fromMsg(m.goal);
@@ -407,7 +441,7 @@ planning::Plan fromMsg(const pushgrasp::plan_t& m) {
   plan.actions.reserve(m.actions.size());
   for (const pushgrasp::plan_action_t& ma : m.actions) {
     planning::PlanAction a;
-    requireRange(t, "actions.kind", ma.kind, 0, 2);
+    requireRange(t, "actions.kind", ma.kind, pushgrasp::plan_action_t::PUSH, pushgrasp::plan_action_t::PLACE);
     requireRange(t, "actions.gripper_roll", ma.gripper_roll, 0, 3);
     requireRange(t, "actions.gripper_ori", ma.gripper_ori, 0, core::kNumGripperOrientations - 1);
     requireRange(t, "actions.gripper_world_ori", ma.gripper_world_ori, 0, core::kNumOrientations - 1);

@@ -61,7 +61,7 @@ TEST_CASE("a message that claims more elements than it has bytes is refused befo
 TEST_CASE("an array count is bounded by the bytes left over an element's smallest encoding", "[messaging][convert]") {
   // a plan whose num_actions claims as many actions as it has bytes left (each needs ~110)
   pushgrasp::plan_t m{};
-  m.status = "solved";
+  m.status = pushgrasp::plan_t::SOLVED;
   m.mode = "push";
   std::string bytes(static_cast<std::size_t>(m.getEncodedSize()), '\0');
   REQUIRE(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
@@ -82,7 +82,7 @@ TEST_CASE("an array count is bounded by the bytes left over an element's smalles
   CHECK(d.actions.capacity() < 10000);  // 200000 / ~110 bytes at most
   // and a plan over the semantic bound is refused by fromMsg
   pushgrasp::plan_t big{};
-  big.status = "solved";
+  big.status = pushgrasp::plan_t::SOLVED;
   big.mode = "push";
   big.num_actions = planning::kMaxPlanActions + 1;
   big.actions.resize(static_cast<std::size_t>(big.num_actions));
@@ -117,4 +117,91 @@ TEST_CASE("message fields that size work or memory are bounded", "[messaging][co
   m.grasp_total[0] = m.grasp_success[0] = 0;
   m.push_prior = 1e308;
   CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("push_prior"));
+}
+
+TEST_CASE("a plan survives the wire: every status, reason, cost and action kind", "[messaging][convert]") {
+  using planning::ActionKind;
+  using planning::PlanStatus;
+  for (const PlanStatus status : {PlanStatus::Solved, PlanStatus::Approximate, PlanStatus::Failed,
+                                  PlanStatus::InvalidStart, PlanStatus::InvalidGoal}) {
+    planning::Plan plan;
+    plan.request_id = 17;
+    plan.seed = 99;
+    plan.status = status;
+    // an invalid start whose reason does not start with "start" (it used to come back as an
+    // invalid goal: the wire carried "invalid" and the kind was guessed from the reason)
+    plan.reason = "invalid start: footprint off the table (" + planning::statusName(status) + ")";
+    plan.mode = planning::PlanMode::Mixed;
+    plan.start = {0.2, 0.1, 38};
+    plan.goal = {0.1, 0.2, 60};
+    plan.final_pose = {0.11, 0.19, 60};
+    plan.distance = 0.0141;
+    for (const ActionKind kind : {ActionKind::Push, ActionKind::Grasp, ActionKind::Place}) {
+      planning::PlanAction a;
+      a.kind = kind;
+      a.part = 3 + static_cast<int>(kind);
+      a.gripper_roll = 2;
+      a.gripper_ori = 17;
+      a.gripper_world_ori = 55;
+      a.gripper_position_W = {0.2, 0.1, 0.015};
+      a.push_direction_W = {0, 1, 0};
+      a.before = {0.2, 0.1, 38};
+      a.expected = {0.2, 0.13, 38};
+      a.probability = 0.25 * (1 + static_cast<int>(kind));
+      plan.actions.push_back(a);
+    }
+    plan.tree = {{{0.2, 0.1, 38}, -1}, {{0.2, 0.13, 38}, 0}};
+    plan.path_nodes = {0, 1};
+    plan.targets = 42;
+    plan.cost = 1.5;
+    plan.success_probability = 0.0234375;
+    plan.time_ms = 3.25;
+    plan.push_only_cost = -1;
+    plan.grasp_path_cost = 1.5;
+    // through the bytes, as a receiver sees it
+    const pushgrasp::plan_t m = messaging::toMsg(plan);
+    CHECK(m.status == static_cast<int>(status));
+    std::string bytes(static_cast<std::size_t>(m.getEncodedSize()), '\0');
+    REQUIRE(m.encode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+    pushgrasp::plan_t d;
+    REQUIRE(d.decode(bytes.data(), 0, static_cast<int>(bytes.size())) == static_cast<int>(bytes.size()));
+    const planning::Plan back = messaging::fromMsg(d);
+    INFO(planning::statusName(status));
+    CHECK(back.status == status);
+    CHECK(back.reason == plan.reason);
+    CHECK(back.request_id == 17);
+    CHECK(back.seed == 99);
+    CHECK(back.mode == planning::PlanMode::Mixed);
+    CHECK(back.final_pose == plan.final_pose);
+    CHECK(back.distance == plan.distance);
+    CHECK(back.targets == 42);
+    CHECK(back.cost == plan.cost);
+    CHECK(back.success_probability == plan.success_probability);
+    CHECK(back.time_ms == plan.time_ms);
+    CHECK(back.push_only_cost == -1);
+    CHECK(back.grasp_path_cost == 1.5);
+    REQUIRE(back.actions.size() == 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      CHECK(back.actions[i].kind == plan.actions[i].kind);
+      CHECK(back.actions[i].part == plan.actions[i].part);
+      CHECK(back.actions[i].probability == plan.actions[i].probability);
+      CHECK(back.actions[i].expected == plan.actions[i].expected);
+      CHECK((back.actions[i].gripper_position_W - plan.actions[i].gripper_position_W).norm() == 0);
+    }
+    CHECK(back.tree.size() == 2);
+    CHECK(back.path_nodes == plan.path_nodes);
+  }
+  // a status or kind outside the enums is refused
+  planning::Plan plan;
+  plan.tree = {{{0.1, 0.1, 0}, -1}};
+  pushgrasp::plan_t m = messaging::toMsg(plan);
+  for (const int bad : {-1, 5, 100}) {
+    m.status = static_cast<int8_t>(bad);
+    CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("status"));
+  }
+  m.status = pushgrasp::plan_t::SOLVED;
+  m.actions.resize(1);
+  m.num_actions = 1;
+  m.actions[0].kind = 3;
+  CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("kind"));
 }

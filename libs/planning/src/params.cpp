@@ -5,17 +5,68 @@
 #include "pushgrasp/planning/policy.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 namespace pushgrasp::planning {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+using P = PlannerParams;
+using T = ParamType;
+constexpr auto S = ParamScope::Search;
+constexpr auto M = ParamScope::Model;
 
-double toNumber(const std::string& name, const std::string& value) { return detail::toNumber("planner", name, value); }
-int toInt(const std::string& name, const std::string& value) { return detail::toInt("planner", name, value); }
-void need(bool ok, const std::string& field, double value, const std::string& what) {
-  detail::need(ok, "planner", field, value, what);
+ParamSpec real(const char* name, double lo, double hi, bool open, ParamScope scope, double P::*f, const char* help,
+               double scale = 1.0) {
+  ParamSpec s{name, T::Real, lo, hi, open, scope, help};
+  s.real = f;
+  s.scale = scale;
+  return s;
+}
+ParamSpec integer(const char* name, double lo, double hi, ParamScope scope, int P::*f, const char* help) {
+  ParamSpec s{name, T::Integer, lo, hi, false, scope, help};
+  s.integer = f;
+  return s;
+}
+ParamSpec boolean(const char* name, ParamScope scope, bool P::*f, const char* help) {
+  ParamSpec s{name, T::Boolean, 0, 1, false, scope, help};
+  s.boolean = f;
+  return s;
+}
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// the value in the unit of the parameter's name (Real, Integer)
+double numberOf(const PlannerParams& p, const ParamSpec& s) {
+  if (s.real) return p.*s.real / s.scale;
+  return p.*s.integer;
+}
+
+bool inRange(const ParamSpec& s, double v) {
+  return std::isfinite(v) && (s.min_open ? v > s.min : v >= s.min) && v <= s.max;
+}
+
+[[noreturn]] void refuse(const ParamSpec& s, const std::string& value) {
+  throw std::invalid_argument("planner." + std::string(s.name) + ": expected " + parameterRange(s) + ", got '" +
+                              value + "'");
+}
+
+// assigns a checked number
+void assignNumber(PlannerParams& p, const ParamSpec& s, double v, const std::string& text) {
+  if (!inRange(s, v)) refuse(s, text);
+  if (s.type == T::Integer) {
+    if (v != std::floor(v)) refuse(s, text);
+    p.*s.integer = static_cast<int>(v);
+  } else {
+    p.*s.real = v * s.scale;
+  }
 }
 }  // namespace
 
@@ -30,126 +81,220 @@ std::string actionRuleName(ActionRule r) {
 
 ActionRule parseActionRule(const std::string& name) {
   if (name == "paper") return ActionRule::Paper;
-  if (name == "progress" || name == "ours") return ActionRule::Progress;
+  if (name == "progress") return ActionRule::Progress;
   if (name == "probability") return ActionRule::Probability;
-  throw std::invalid_argument("planner.rule: expected paper, progress, probability or ours, got '" +
-                              name + "'");
+  throw std::invalid_argument("planner.rule: expected paper | progress | probability, got '" + name + "'");
+}
+
+const std::vector<ParamSpec>& plannerParameters() {
+  static const std::vector<ParamSpec> table = [] {
+    std::vector<ParamSpec> t;
+    t.push_back(real("goal_bias", 0, 1, false, S, &P::goal_bias, "p of algorithm 2: the goal is the target with this probability"));
+    t.push_back(integer("max_targets", 1, 1e8, S, &P::max_targets, "targets of the RRT before it gives up (section V-C)"));
+    t.push_back(real("goal_threshold_m", 0, 1, true, S, &P::goal_threshold_m, "Threshold of algorithm 1: goal reached within this pose distance (m)"));
+    t.push_back(real("orientation_weight_m_per_30deg", 0, 10, false, M, &P::orientation_weight,
+                     "w of the pose distance, m per 30 deg of geodesic angle", 1.0 / (kPi / 6.0)));
+    t.push_back(real("time_limit_s", 0, 60, true, S, &P::time_limit_s, "wall-clock budget of a whole planning call, every stage and mode (s)"));
+    t.push_back(boolean("goal_once", S, &P::goal_once, "beyond the paper: extend a node towards the goal at most once"));
+    t.push_back(real("eps_m", 0, 10, false, S, &P::eps_m, "eps of algorithm 4: stop extending this close to the target (m)"));
+    t.push_back(integer("pushes_per_step", 1, 1e6, S, &P::pushes_per_step, "N of algorithm 4: sampled pushes per step (rule paper)"));
+    t.push_back(integer("max_iter", 1, 1000, S, &P::max_iter, "MaxIter of algorithm 4"));
+    t.push_back(integer("max_fail", 1, 1000, S, &P::max_fail, "MaxFail of algorithm 4"));
+    {
+      ParamSpec r{"rule", T::Rule, 0, 2, false, S, "selectAction (algorithm 5): paper | progress | probability"};
+      r.rule = &P::rule;
+      t.push_back(r);
+    }
+    t.push_back(integer("unobserved_after", 0, 1e8, S, &P::unobserved_after,
+                        "progress/probability: targets without progress before unobserved outcomes count"));
+    t.push_back(real("max_edge_risk", 0, 1, false, S, &P::max_edge_risk,
+                     "progress/probability: refuse a push with more outcome mass than this off the table"));
+    t.push_back(real("approach_m", 0, 1, false, M, &P::approach_m, "pusher path checked from this far before the part (m)"));
+    t.push_back(real("gripper.finger_length_m", 0, 1, true, M, &P::finger_length_m, "palm to finger tips: how deep a grasped part may lie (m)"));
+    t.push_back(real("gripper.opening_m", 0, 1, true, M, &P::gripper_opening_m, "widest thumb-to-finger gap: object thickness limit (m)"));
+    t.push_back(integer("mixed.samples", 1, 100000, S, &P::mixed_samples, "mixed: random poses around the start / the goal"));
+    t.push_back(real("mixed.radius_m", 0, 1, true, S, &P::mixed_radius_m, "mixed: neighbourhood radius (m)"));
+    t.push_back(integer("mixed.targets", 1, 1e8, S, &P::mixed_targets, "mixed: target budget of each neighbourhood RRT"));
+    t.push_back(real("mixed.place_step_m", 1e-5, 1, false, S, &P::place_step_m, "grasp mode: grid step of the place search (m)"));
+    return t;
+  }();
+  return table;
+}
+
+const ParamSpec* findPlannerParameter(const std::string& name) {
+  for (const ParamSpec& s : plannerParameters())
+    if (name == s.name) return &s;
+  return nullptr;
+}
+
+std::string parameterText(const PlannerParams& p, const ParamSpec& s) {
+  switch (s.type) {
+    case T::Real:
+    case T::Integer: return num(numberOf(p, s));
+    case T::Boolean: return p.*s.boolean ? "true" : "false";
+    case T::Rule: return actionRuleName(p.*s.rule);
+  }
+  return "";
+}
+
+std::string parameterRange(const ParamSpec& s) {
+  switch (s.type) {
+    case T::Real: return (s.min_open ? "> " + num(s.min) + " and <= " : num(s.min) + "..") + num(s.max);
+    case T::Integer: return "an integer " + num(s.min) + ".." + num(s.max);
+    case T::Boolean: return "true | false";
+    case T::Rule: return "paper | progress | probability";
+  }
+  return "";
+}
+
+std::string plannerParametersHelp() {
+  const PlannerParams defaults;
+  std::ostringstream o;
+  o << "Planner parameters (config/planner.yaml under planner:, --set NAME=VALUE):\n";
+  for (const ParamSpec& s : plannerParameters()) {
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-31s %-9s default %-8s %s; %s\n", s.name,
+                  s.type == T::Real ? "real" : s.type == T::Integer ? "integer" : s.type == T::Boolean ? "bool" : "rule",
+                  parameterText(defaults, s).c_str(), s.help, parameterRange(s).c_str());
+    o << line;
+  }
+  return o.str();
+}
+
+std::string modelParameterDifference(const PlannerParams& a, const PlannerParams& b) {
+  for (const ParamSpec& s : plannerParameters())
+    if (s.scope == ParamScope::Model && parameterText(a, s) != parameterText(b, s)) return s.name;
+  return "";
 }
 
 void PlannerParams::set(const std::string& name, const std::string& value) {
+  const ParamSpec* s = findPlannerParameter(name);
+  if (!s) {
+    std::string names;
+    for (const ParamSpec& p : plannerParameters()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+    throw std::invalid_argument("unknown planner parameter '" + name + "' (known: " + names + ")");
+  }
   // on a copy: a refused value leaves these parameters as they were
   PlannerParams next = *this;
-  next.assign(name, value);
+  switch (s->type) {
+    case T::Real:
+    case T::Integer: {
+      double v = 0;
+      try {
+        v = detail::toNumber("planner", s->name, value);  // the one strict reading of a number
+      } catch (const std::invalid_argument&) {
+        refuse(*s, value);
+      }
+      assignNumber(next, *s, v, value);
+      break;
+    }
+    case T::Boolean:
+      if (value != "true" && value != "false") refuse(*s, value);
+      next.*s->boolean = value == "true";
+      break;
+    case T::Rule:
+      try {
+        next.*s->rule = parseActionRule(value);
+      } catch (const std::invalid_argument&) {
+        refuse(*s, value);
+      }
+      break;
+  }
   next.validate();
   *this = next;
 }
 
-void PlannerParams::assign(const std::string& name, const std::string& value) {
-  if (name == "goal_bias") goal_bias = toNumber(name, value);
-  else if (name == "max_targets") max_targets = toInt(name, value);
-  else if (name == "goal_threshold_m") goal_threshold_m = toNumber(name, value);
-  else if (name == "orientation_weight_m_per_30deg")
-    orientation_weight = toNumber(name, value) / (kPi / 6.0);
-  else if (name == "time_limit_s") time_limit_s = toNumber(name, value);
-  else if (name == "goal_once") {
-    if (value != "true" && value != "false")
-      throw std::invalid_argument("planner parameter goal_once: expected true or false, got '" +
-                                  value + "'");
-    goal_once = value == "true";
-  } else if (name == "eps_m") eps_m = toNumber(name, value);
-  else if (name == "pushes_per_step") pushes_per_step = toInt(name, value);
-  else if (name == "max_iter") max_iter = toInt(name, value);
-  else if (name == "max_fail") max_fail = toInt(name, value);
-  else if (name == "rule") rule = parseActionRule(value);
-  else if (name == "unobserved_after") unobserved_after = toInt(name, value);
-  else if (name == "approach_m") approach_m = toNumber(name, value);
-  else if (name == "max_edge_risk") max_edge_risk = toNumber(name, value);
-  else if (name == "finger_length_m") finger_length_m = toNumber(name, value);
-  else if (name == "gripper_opening_m") gripper_opening_m = toNumber(name, value);
-  else if (name == "mixed_samples") mixed_samples = toInt(name, value);
-  else if (name == "mixed_radius_m") mixed_radius_m = toNumber(name, value);
-  else if (name == "mixed_targets") mixed_targets = toInt(name, value);
-  else if (name == "place_step_m") place_step_m = toNumber(name, value);
-  else
-    throw std::invalid_argument("unknown planner parameter '" + name + "'");
+void PlannerParams::validate() const {
+  for (const ParamSpec& s : plannerParameters()) {
+    if (s.type != T::Real && s.type != T::Integer) continue;
+    const double v = numberOf(*this, s);
+    if (!inRange(s, v)) refuse(s, num(v));
+  }
 }
 
-void PlannerParams::validate() const {
-  need(goal_bias >= 0 && goal_bias <= 1, "goal_bias", goal_bias, "expected 0..1");
-  need(max_targets >= 1 && max_targets <= 100000000, "max_targets", max_targets, "expected 1..100000000");
-  need(goal_threshold_m > 0, "goal_threshold_m", goal_threshold_m, "expected > 0");
-  need(orientation_weight >= 0, "orientation_weight_m_per_30deg", orientation_weight * kPi / 6,
-       "expected >= 0");
-  need(time_limit_s > 0, "time_limit_s", time_limit_s, "expected > 0");
-  need(eps_m >= 0, "eps_m", eps_m, "expected >= 0");
-  need(pushes_per_step >= 1 && pushes_per_step <= 1000000, "pushes_per_step", pushes_per_step, "expected 1..1000000");
-  need(max_iter >= 1, "max_iter", max_iter, "expected >= 1");
-  need(max_fail >= 1, "max_fail", max_fail, "expected >= 1");
-  need(unobserved_after >= 0, "unobserved_after", unobserved_after, "expected >= 0");
-  need(approach_m >= 0, "approach_m", approach_m, "expected >= 0");
-  need(max_edge_risk >= 0 && max_edge_risk <= 1, "max_edge_risk", max_edge_risk, "expected 0..1");
-  need(finger_length_m > 0, "gripper.finger_length_m", finger_length_m, "expected > 0");
-  need(gripper_opening_m > 0, "gripper.opening_m", gripper_opening_m, "expected > 0");
-  need(mixed_samples >= 1, "mixed.samples", mixed_samples, "expected >= 1");
-  need(mixed_radius_m > 0, "mixed.radius_m", mixed_radius_m, "expected > 0");
-  need(mixed_targets >= 1, "mixed.targets", mixed_targets, "expected >= 1");
-  need(place_step_m > 0, "place_step_m", place_step_m, "expected > 0");
+PlannerParams withRuleName(const PlannerParams& base, const std::string& rule) {
+  PlannerParams p = base;
+  if (rule.empty()) return p;
+  if (rule == "paper") {
+    p.rule = ActionRule::Paper;
+    p.goal_once = false;
+  } else if (rule == "ours") {
+    p.rule = base.rule == ActionRule::Paper ? ActionRule::Progress : base.rule;
+    p.goal_once = true;
+  } else if (rule == "progress" || rule == "probability") {
+    p.rule = parseActionRule(rule);
+  } else {
+    throw std::invalid_argument("rule '" + rule + "': expected paper | ours | progress | probability");
+  }
+  return p;
+}
+
+const std::vector<std::string>& ruleNames() {
+  static const std::vector<std::string> names{"paper", "ours", "progress", "probability"};
+  return names;
 }
 
 PlannerParams paramsForRequest(const PlannerParams& base, const std::string& rule, double time_limit_s,
                                long long max_targets) {
-  PlannerParams p = base;
-  if (rule == "ours") {
-    p.rule = base.rule == ActionRule::Paper ? ActionRule::Progress : base.rule;
-    p.goal_once = true;
-  } else if (!rule.empty()) {
-    p.rule = parseActionRule(rule);
+  PlannerParams p = withRuleName(base, rule);
+  if (!(time_limit_s == 0)) {  // NaN is not 0: refused by the table
+    try {
+      assignNumber(p, *findPlannerParameter("time_limit_s"), time_limit_s, num(time_limit_s));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("time_limit: ") + e.what());
+    }
   }
-  if (!(time_limit_s >= 0 && time_limit_s <= 60))
-    throw std::invalid_argument("time_limit " + std::to_string(time_limit_s) + " s is outside 0..60");
-  if (time_limit_s > 0) p.time_limit_s = time_limit_s;
-  if (max_targets < 0 || max_targets > 1000000)
-    throw std::invalid_argument("max_targets " + std::to_string(max_targets) + " is outside 0..1000000");
-  if (max_targets > 0) p.max_targets = static_cast<int>(max_targets);
+  if (max_targets != 0) {
+    try {
+      assignNumber(p, *findPlannerParameter("max_targets"), static_cast<double>(max_targets), std::to_string(max_targets));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("max_targets: ") + e.what());
+    }
+  }
   return p;
 }
 
 PlannerParams loadPlannerParams(const core::ConfigReader& root) {
   PlannerParams p;
   const core::ConfigReader r = root.child("planner");
-  if (r.has("goal_bias")) p.goal_bias = r.number("goal_bias", 0.0, 1.0);
-  if (r.has("max_targets")) p.max_targets = r.integer("max_targets", 1, 100000000);
-  if (r.has("goal_threshold_m")) p.goal_threshold_m = r.positive("goal_threshold_m");
-  if (r.has("orientation_weight_m_per_30deg"))
-    p.orientation_weight = r.number("orientation_weight_m_per_30deg", 0.0, 10.0) / (kPi / 6.0);
-  if (r.has("time_limit_s")) p.time_limit_s = r.positive("time_limit_s");
-  if (r.has("goal_once")) p.goal_once = r.boolean("goal_once");
-  if (r.has("eps_m")) p.eps_m = r.number("eps_m", 0.0, 10.0);
-  if (r.has("pushes_per_step")) p.pushes_per_step = r.integer("pushes_per_step", 1, 1000000);
-  if (r.has("max_iter")) p.max_iter = r.integer("max_iter", 1, 1000);
-  if (r.has("max_fail")) p.max_fail = r.integer("max_fail", 1, 1000);
-  if (r.has("rule")) {
-    try {
-      p.rule = parseActionRule(r.string("rule"));
-    } catch (const std::invalid_argument&) {
-      r.fail("rule", "expected paper, progress or probability");
+  for (const ParamSpec& s : plannerParameters()) {
+    // the YAML path: "mixed.samples" is mixed: samples: (readers are re-made, never assigned:
+    // assigning a YAML::Node would write into the document)
+    std::optional<core::ConfigReader> at(r);
+    std::string key = s.name;
+    bool present = true;
+    for (std::size_t dot; (dot = key.find('.')) != std::string::npos;) {
+      const std::string section = key.substr(0, dot);
+      if (!at->has(section)) {
+        present = false;
+        break;
+      }
+      core::ConfigReader next = at->child(section);
+      at.emplace(next);
+      key = key.substr(dot + 1);
     }
-  }
-  if (r.has("unobserved_after"))
-    p.unobserved_after = r.integer("unobserved_after", 0, 100000000);
-  if (r.has("approach_m")) p.approach_m = r.number("approach_m", 0.0, 1.0);
-  if (r.has("max_edge_risk")) p.max_edge_risk = r.number("max_edge_risk", 0.0, 1.0);
-  if (r.has("gripper")) {
-    const auto g = r.child("gripper");
-    if (g.has("finger_length_m")) p.finger_length_m = g.positive("finger_length_m");
-    if (g.has("opening_m")) p.gripper_opening_m = g.positive("opening_m");
-  }
-  if (r.has("mixed")) {
-    const auto m = r.child("mixed");
-    if (m.has("samples")) p.mixed_samples = m.integer("samples", 1, 100000);
-    if (m.has("radius_m")) p.mixed_radius_m = m.positive("radius_m");
-    if (m.has("targets")) p.mixed_targets = m.integer("targets", 1, 100000000);
-    if (m.has("place_step_m")) p.place_step_m = m.positive("place_step_m");
+    if (!present || !at->has(key)) continue;
+    const core::ConfigReader& node = *at;
+    switch (s.type) {
+      case T::Real:
+      case T::Integer: {
+        const double v = node.number(key);
+        try {
+          assignNumber(p, s, v, num(v));
+        } catch (const std::invalid_argument&) {
+          node.fail(key, "expected " + parameterRange(s));
+        }
+        break;
+      }
+      case T::Boolean: p.*s.boolean = node.boolean(key); break;
+      case T::Rule:
+        try {
+          p.*s.rule = parseActionRule(node.string(key));
+        } catch (const std::invalid_argument&) {
+          node.fail(key, "expected paper | progress | probability");
+        }
+        break;
+    }
   }
   (void)loadObstacles(r);  // validated here too, so the whole section is checked in one place
   r.checkAllRead();        // a key no loader read is refused with its path

@@ -12,8 +12,8 @@ std::string statusName(PlanStatus s) {
     case PlanStatus::Solved: return "solved";
     case PlanStatus::Approximate: return "approximate";
     case PlanStatus::Failed: return "failed";
-    case PlanStatus::InvalidStart:
-    case PlanStatus::InvalidGoal: return "invalid";
+    case PlanStatus::InvalidStart: return "invalid_start";
+    case PlanStatus::InvalidGoal: return "invalid_goal";
   }
   return "failed";
 }

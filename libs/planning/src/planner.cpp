@@ -229,18 +229,33 @@ double Planner::distance(const core::ObjectPose& a, const core::ObjectPose& b) c
   return std::sqrt(dx * dx + dy * dy + w * w);
 }
 
-std::string Planner::stateProblem(const core::ObjectPose& s) const {
-  if (s.ori < 0 || s.ori >= 72) return "orientation " + std::to_string(s.ori) + " is not 0..71";
-  if (!std::isfinite(s.x) || !std::isfinite(s.y)) return "position is not finite";
+StateCheck Planner::checkState(const core::ObjectPose& s, int* obstacle) const {
+  if (s.ori < 0 || s.ori >= 72) return StateCheck::BadOrientation;
+  if (!std::isfinite(s.x) || !std::isfinite(s.y)) return StateCheck::NotFinite;
   const double sx = problem_.table.size_x_m, sy = problem_.table.size_y_m, tol = 1e-9;
   Quad q;
   for (int k = 0; k < 4; ++k) {
     q[k] = corners_[s.ori][k] + Eigen::Vector2d(s.x, s.y);
     if (q[k].x() < -tol || q[k].x() > sx + tol || q[k].y() < -tol || q[k].y() > sy + tol)
-      return "footprint off the table";
+      return StateCheck::OffTable;
   }
   for (std::size_t i = 0; i < obstacle_corners_.size(); ++i)
-    if (quadsOverlap(q, obstacle_corners_[i])) return "inside obstacle " + std::to_string(i);
+    if (quadsOverlap(q, obstacle_corners_[i])) {
+      if (obstacle) *obstacle = static_cast<int>(i);
+      return StateCheck::InObstacle;
+    }
+  return StateCheck::Valid;
+}
+
+std::string Planner::stateProblem(const core::ObjectPose& s) const {
+  int obstacle = -1;
+  switch (checkState(s, &obstacle)) {
+    case StateCheck::Valid: return "";
+    case StateCheck::BadOrientation: return "orientation " + std::to_string(s.ori) + " is not 0..71";
+    case StateCheck::NotFinite: return "position is not finite";
+    case StateCheck::OffTable: return "footprint off the table";
+    case StateCheck::InObstacle: return "inside obstacle " + std::to_string(obstacle);
+  }
   return "";
 }
 
@@ -335,7 +350,9 @@ std::optional<GraspChoice> Planner::graspAt(const core::ObjectPose& s, int part,
   return c;
 }
 
-std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s) const {
+std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s) const { return bestGrasp(s, params_.rule); }
+
+std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s, ActionRule rule) const {
   std::optional<GraspChoice> best;
   if (s.ori < 0 || s.ori >= 72) return best;
   double best_p = 0;  // algorithm 6: bestGraspSuccess starts at 0
@@ -344,7 +361,7 @@ std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s) const {
       const auto c = graspAt(s, p, r);
       // beyond the paper: its rule takes a grasp that never lifted the object in the trials
       // (the prior's mass) when nothing better is graspable; the other rules never do
-      if (c && (c->observed || params_.rule == ActionRule::Paper) && c->probability > best_p)
+      if (c && (c->observed || rule == ActionRule::Paper) && c->probability > best_p)
         best_p = c->probability, best = c;
     }
   return best;
@@ -467,9 +484,8 @@ core::ObjectPose Planner::randomState(std::mt19937_64& rng) const {
 // ---------------------------------------------------------------------------------------------
 // RRT (algorithms 1-5)
 
-bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
-                               const core::ObjectPose& goal, bool unobserved,
-                               std::mt19937_64& rng) {
+bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose& target,
+                               const core::ObjectPose& goal, bool unobserved, bool grasps) {
   const auto& model = *problem_.push_model;
   core::ObjectPose cur = nodes_[near].pose;
   double best = distance(cur, target);
@@ -478,7 +494,9 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
   const int begin = static_cast<int>(actions_.size());
   double cost = nodes_[near].cost;
   bool reached = false;
-  while (new_dist > params_.eps_m && n_iter < params_.max_iter && n_fail < params_.max_fail) {
+  // the search's termination is checked at every step, so that no MaxIter / MaxFail / N makes
+  // one extension outlast the request's time limit
+  while (new_dist > s.p.eps_m && n_iter < s.p.max_iter && n_fail < s.p.max_fail && !s.stop.stop()) {
     const auto& cand = candidates_[cur.ori];
     if (cand.empty()) break;  // nothing pushable in this orientation
     for (int p : cand) allowed_[p] = pushRoll(cur, p);
@@ -486,13 +504,14 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
     core::ObjectPose sel_state;
     double sel_p = 0;
     std::optional<GraspChoice> sel_grasp;  // mixed RRT: a grasp, carry and place instead of a push
-    if (params_.rule == ActionRule::Paper) {
+    if (s.p.rule == ActionRule::Paper) {
       // algorithm 5: N random pushes, each outcome sampled from the model; keep the closest
       const int nc = static_cast<int>(cand.size());
-      for (int i = 0; i < params_.pushes_per_step; ++i) {
-        const int p = cand[uniformInt(rng, nc)];
+      for (int i = 0; i < s.p.pushes_per_step; ++i) {
+        if ((i & 1023) == 1023 && s.stop.stop()) break;  // N up to 10^6: a long step
+        const int p = cand[uniformInt(s.rng, nc)];
         if (allowed_[p] < 0) continue;  // not pushable in the map
-        const auto out = model.sample(cur.ori, p, rng);
+        const auto out = model.sample(cur.ori, p, s.rng);
         if (out.probability <= 0) continue;
         const core::ObjectPose s2 = outcomeState(cur, out.cell, out.ori);
         const double d = distance(s2, target);
@@ -515,7 +534,7 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
         const core::ObjectPose s2 = outcomeState(cur, cell, ori);
         const double d = distance(s2, target);
         if (d >= best) return;
-        const double score = params_.rule == ActionRule::Progress ? q * (best - d) : q;
+        const double score = s.p.rule == ActionRule::Progress ? q * (best - d) : q;
         if (score < sel_score - 1e-12 || (std::abs(score - sel_score) <= 1e-12 && d >= sel_d))
           return;
         if (!stateValid(s2) || !pushClear(cur, p, s2)) return;
@@ -534,14 +553,14 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
         double off = 0;
         for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
           if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
-        if (off > params_.max_edge_risk) {
+        if (off > s.p.max_edge_risk) {
           allowed_[p] = -1;
           continue;
         }
         for (std::size_t k = 0; k < sup.p.size(); ++k)
           consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
       }
-      if (rrt_grasps_) {
+      if (grasps) {
         // the mixed RRT (our rules): a grasp, carry and place towards the target competes with
         // the pushes, scored the same way; the carry keeps the face, the place takes the yaw
         // closest to the target's
@@ -556,13 +575,13 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
             for (int roll = 0; roll < 4; ++roll) {
               const auto g = graspAt(cur, part, roll);
               if (!g || !g->observed) continue;
-              const double score = params_.rule == ActionRule::Progress ? g->probability * (best - d) : g->probability;
+              const double score = s.p.rule == ActionRule::Progress ? g->probability * (best - d) : g->probability;
               if (score <= sel_score + 1e-12 || !placeable(q, part, roll)) continue;
               sel_score = score, sel_d = d, sel_part = part, sel_state = q, sel_p = g->probability, sel_grasp = g;
             }
         }
       }
-      if (sel_part < 0 && unobserved && !rrt_grasps_ && model.priorAlpha() > 0) {
+      if (sel_part < 0 && unobserved && !grasps && model.priorAlpha() > 0) {
         for (int p : cand) {
           if (allowed_[p] < 0) continue;
           const Support& sup = support_[c * parts_ + p];
@@ -588,7 +607,7 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
     cur = sel_state;
     ++n_iter;
     new_dist = best;
-    if (distance(cur, goal) <= params_.goal_threshold_m) {
+    if (distance(cur, goal) <= s.p.goal_threshold_m) {
       reached = true;
       break;
     }
@@ -606,9 +625,8 @@ bool Planner::localPushPlanner(int near, const core::ObjectPose& target,
   return reached;
 }
 
-Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::ObjectPose& goal,
-                                int max_targets, Clock::time_point deadline,
-                                std::mt19937_64& rng) {
+Planner::RrtResult Planner::rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
+                                const Termination& stop, bool grasps) {
   nodes_.clear();
   actions_.clear();
   indexClear();
@@ -619,26 +637,26 @@ Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::Objec
   RrtResult res;
   double best_d = distance(start, goal);
   int last_progress = 0;  // target count when the closest node to the goal last improved
-  if (best_d <= params_.goal_threshold_m) {
+  if (best_d <= s.p.goal_threshold_m) {
     res.solved = true;
     return res;
   }
-  while (res.targets < max_targets) {
-    if (Clock::now() > deadline) {
-      res.timed_out = true;
-      break;
-    }
+  const Search sub{s.p, stop, s.rng, s.seed};  // the local planner stops with this RRT
+  while (true) {
+    res.stop = stop.check();
+    if (res.stop != StopReason::None) break;
     // algorithm 2: the goal with probability p, else a random state
-    const bool to_goal = uniform01(rng) < params_.goal_bias;
-    const core::ObjectPose target = to_goal ? goal : randomState(rng);
+    const bool to_goal = uniform01(s.rng) < s.p.goal_bias;
+    const core::ObjectPose target = to_goal ? goal : randomState(s.rng);
     ++res.targets;
-    int near = to_goal && params_.goal_once ? nearest(target, true) : -1;
+    int near = to_goal && s.p.goal_once ? nearest(target, true) : -1;
     if (near < 0) near = nearest(target);
     if (to_goal) nodes_[near].goal_tried = true;
     const std::size_t before = nodes_.size();
     const bool unobserved =
-        to_goal && res.targets - last_progress > params_.unobserved_after;
-    const bool reached = localPushPlanner(near, target, goal, unobserved, rng);
+        to_goal && res.targets - last_progress > s.p.unobserved_after;
+    const bool reached = localPushPlanner(sub, near, target, goal, unobserved, grasps);
+    stop.countTarget();  // after the extension: its last target is extended like the others
     if (nodes_.size() > before) {
       const int k = static_cast<int>(nodes_.size()) - 1;
       const double d = distance(nodes_[k].pose, goal);
@@ -646,6 +664,7 @@ Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::Objec
     }
     if (reached) {
       res.solved = true;
+      res.stop = StopReason::None;
       res.best = static_cast<int>(nodes_.size()) - 1;
       break;
     }
@@ -654,16 +673,21 @@ Planner::RrtResult Planner::rrt(const core::ObjectPose& start, const core::Objec
 }
 
 void Planner::appendPath(int node, Plan& plan) const {
+  appendPath(PushTree{nodes_, actions_}, node, plan);
+}
+
+void Planner::appendPath(const PushTree& tree, int node, Plan& plan) const {
   const int offset = static_cast<int>(plan.tree.size());
-  for (const auto& n : nodes_)
+  plan.tree.reserve(plan.tree.size() + tree.nodes.size());
+  for (const auto& n : tree.nodes)
     plan.tree.push_back({n.pose, n.parent < 0 ? -1 : n.parent + offset});
   std::vector<int> chain;
-  for (int k = node; k >= 0; k = nodes_[k].parent) chain.push_back(k);
+  for (int k = node; k >= 0; k = tree.nodes[static_cast<std::size_t>(k)].parent) chain.push_back(k);
   std::reverse(chain.begin(), chain.end());
   for (int k : chain) {
     plan.path_nodes.push_back(k + offset);
-    for (int a = nodes_[k].action_begin; a < nodes_[k].action_end; ++a)
-      plan.actions.push_back(actions_[a]);
+    for (int a = tree.nodes[static_cast<std::size_t>(k)].action_begin; a < tree.nodes[static_cast<std::size_t>(k)].action_end; ++a)
+      plan.actions.push_back(tree.actions[static_cast<std::size_t>(a)]);
   }
 }
 
@@ -678,27 +702,33 @@ void Planner::finishPlan(Plan& plan) const {
   plan.distance = distance(plan.final_pose, plan.goal);
 }
 
-Plan Planner::solvePush(const core::ObjectPose& start, const core::ObjectPose& goal,
-                        std::uint64_t seed, std::mt19937_64& rng, Clock::time_point deadline,
-                        int max_targets) {
+std::string Planner::stopText(const Search& s, StopReason why, int targets) const {
+  const std::string after = " after " + std::to_string(targets) + " targets";
+  switch (why) {
+    case StopReason::Time: return "time limit of " + std::to_string(s.p.time_limit_s) + " s reached" + after;
+    case StopReason::Cancelled: return "cancelled" + after;
+    case StopReason::Targets:
+    case StopReason::None: break;
+  }
+  return "no path within " + std::to_string(s.p.goal_threshold_m) + " m of the goal" + after;
+}
+
+Plan Planner::solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
+                        int max_targets, bool grasps, PushTree* tree) {
   Plan plan;
-  plan.seed = seed;
+  plan.seed = s.seed;
   plan.mode = PlanMode::Push;
   plan.start = start;
   plan.goal = goal;
-  const RrtResult res = rrt(start, goal, max_targets, deadline, rng);
+  const RrtResult res = rrt(s, start, goal, s.stop || Termination::targets(max_targets), grasps);
   plan.targets = res.targets;
   appendPath(res.best, plan);
   finishPlan(plan);
+  if (tree) tree->nodes = nodes_, tree->actions = actions_;
   if (res.solved) {
     plan.status = PlanStatus::Solved;
   } else {
-    plan.reason = res.timed_out ? "time limit of " + std::to_string(params_.time_limit_s) +
-                                      " s reached after " + std::to_string(res.targets) +
-                                      " targets"
-                                : "no path within " + std::to_string(params_.goal_threshold_m) +
-                                      " m of the goal after " + std::to_string(res.targets) +
-                                      " targets";
+    plan.reason = stopText(s, res.stop, res.targets);
     plan.status = plan.distance < distance(start, goal) - 1e-12 ? PlanStatus::Approximate
                                                                  : PlanStatus::Failed;
   }
@@ -709,14 +739,14 @@ Plan Planner::solvePush(const core::ObjectPose& start, const core::ObjectPose& g
 // grasp (algorithm 6) + carry + place
 
 
-Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal) {
+Plan Planner::solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
   Plan plan;
   plan.mode = PlanMode::Grasp;
   plan.start = start;
   plan.goal = goal;
   plan.tree.push_back({start, -1});
   plan.path_nodes.push_back(0);
-  const auto g = bestGrasp(start);
+  const auto g = bestGrasp(start, s.p.rule);
   if (!g) {
     plan.status = PlanStatus::Failed;
     plan.reason = "no graspable, grippable grasp at the start";
@@ -728,24 +758,33 @@ Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& 
   const int family = core::canonicalOf(start.ori);
   core::ObjectPose place;
   bool found = false;
+  StopReason stopped = StopReason::None;
   if (core::canonicalOf(goal.ori) == family && placeable(goal, g->part, g->roll)) {
     place = goal, found = true;
   } else {
+    // the place scan: a grid of place_step_m, all 12 yaws; the termination is checked once
+    // per grid row, so a fine step ends with the best place found by the time limit
     double best = kInf;
-    const double step = params_.place_step_m;
-    const int nx = static_cast<int>(problem_.table.size_x_m / step) + 1;
-    const int ny = static_cast<int>(problem_.table.size_y_m / step) + 1;
-    for (int k = 0; k < 12; ++k)
-      for (int ix = 0; ix < nx; ++ix)
-        for (int iy = 0; iy < ny; ++iy) {
-          const core::ObjectPose q{ix * step, iy * step, family + k};
+    const double step = s.p.place_step_m;
+    const long long nx = static_cast<long long>(problem_.table.size_x_m / step) + 1;
+    const long long ny = static_cast<long long>(problem_.table.size_y_m / step) + 1;
+    for (int k = 0; k < 12 && stopped == StopReason::None; ++k)
+      for (long long ix = 0; ix < nx; ++ix) {
+        if ((stopped = s.stop.check()) != StopReason::None) break;
+        for (long long iy = 0; iy < ny; ++iy) {
+          const core::ObjectPose q{static_cast<double>(ix) * step, static_cast<double>(iy) * step, family + k};
           const double d = distance(q, goal);
           if (d < best && placeable(q, g->part, g->roll)) best = d, place = q, found = true;
         }
+      }
   }
+  const std::string cut = stopped == StopReason::Time ? " (time limit of " + std::to_string(s.p.time_limit_s) +
+                                                            " s reached in the place search)"
+                          : stopped == StopReason::None ? std::string()
+                                                        : " (" + stopReasonName(stopped) + " in the place search)";
   if (!found) {
     plan.status = PlanStatus::Failed;
-    plan.reason = "the grasp cannot be placed anywhere on the table";
+    plan.reason = "the grasp cannot be placed anywhere on the table" + cut;
     finishPlan(plan);
     return plan;
   }
@@ -753,30 +792,29 @@ Plan Planner::solveGrasp(const core::ObjectPose& start, const core::ObjectPose& 
   plan.tree.push_back({place, 0});
   plan.path_nodes.push_back(1);
   finishPlan(plan);
-  plan.status = plan.distance <= params_.goal_threshold_m ? PlanStatus::Solved
+  plan.status = plan.distance <= s.p.goal_threshold_m ? PlanStatus::Solved
                                                            : PlanStatus::Approximate;
   if (plan.status != PlanStatus::Solved)
-    plan.reason = "the goal cannot be reached by grasp and place; placed at the nearest pose";
+    plan.reason = "the goal cannot be reached by grasp and place; placed at the nearest pose" +
+                  (stopped == StopReason::None ? std::string() : " found" + cut);
   return plan;
 }
 
 // ---------------------------------------------------------------------------------------------
 // mixed (section IV-A3)
 
-Planner::Clock::time_point Planner::freshDeadline() const {
-  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(params_.time_limit_s));
-}
-
-Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
-                         std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed) {
+Plan Planner::solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
+  // every stage shares the search's termination: a stage that starts after the time limit
+  // returns at once, and the answer is the best of what was found by then
+  std::mt19937_64& rng = s.rng;
   int targets = 0;
   // the push-only path
-  Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
+  Plan push = solvePush(s, start, goal, s.p.max_targets);
   targets += push.targets;
   const double push_cost = push.status == PlanStatus::Solved ? push.cost : -1;
 
   auto around = [&](const core::ObjectPose& c, int ori) {
-    const double r = params_.mixed_radius_m * std::sqrt(uniform01(rng));
+    const double r = s.p.mixed_radius_m * std::sqrt(uniform01(rng));
     const double a = 2 * kPi * uniform01(rng);
     return core::ObjectPose{c.x + r * std::cos(a), c.y + r * std::sin(a), ori};
   };
@@ -785,18 +823,18 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
   Plan pre;
   bool have_pre = false;
   core::ObjectPose hold = start;
-  std::optional<GraspChoice> grasp = bestGrasp(start);
+  std::optional<GraspChoice> grasp = bestGrasp(start, s.p.rule);
   double pre_cost = 0;
   if (!grasp) {
     double best = kInf;
-    for (int i = 0; i < params_.mixed_samples; ++i) {
+    for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
       const int ori = uniform01(rng) < 0.5 ? start.ori : uniformInt(rng, 72);
       const core::ObjectPose c = around(start, ori);
-      if (!stateValid(c) || !bestGrasp(c)) continue;
-      Plan p = solvePush(start, c, seed, rng, freshDeadline(), params_.mixed_targets);
+      if (!stateValid(c) || !bestGrasp(c, s.p.rule)) continue;
+      Plan p = solvePush(s, start, c, s.p.mixed_targets);
       targets += p.targets;
       if (p.status != PlanStatus::Solved) continue;
-      const auto g = bestGrasp(p.final_pose);
+      const auto g = bestGrasp(p.final_pose, s.p.rule);
       if (!g) continue;
       const double cost = p.cost + (1.0 - g->probability);
       if (cost < best) best = cost, pre = std::move(p), grasp = g, have_pre = true;
@@ -814,14 +852,14 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
       place = goal, placed = true;
     } else {
       double best = kInf;
-      for (int i = 0; i < params_.mixed_samples; ++i) {
+      for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
         // prefer the goal's yaw when the goal is in the held object's family
         const int yaw = core::canonicalOf(goal.ori) == family && uniform01(rng) < 0.5
                             ? core::yawStep(goal.ori)
                             : uniformInt(rng, 12);
         const core::ObjectPose q = around(goal, family + yaw);
         if (!placeable(q, grasp->part, grasp->roll)) continue;
-        Plan p = solvePush(q, goal, seed, rng, freshDeadline(), params_.mixed_targets);
+        Plan p = solvePush(s, q, goal, s.p.mixed_targets);
         targets += p.targets;
         if (p.status != PlanStatus::Solved) continue;
         if (p.cost < best) best = p.cost, post = std::move(p), place = q, have_post = true;
@@ -834,7 +872,7 @@ Plan Planner::solveMixed(const core::ObjectPose& start, const core::ObjectPose& 
   const double grasp_cost = grasp_ok ? pre_cost + (1.0 - grasp->probability) + post_cost : -1;
   const bool take_grasp = grasp_ok && (push_cost < 0 || grasp_cost < push_cost);
   if (!take_grasp) return pushOnly(std::move(push), push_cost, grasp_cost, targets);
-  return assembleMixed(start, goal, seed, have_pre ? &pre : nullptr, hold, *grasp, place,
+  return assembleMixed(s, start, goal, have_pre ? &pre : nullptr, hold, *grasp, place,
                        have_post ? &post : nullptr, push_cost, grasp_cost, targets);
 }
 
@@ -850,13 +888,13 @@ Plan Planner::pushOnly(Plan push, double push_cost, double grasp_cost, int targe
   return push;
 }
 
-Plan Planner::assembleMixed(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
+Plan Planner::assembleMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
                             const Plan* pre, const core::ObjectPose& hold, const GraspChoice& grasp,
                             const core::ObjectPose& place, const Plan* post, double push_cost,
                             double grasp_cost, int targets) const {
   // push -> grasp -> carry -> place -> push
   Plan plan;
-  plan.seed = seed;
+  plan.seed = s.seed;
   plan.mode = PlanMode::Mixed;
   plan.start = start;
   plan.goal = goal;
@@ -882,21 +920,22 @@ Plan Planner::assembleMixed(const core::ObjectPose& start, const core::ObjectPos
   }
   plan.targets = targets;
   finishPlan(plan);
-  plan.status = plan.distance <= params_.goal_threshold_m ? PlanStatus::Solved
+  plan.status = plan.distance <= s.p.goal_threshold_m ? PlanStatus::Solved
                                                            : PlanStatus::Approximate;
   return plan;
 }
 
-Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
-                                      std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed) {
+Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
   // Beyond the paper (rules other than its own): the most probable of the push-only path, the
   // staged paths push -> grasp -> carry -> place -> push and the mixed RRT. Staged holding poses
   // are the start, the push tree's most probable node from which a grasp can be placed at the
   // goal, and poses near the start reached by pushes (some in the goal's face family, so a
   // topple can come before the carry); every graspable grasp of a hold counts, not only the most
   // probable one, since the carry keeps it and the place must accept it.
+  std::mt19937_64& rng = s.rng;
   int targets = 0;
-  Plan push = solvePush(start, goal, seed, rng, deadline, params_.max_targets);
+  PushTree tree;  // the push-only tree, as a value: its nodes are holds too
+  Plan push = solvePush(s, start, goal, s.p.max_targets, false, &tree);
   targets += push.targets;
   const double push_cost = push.status == PlanStatus::Solved ? push.cost : -1;
   const double push_p = push.status == PlanStatus::Solved ? push.success_probability : 0;
@@ -911,13 +950,13 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
   {
     // every node of the push-only tree is a pose the pushes reach: the most probable one where
     // a grasp can be placed at the goal directly is a hold
-    std::vector<double> node_p(nodes_.size(), 1.0);
+    std::vector<double> node_p(tree.nodes.size(), 1.0);
     int best_node = -1;
     double best_node_p = 0;
-    for (std::size_t k = 1; k < nodes_.size(); ++k) {
-      const Node& n = nodes_[k];
+    for (std::size_t k = 1; k < tree.nodes.size(); ++k) {
+      const Node& n = tree.nodes[k];
       double pk = node_p[static_cast<std::size_t>(n.parent)];
-      for (int a = n.action_begin; a < n.action_end; ++a) pk *= actions_[static_cast<std::size_t>(a)].probability;
+      for (int a = n.action_begin; a < n.action_end; ++a) pk *= tree.actions[static_cast<std::size_t>(a)].probability;
       node_p[k] = pk;
       if (!(pk > best_node_p) || core::canonicalOf(n.pose.ori) != goal_family) continue;
       for (int part = 0; part < parts_ && best_node != static_cast<int>(k); ++part)
@@ -933,24 +972,24 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
       Plan pre;
       pre.mode = PlanMode::Push;
       pre.start = start;
-      pre.goal = nodes_[static_cast<std::size_t>(best_node)].pose;
-      appendPath(best_node, pre);
+      pre.goal = tree.nodes[static_cast<std::size_t>(best_node)].pose;
+      appendPath(tree, best_node, pre);
       finishPlan(pre);
       pre.status = PlanStatus::Solved;
       const core::ObjectPose at = pre.final_pose;
       holds.push_back({std::move(pre), at, best_node_p});
     }
   }
-  for (int i = 0; i < params_.mixed_samples; ++i) {
+  for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
     const double u = uniform01(rng);
     const int ori = u < 1.0 / 3 ? start.ori
                     : u < 2.0 / 3 ? goal_family + (uniform01(rng) < 0.5 ? core::yawStep(goal.ori) : uniformInt(rng, 12))
                                   : uniformInt(rng, 72);
-    const double r = params_.mixed_radius_m * std::sqrt(uniform01(rng));
+    const double r = s.p.mixed_radius_m * std::sqrt(uniform01(rng));
     const double a = 2 * kPi * uniform01(rng);
     const core::ObjectPose c{start.x + r * std::cos(a), start.y + r * std::sin(a), ori};
-    if (!stateValid(c) || !bestGrasp(c)) continue;
-    Plan p = solvePush(start, c, seed, rng, freshDeadline(), params_.mixed_targets);
+    if (!stateValid(c) || !bestGrasp(c, s.p.rule)) continue;
+    Plan p = solvePush(s, start, c, s.p.mixed_targets);
     targets += p.targets;
     if (p.status != PlanStatus::Solved || !(p.success_probability > 0)) continue;
     const core::ObjectPose at = p.final_pose;
@@ -974,16 +1013,16 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
       }
   }
   for (const Hold& h : holds) {
-    const auto g = bestGrasp(h.pose);
+    const auto g = bestGrasp(h.pose, s.p.rule);
     if (!g || !(h.p * g->probability > best_p)) continue;  // cannot beat the best so far
     const int family = core::canonicalOf(h.pose.ori);
-    for (int i = 0; i < params_.mixed_samples; ++i) {
+    for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
       const int yaw = family == goal_family && uniform01(rng) < 0.5 ? core::yawStep(goal.ori) : uniformInt(rng, 12);
-      const double r = params_.mixed_radius_m * std::sqrt(uniform01(rng));
+      const double r = s.p.mixed_radius_m * std::sqrt(uniform01(rng));
       const double a = 2 * kPi * uniform01(rng);
       const core::ObjectPose q{goal.x + r * std::cos(a), goal.y + r * std::sin(a), family + yaw};
       if (!placeable(q, g->part, g->roll)) continue;
-      Plan p = solvePush(q, goal, seed, rng, freshDeadline(), params_.mixed_targets);
+      Plan p = solvePush(s, q, goal, s.p.mixed_targets);
       targets += p.targets;
       const double score = h.p * g->probability * p.success_probability;
       if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
@@ -992,15 +1031,7 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
   }
   // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
   // topple, grasp, place that the staged path above cannot express)
-  Plan tree_plan;
-  {
-    struct GraspsInTree {  // the flag is reset however the search ends
-      bool& flag;
-      explicit GraspsInTree(bool& f) : flag(f) { flag = true; }
-      ~GraspsInTree() { flag = false; }
-    } on(rrt_grasps_);
-    tree_plan = solvePush(start, goal, seed, rng, freshDeadline(), params_.max_targets);
-  }
+  Plan tree_plan = solvePush(s, start, goal, s.p.max_targets, /*grasps=*/true);
   targets += tree_plan.targets;
   const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;
   if (tree_p > best_p && tree_p > push_p) {
@@ -1011,7 +1042,7 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
     return tree_plan;
   }
   if (!best_hold || !(best_p > push_p)) return pushOnly(std::move(push), push_cost, best_hold ? 1.0 - best_p : -1, targets);
-  Plan plan = assembleMixed(start, goal, seed, best_hold->pre ? &*best_hold->pre : nullptr, best_hold->pose,
+  Plan plan = assembleMixed(s, start, goal, best_hold->pre ? &*best_hold->pre : nullptr, best_hold->pose,
                             best_grasp, best_place, best_post ? &*best_post : nullptr, push_cost, 0, targets);
   plan.grasp_path_cost = plan.cost;
   return plan;
@@ -1020,9 +1051,23 @@ Plan Planner::solveMixedByProbability(const core::ObjectPose& start, const core:
 // ---------------------------------------------------------------------------------------------
 
 Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-                    std::uint64_t seed) {
-  const auto t0 = Clock::now();
+                    std::uint64_t seed, const Termination& stop) {
+  return solve(start, goal, mode, seed, params_, stop);
+}
+
+Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
+                    std::uint64_t seed, const PlannerParams& search, const Termination& stop) {
+  const auto t0 = Termination::Clock::now();
+  if (&search != &params_) {
+    search.validate();
+    const std::string differs = modelParameterDifference(params_, search);
+    if (!differs.empty())
+      throw std::invalid_argument("planner: " + differs + " is a model parameter, fixed when the planner is built");
+  }
+  // one termination for the whole call: the time limit from now, and the caller's
+  const Termination until = stop || Termination::after(search.time_limit_s);
   std::mt19937_64 rng(seed);
+  const Search s{search, until, rng, seed};
   Plan plan;
   plan.start = start;
   plan.goal = goal;
@@ -1030,14 +1075,16 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   plan.mode = mode;
   // the start is where the object is: a footprint that overhangs the table edge (after a push
   // near it) is still a start; only a centre off the table or an obstacle overlap is not
-  std::string bad_start = stateProblem(start);
-  if (bad_start == "footprint off the table" && start.x >= 0 && start.y >= 0 &&
-      start.x <= problem_.table.size_x_m && start.y <= problem_.table.size_y_m)
-    bad_start.clear();
-  const std::string bad_goal = stateProblem(goal);
-  if (!bad_start.empty() || !bad_goal.empty()) {
-    plan.status = bad_start.empty() ? PlanStatus::InvalidGoal : PlanStatus::InvalidStart;
-    plan.reason = bad_start.empty() ? "invalid goal: " + bad_goal : "invalid start: " + bad_start;
+  int start_obstacle = -1, goal_obstacle = -1;
+  StateCheck bad_start = checkState(start, &start_obstacle);
+  if (bad_start == StateCheck::OffTable && start.x >= 0 && start.y >= 0 && start.x <= problem_.table.size_x_m &&
+      start.y <= problem_.table.size_y_m)
+    bad_start = StateCheck::Valid;
+  const StateCheck bad_goal = checkState(goal, &goal_obstacle);
+  if (bad_start != StateCheck::Valid || bad_goal != StateCheck::Valid) {
+    const bool start_bad = bad_start != StateCheck::Valid;
+    plan.status = start_bad ? PlanStatus::InvalidStart : PlanStatus::InvalidGoal;
+    plan.reason = start_bad ? "invalid start: " + stateProblem(start) : "invalid goal: " + stateProblem(goal);
     plan.final_pose = start;
     if (start.ori >= 0 && start.ori < 72 && goal.ori >= 0 && goal.ori < 72)
       plan.distance = distance(start, goal);
@@ -1047,18 +1094,15 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   }
   if (mode != PlanMode::Push && !problem_.grasp_model)
     throw std::invalid_argument("planner: grasp and mixed modes need a grasp model");
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(params_.time_limit_s));
   switch (mode) {
-    case PlanMode::Push: plan = solvePush(start, goal, seed, rng, deadline, params_.max_targets); break;
-    case PlanMode::Grasp: plan = solveGrasp(start, goal); break;
+    case PlanMode::Push: plan = solvePush(s, start, goal, search.max_targets); break;
+    case PlanMode::Grasp: plan = solveGrasp(s, start, goal); break;
     case PlanMode::Mixed:
-      plan = params_.rule == ActionRule::Paper ? solveMixed(start, goal, rng, deadline, seed)
-                                               : solveMixedByProbability(start, goal, rng, deadline, seed);
+      plan = search.rule == ActionRule::Paper ? solveMixed(s, start, goal) : solveMixedByProbability(s, start, goal);
       break;
   }
   plan.seed = seed;
-  plan.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  plan.time_ms = std::chrono::duration<double, std::milli>(Termination::Clock::now() - t0).count();
   return plan;
 }
 

@@ -7,8 +7,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <random>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 using namespace pushgrasp;
 using core::ObjectPose;
@@ -119,8 +125,9 @@ TEST_CASE("planner parameters: section V defaults from config/planner.yaml", "[p
   CHECK(p.goal_threshold_m == Approx(0.03));
   CHECK(p.orientation_weight == Approx(0.03 / (kPi / 6)));
   planning::PlannerParams q;
-  q.set("rule", "ours");
+  q.set("rule", "progress");
   CHECK(q.rule == planning::ActionRule::Progress);
+  CHECK_THROWS_AS(q.set("rule", "ours"), std::invalid_argument);  // a request name, not a rule
   CHECK_THROWS_AS(q.set("goal_bias", "1.5"), std::invalid_argument);
   CHECK(q.goal_bias == Approx(0.1));  // a refused value changes nothing
   CHECK_THROWS_AS(q.set("nonsense", "1"), std::invalid_argument);
@@ -273,7 +280,7 @@ TEST_CASE("an obstacle between start and goal is never crossed", "[planning]") {
   // a start or goal in the wall is invalid input, not a search failure
   const auto bad = planner.solve(start, {0.15, 0.2, 0}, PlanMode::Push, 1);
   CHECK(bad.status == PlanStatus::InvalidGoal);
-  CHECK(planning::statusName(bad.status) == "invalid");
+  CHECK(planning::statusName(bad.status) == "invalid_goal");
   CHECK(bad.targets == 0);
   CHECK(planner.solve({0.15, 0.2, 0}, goal, PlanMode::Push, 1).status == PlanStatus::InvalidStart);
   CHECK(planner.solve(start, {0.299, 0.2, 0}, PlanMode::Push, 1).status == PlanStatus::InvalidGoal);
@@ -298,8 +305,9 @@ TEST_CASE("an unreachable goal fails with the right status inside the budget", "
   CHECK(plan.distance < core::poseDistance(start, goal));
   checkPlan(plan, pm, map);
   // the time limit is a budget too
-  planner.params().time_limit_s = 1e-4;
-  const auto quick = planner.solve(start, goal, PlanMode::Push, 3);
+  planning::PlannerParams tight = params;
+  tight.time_limit_s = 1e-4;
+  const auto quick = planner.solve(start, goal, PlanMode::Push, 3, tight);
   CHECK(quick.status != PlanStatus::Solved);
   CHECK(quick.targets < 1000);
   CHECK(quick.reason.find("time limit") != std::string::npos);
@@ -308,8 +316,9 @@ TEST_CASE("an unreachable goal fails with the right status inside the budget", "
 TEST_CASE("nearest node by the grid index equals a linear scan", "[planning]") {
   const auto pm = learning::kinematicPushModel(ssl(), 0.03);
   const auto map = ubiquitous();
-  Planner planner(problem(pm, map), {});
-  planner.params().max_targets = 300;
+  planning::PlannerParams params;
+  params.max_targets = 300;
+  Planner planner(problem(pm, map), params);
   const auto plan = planner.solve({0.05, 0.05, 0}, {0.25, 0.25, 30}, PlanMode::Push, 5);
   REQUIRE(plan.tree.size() > 10);
   std::mt19937_64 rng(1);
@@ -421,9 +430,9 @@ TEST_CASE("mixed mode chooses the cheaper of push-only and grasp paths", "[plann
         poor.add(12 * c, p, r, true, 1);
         poor.add(12 * c, p, r, false, 7);  // (1 + 1) / (2 + 8) = 0.2
       }
+  params.goal_bias = 1.0;
+  params.goal_threshold_m = 0.01;
   Planner planner2(problem(pm, map, &poor), params);
-  planner2.params().goal_bias = 1.0;
-  planner2.params().goal_threshold_m = 0.01;
   const ObjectPose near = core::applyLocalOutcome(start, 5, 0, 0.03);
   const auto p2 = planner2.solve(start, near, PlanMode::Mixed, 1);
   REQUIRE(p2.status == PlanStatus::Solved);
@@ -475,8 +484,9 @@ TEST_CASE("ours reaches a goal that no observed push leads to, through prior mas
     CHECK(again.final_pose == plan.final_pose);
     CHECK(again.success_probability == plan.success_probability);
     // without the prior-mass candidates (a budget that never stalls long enough) it cannot
-    planner.params().unobserved_after = planner.params().max_targets;
-    const auto observed_only = planner.solve(start, goal, PlanMode::Push, 5);
+    planning::PlannerParams observed = params;
+    observed.unobserved_after = params.max_targets;
+    const auto observed_only = planner.solve(start, goal, PlanMode::Push, 5, observed);
     CHECK(observed_only.status != PlanStatus::Solved);
   }
 }
@@ -629,5 +639,174 @@ TEST_CASE("a plan request's rule, time limit and target budget", "[planning]") {
   CHECK_THROWS_AS(planning::paramsForRequest(base, "", 61, 0), std::invalid_argument);
   CHECK_THROWS_AS(planning::paramsForRequest(base, "", -1, 0), std::invalid_argument);
   CHECK_THROWS_AS(planning::paramsForRequest(base, "", 0, -1), std::invalid_argument);
-  CHECK_THROWS_AS(planning::paramsForRequest(base, "", 0, 1000001), std::invalid_argument);
+  CHECK_THROWS_AS(planning::paramsForRequest(base, "", 0, 100000001), std::invalid_argument);
+}
+
+TEST_CASE("the parameters a planner was built with cannot be changed behind its tables", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  planning::PlannerParams params;
+  Planner planner(problem(pm, map), params);
+  // no mutable params(): the orientation-distance table is built once from the weight
+  static_assert(!std::is_assignable_v<decltype(planner.params()), planning::PlannerParams>);
+  static_assert(std::is_const_v<std::remove_reference_t<decltype(planner.params())>>);
+  const ObjectPose a{0.1, 0.1, 0}, b{0.1, 0.1, 3};  // same place, 90 deg of yaw apart
+  CHECK(planner.distance(a, b) == Approx(0.09));
+  // a weight of 0 is a planner of its own, and its distance ignores the orientation
+  params.orientation_weight = 0;
+  Planner flat(problem(pm, map), params);
+  CHECK(flat.distance(a, b) == 0);
+  // a solve with other model parameters is refused, search parameters are taken
+  CHECK_THROWS_WITH(planner.solve(a, {0.2, 0.2, 0}, PlanMode::Push, 1, params),
+                    Catch::Contains("orientation_weight_m_per_30deg"));
+  planning::PlannerParams search;
+  search.rule = planning::ActionRule::Progress;
+  search.max_targets = 5;
+  const auto p = planner.solve(a, {0.25, 0.25, 30}, PlanMode::Push, 1, search);
+  CHECK(p.targets <= 5);
+  CHECK(planner.params().rule == planning::ActionRule::Paper);  // unchanged by the solve
+}
+
+TEST_CASE("a termination composes deadlines, target budgets and a cancel flag", "[planning]") {
+  using planning::StopReason;
+  using planning::Termination;
+  CHECK(Termination().check() == StopReason::None);
+  CHECK(Termination::after(0).check() == StopReason::Time);
+  CHECK(Termination::after(100).check() == StopReason::None);
+  CHECK_THROWS_AS(Termination::after(-1), std::invalid_argument);
+  CHECK_THROWS_AS(Termination::after(std::nan("")), std::invalid_argument);
+  // a budget counted through a composition counts for its parts
+  const Termination outer = Termination::targets(5);
+  const Termination inner = outer || Termination::targets(3) || Termination::after(100);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(inner.check() == StopReason::None);
+    inner.countTarget();
+  }
+  CHECK(inner.check() == StopReason::Targets);
+  CHECK(outer.targetsLeft() == 2);
+  CHECK(outer.check() == StopReason::None);
+  // the earliest deadline wins; a cancel flag stops everything composed from it
+  const auto soon = Termination::Clock::now();
+  CHECK((Termination::after(100) || Termination::at(soon)).deadline() == soon);
+  std::atomic<bool> cancel{false};
+  const Termination c = Termination::after(100) || Termination::cancelledBy(cancel);
+  CHECK(c.check() == StopReason::None);
+  cancel = true;
+  CHECK(c.check() == StopReason::Cancelled);
+}
+
+TEST_CASE("a tight time limit bounds every mode whatever the budgets", "[planning]") {
+  // huge budgets and an unreachable threshold: only the time limit can end these searches.
+  // Before one termination was handed down, each stage of a mixed plan got a fresh deadline
+  // (mixed ran many limits long), the grasp place scan and the local planner's loop checked
+  // none (a fine place step or a large MaxFail ran for minutes).
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  learning::GraspModel gm(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) gm.add(12 * c, p, r, true, 6);
+  planning::PlannerParams params;
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"time_limit_s", "0.1"}, {"max_targets", "100000000"}, {"goal_threshold_m", "0.000001"},
+           {"mixed.targets", "100000000"}, {"mixed.samples", "100000"}, {"pushes_per_step", "1000000"},
+           {"max_iter", "1000"}, {"max_fail", "1000"}, {"mixed.place_step_m", "0.00001"}})
+    params.set(name, value);
+  Planner planner(problem(pm, map, &gm), params);
+  const double limit_ms = 100;
+  // the goal in another face family: grasp mode must scan for a place
+  for (const auto& [mode, rule] : std::vector<std::pair<PlanMode, std::string>>{
+           {PlanMode::Push, "paper"}, {PlanMode::Push, "ours"}, {PlanMode::Grasp, "paper"},
+           {PlanMode::Mixed, "paper"}, {PlanMode::Mixed, "ours"}}) {
+    const auto search = planning::withRuleName(params, rule);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto plan = planner.solve(kCase1Start, kCase1Goal, mode, 3, search);
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    INFO(planning::modeName(mode) << " " << rule << ": " << wall_ms << " ms, " << plan.reason);
+    // (ours in mixed mode may still solve: a node of the push tree in the goal's face family
+    // lets a grasp place the box exactly at the goal; the others cannot reach 1 µm)
+    if (!(mode == PlanMode::Mixed && rule == "ours")) {
+      CHECK(plan.status != PlanStatus::Solved);
+      CHECK(plan.reason.find("time limit") != std::string::npos);
+    }
+    // the limit plus what assembling the answer takes; generous for a loaded machine, far
+    // below the many limits a search with fresh deadlines takes
+    CHECK(wall_ms < limit_ms + 250);
+    CHECK(plan.time_ms < limit_ms + 250);
+  }
+  // a caller's cancel flag ends the search as well
+  std::atomic<bool> cancel{true};
+  const auto cancelled = planner.solve(kCase1Start, kCase1Goal, PlanMode::Mixed, 3,
+                                       planning::Termination::cancelledBy(cancel));
+  CHECK(cancelled.reason.find("cancelled") != std::string::npos);
+  CHECK(cancelled.targets == 0);
+}
+
+TEST_CASE("one parameter table: planner.yaml, --set and requests refuse the same values", "[planning]") {
+  const planning::PlannerParams defaults;
+  int checked = 0;
+  for (const auto& spec : planning::plannerParameters()) {
+    INFO(spec.name);
+    // the YAML of one parameter at its dotted path
+    auto yaml = [&](const std::string& value) {
+      std::string text = "planner:\n", indent = "  ", key = spec.name;
+      for (std::size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1)) {
+        text += indent + key.substr(0, dot) + ":\n";
+        indent += "  ";
+      }
+      return text + indent + key + ": " + value + "\n";
+    };
+    auto yamlOk = [&](const std::string& v) {
+      try {
+        planning::loadPlannerParams(core::ConfigReader::parse(yaml(v), "planner.yaml"));
+        return true;
+      } catch (const std::invalid_argument&) {
+        return false;
+      }
+    };
+    auto setOk = [&](const std::string& v) {
+      planning::PlannerParams p;
+      try {
+        p.set(spec.name, v);
+        return true;
+      } catch (const std::invalid_argument&) {
+        return false;
+      }
+    };
+    // the default is accepted by both and reads back the same
+    const std::string def = planning::parameterText(defaults, spec);
+    CHECK(yamlOk(def));
+    CHECK(setOk(def));
+    std::vector<std::string> refused{"nan", "1e9x"};
+    if (spec.type == planning::ParamType::Real || spec.type == planning::ParamType::Integer) {
+      refused.push_back(std::to_string(spec.max * 10 + 1));
+      refused.push_back(std::to_string(spec.min - 1));
+      CHECK(yamlOk(std::to_string(spec.max)));
+      CHECK(setOk(std::to_string(spec.max)));
+    }
+    if (spec.type == planning::ParamType::Integer) refused.push_back("1.5");
+    for (const auto& v : refused) {
+      INFO(v);
+      CHECK_FALSE(yamlOk(v));
+      CHECK_FALSE(setOk(v));
+    }
+    ++checked;
+  }
+  CHECK(checked == static_cast<int>(planning::plannerParameters().size()));
+  // issue 19: max_fail = 1e9 was accepted by --set and refused by planner.yaml
+  planning::PlannerParams p;
+  CHECK_THROWS_WITH(p.set("max_fail", "1e9"), Catch::Contains("planner.max_fail"));
+  CHECK(p.max_fail == 3);
+  // nested YAML names are the --set names
+  p.set("mixed.samples", "5");
+  CHECK(p.mixed_samples == 5);
+  const auto y = planning::loadPlannerParams(core::ConfigReader::parse("planner:\n  mixed:\n    samples: 5\n", "t.yaml"));
+  CHECK(y.mixed_samples == 5);
+  // the help lists every parameter with its default
+  const std::string help = planning::plannerParametersHelp();
+  for (const auto& spec : planning::plannerParameters()) CHECK(help.find(spec.name) != std::string::npos);
+  // a request's time limit and budget go through the same ranges
+  CHECK_THROWS_WITH(planning::paramsForRequest(defaults, "", 61, 0), Catch::Contains("time_limit"));
+  CHECK_THROWS_WITH(planning::paramsForRequest(defaults, "", 0, 100000001), Catch::Contains("max_targets"));
+  CHECK(planning::paramsForRequest(defaults, "", 0, 100000000).max_targets == 100000000);
 }

@@ -42,7 +42,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (m.max_targets > 20 && m.max_targets <= 1000000) m.max_targets = 20;
   const pushgrasp::plan_t plan = service().answer(m);  // never throws
   if (plan.request_id != m.request_id) std::abort();
-  if (plan.status == "failed" && plan.reason.empty()) std::abort();
+  if (plan.status == pushgrasp::plan_t::FAILED && plan.reason.empty()) std::abort();
   pushgrasp::fuzz::reencode(plan);
   return 0;
 }

@@ -11,7 +11,7 @@
 
 #include "pushgrasp/learning/experience.hpp"
 #include "pushgrasp/learning/models.hpp"
-#include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/planning/service.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <functional>
@@ -66,7 +66,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
                                      const physics::LearnerConfig& learner, const reachability::ReachMap& map,
                                      const core::ObjectSpec& object, const learning::PushModel& prior_push,
                                      const learning::GraspModel* prior_grasp, const learning::PushModel& world,
-                                     const planning::PlannerParams& params, const LearningBenchOptions& options,
+                                     const planning::PlannerConfig& planner, const LearningBenchOptions& options,
                                      const std::function<void()>& progress = {});
 
 }  // namespace pushgrasp::execution

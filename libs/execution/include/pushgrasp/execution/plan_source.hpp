@@ -5,7 +5,7 @@
 #include "pushgrasp/execution/executor.hpp"
 
 #include "pushgrasp/messaging/bus.hpp"
-#include "pushgrasp/planning/planner.hpp"
+#include "pushgrasp/planning/service.hpp"
 
 #include <chrono>
 #include <map>
@@ -34,24 +34,21 @@ class LcmPlanSource : public PlanSource {
   bool beat_seen_ = false;
 };
 
-/// Plans in this process with libs/planning (one Planner per object class, built on first use).
+/// Plans in this process through planning::PlanningService, as pushgrasp-plan serve does: the
+/// parameters and obstacles of the config's planner.yaml, the request's rule, limits and obstacles.
 class LocalPlanSource : public PlanSource {
  public:
   LocalPlanSource(const core::Config& config, const reachability::ReachMap& map,
                   std::map<core::ObjectClass, learning::PushModel> push,
-                  std::map<core::ObjectClass, learning::GraspModel> grasp, planning::PlannerParams params);
+                  std::map<core::ObjectClass, learning::GraspModel> grasp);
+  /// As above with these parameters and obstacles instead of the config's planner.yaml.
+  LocalPlanSource(const core::Config& config, const reachability::ReachMap& map,
+                  std::map<core::ObjectClass, learning::PushModel> push,
+                  std::map<core::ObjectClass, learning::GraspModel> grasp, planning::PlannerConfig planner);
   std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) override;
 
  private:
-  const core::Config& config_;
-  const reachability::ReachMap& map_;
-  std::map<core::ObjectClass, learning::PushModel> push_;
-  std::map<core::ObjectClass, learning::GraspModel> grasp_;
-  planning::PlannerParams params_;
-  std::map<core::ObjectClass, std::unique_ptr<planning::Planner>> planners_;
+  planning::PlanningService service_;
 };
-
-/// "paper" -> the paper's rule; "ours" -> expected progress; any name planning knows.
-planning::ActionRule ruleFromName(const std::string& name);
 
 }  // namespace pushgrasp::execution

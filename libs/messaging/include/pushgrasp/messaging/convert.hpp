@@ -8,11 +8,13 @@
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/plan.hpp"
 #include "pushgrasp/planning/policy.hpp"
+#include "pushgrasp/planning/service.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include "pushgrasp/action_outcome_t.hpp"
 #include "pushgrasp/object_pose_t.hpp"
 #include "pushgrasp/object_spec_t.hpp"
+#include "pushgrasp/plan_request_t.hpp"
 #include "pushgrasp/plan_t.hpp"
 #include "pushgrasp/policy_t.hpp"
 #include "pushgrasp/reach_map_t.hpp"
@@ -52,6 +54,8 @@ Models fromMsg(const pushgrasp::transition_model_t& m);
 learning::Experience fromMsg(const pushgrasp::action_outcome_t& m);
 
 pushgrasp::plan_t toMsg(const planning::Plan& plan);
+/// Throws for a status or action kind outside the enums, indices out of range, a tree whose
+/// parents point nowhere.
 planning::Plan fromMsg(const pushgrasp::plan_t& m);
 
 /// Throws std::invalid_argument when two states' grasps of one (face, part, roll) are placed at
@@ -60,5 +64,9 @@ pushgrasp::policy_t toMsg(const planning::Policy& policy);
 /// Throws for inconsistent sizes, values that are not probabilities, unknown action codes or
 /// mode, and places out of range (planning::Policy::validate).
 planning::Policy fromMsg(const pushgrasp::policy_t& m);
+/// A plan request in domain types. Throws for a bad object, pose or mode, or num_obstacles
+/// outside 0..1000 or unlike the array; the rule, time limit, budget and obstacle fields are
+/// checked by PlanningService::plan, which every planner answers through.
+planning::PlanRequest fromMsg(const pushgrasp::plan_request_t& m);
 
 }  // namespace pushgrasp::messaging

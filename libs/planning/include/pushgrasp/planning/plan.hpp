@@ -22,7 +22,7 @@ enum class PlanStatus {
   InvalidStart = 3,  // start off the table, inside an obstacle, or not a valid orientation
   InvalidGoal = 4,   // goal off the table, inside an obstacle, ...
 };
-/// "solved", "approximate", "failed", "invalid" (both invalid kinds print "invalid").
+/// "solved", "approximate", "failed", "invalid_start", "invalid_goal".
 std::string statusName(PlanStatus s);
 
 enum class PlanMode { Push = 0, Grasp = 1, Mixed = 2 };

@@ -11,6 +11,7 @@
 #include "pushgrasp/learning/models.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/planning/plan.hpp"
+#include "pushgrasp/planning/termination.hpp"
 #include "pushgrasp/reachability/reach_map.hpp"
 
 #include <Eigen/Core>
@@ -56,21 +57,37 @@ struct GraspChoice {
   bool observed = true;  // the grasp trials saw it succeed at least once
 };
 
+/// Why a state is not a valid object pose (the validity check, as an enum).
+enum class StateCheck {
+  Valid = 0,
+  BadOrientation = 1,  // not 0..71
+  NotFinite = 2,       // x or y NaN or infinite
+  OffTable = 3,        // the footprint leaves the table top
+  InObstacle = 4,      // the footprint overlaps an obstacle
+};
+
 class Planner {
  public:
   /// Throws std::invalid_argument when the models or map are missing or the models' dims
-  /// differ, or the parameters are out of range.
+  /// differ, or the parameters are out of range. The parameters are fixed from here on: the
+  /// tables built from them (orientation distances, grippability) never go stale.
   Planner(Problem problem, PlannerParams params);
 
   const PlannerParams& params() const { return params_; }
-  PlannerParams& params() { return params_; }
   const Problem& problem() const { return problem_; }
 
   /// Plans from start to goal in the given mode with its own RNG seeded by `seed` (same seed,
   /// same plan). Invalid start / goal give InvalidStart / InvalidGoal; no path gives Failed or
   /// Approximate with a reason. Grasp and mixed need a grasp model (else invalid_argument).
+  /// The whole call, every sub-search included, stops at `time_limit_s` or when `stop` says so.
   Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-             std::uint64_t seed);
+             std::uint64_t seed, const Termination& stop = {});
+  /// The same with other search parameters (rule, budgets, time limit, ...: every parameter
+  /// whose table entry is not `model`). Throws std::invalid_argument when `search` is out of
+  /// range or differs from the planner's in a model parameter (orientation weight, gripper,
+  /// approach): those need a planner of their own.
+  Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
+             std::uint64_t seed, const PlannerParams& search, const Termination& stop = {});
 
   /// Pose distance of ARCHITECTURE.md with the configured orientation weight.
   double distance(const core::ObjectPose& a, const core::ObjectPose& b) const;
@@ -78,7 +95,9 @@ class Planner {
   bool stateValid(const core::ObjectPose& s) const;
   /// Footprint inside the table top (obstacles aside).
   bool insideTable(const core::ObjectPose& s) const;
-  /// Why a state is invalid ("" when valid).
+  /// Why a state is invalid (`obstacle`, when given, receives the obstacle's index).
+  StateCheck checkState(const core::ObjectPose& s, int* obstacle = nullptr) const;
+  /// checkState as a sentence ("" when valid).
   std::string stateProblem(const core::ObjectPose& s) const;
   /// The first admissible roll (0..3) whose gripper pose is pushable in the map for a push on
   /// `part` at `s`, or -1. Checks the facet (not on the table, not facing up) too.
@@ -130,21 +149,34 @@ class Planner {
   };
   struct RrtResult {
     bool solved = false;
-    bool timed_out = false;
+    StopReason stop = StopReason::None;  // why the search stopped when not solved
     int best = 0;  // node closest to the goal
     int targets = 0;
   };
-  using Clock = std::chrono::steady_clock;
+  // one search: its parameters, its termination (the request's, handed down), its RNG
+  struct Search {
+    const PlannerParams& p;
+    const Termination& stop;
+    std::mt19937_64& rng;
+    std::uint64_t seed = 0;
+  };
+  // a finished push RRT's nodes and actions, handed to the mixed planner as a value
+  struct PushTree {
+    std::vector<Node> nodes;
+    std::vector<PlanAction> actions;
+  };
 
   const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
   // core::applyLocalOutcome(cur, cell, ori, L_) from the precomputed displacements
   core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
-  RrtResult rrt(const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
-                Clock::time_point deadline, std::mt19937_64& rng);
+  // `stop` is the search's termination with the RRT's own target budget
+  RrtResult rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
+                const Termination& stop, bool grasps);
   // algorithm 4; returns whether the goal was reached on the way. `unobserved`: rules other
-  // than the paper's may use never-observed outcomes when no observed one gets closer
-  bool localPushPlanner(int near, const core::ObjectPose& target, const core::ObjectPose& goal,
-                        bool unobserved, std::mt19937_64& rng);
+  // than the paper's may use never-observed outcomes when no observed one gets closer;
+  // `grasps`: the mixed RRT's local planner may also grasp, carry and place
+  bool localPushPlanner(const Search& s, int near, const core::ObjectPose& target, const core::ObjectPose& goal,
+                        bool unobserved, bool grasps);
   core::ObjectPose randomState(std::mt19937_64& rng) const;
   // nearest-neighbour index: per orientation, a grid of table cells with node chains
   void indexClear();
@@ -152,18 +184,20 @@ class Planner {
   int nearest(const core::ObjectPose& target, bool skip_goal_tried = false) const;
   // writes the RRT path ending at `node` into plan (tree, path_nodes, actions)
   void appendPath(int node, Plan& plan) const;
+  void appendPath(const PushTree& tree, int node, Plan& plan) const;
   void finishPlan(Plan& plan) const;
-  Plan solvePush(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
-                 std::mt19937_64& rng, Clock::time_point deadline, int max_targets);
-  Plan solveGrasp(const core::ObjectPose& start, const core::ObjectPose& goal);
-  Plan solveMixed(const core::ObjectPose& start, const core::ObjectPose& goal,
-                  std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
-  Clock::time_point freshDeadline() const;  // a new time_limit_s from now (sub-searches)
-  Plan solveMixedByProbability(const core::ObjectPose& start, const core::ObjectPose& goal,
-                               std::mt19937_64& rng, Clock::time_point deadline, std::uint64_t seed);
+  // the push RRT with a budget of `max_targets`; `tree` receives its nodes when given
+  Plan solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
+                 bool grasps = false, PushTree* tree = nullptr);
+  Plan solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
+  Plan solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
+  Plan solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
+  std::string stopText(const Search& s, StopReason why, int targets) const;
+  // algorithm 6 under a rule (the paper's takes grasps the trials never saw succeed)
+  std::optional<GraspChoice> bestGrasp(const core::ObjectPose& s, ActionRule rule) const;
   // the push-only plan as the mixed planner's answer / a grasp path assembled from its stages
   Plan pushOnly(Plan push, double push_cost, double grasp_cost, int targets) const;
-  Plan assembleMixed(const core::ObjectPose& start, const core::ObjectPose& goal, std::uint64_t seed,
+  Plan assembleMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
                      const Plan* pre, const core::ObjectPose& hold, const GraspChoice& grasp,
                      const core::ObjectPose& place, const Plan* post, double push_cost, double grasp_cost,
                      int targets) const;
@@ -190,7 +224,6 @@ class Planner {
   int gx_ = 1, gy_ = 1;
   double gcell_ = 0.03;
   std::vector<int> allowed_;  // per part: roll or -1 (current local planner state)
-  bool rrt_grasps_ = false;   // the local planner may grasp and place (the mixed RRT)
 };
 
 }  // namespace pushgrasp::planning
