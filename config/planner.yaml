@@ -1,11 +1,13 @@
 # Planner parameters (libs/planning, apps/plan). Defaults of the paper's section V-C.
 # Distances in metres; the pose distance is sqrt(|dp|^2 + (w * theta)^2), w given per 30 deg.
+# Each key is also a --set name (nested keys dotted: --set mixed.samples=24); `pushgrasp-plan solve
+# --help` lists every parameter with its range. A value out of range is refused here and in --set.
 planner:
   goal_bias: 0.1                        # p of algorithm 2 (ChooseTarget)
   max_targets: 1000                     # a run fails after this many targets (section V-C)
   goal_threshold_m: 0.03                # Threshold of algorithm 1
   orientation_weight_m_per_30deg: 0.03  # w: 3 cm per 30 deg of geodesic angle
-  time_limit_s: 1.0                     # wall-clock budget of one RRT
+  time_limit_s: 1.0                     # wall-clock budget of a whole planning call, every stage (0 < t <= 60)
   goal_once: false                      # beyond the paper: extend a node towards the goal once
   eps_m: 0.001                          # eps of algorithm 4: the paper's 0.1 read in cm (its distances
                                         # are in cm, threshold = 3 cm); 0.1 m would stop every
