@@ -9,6 +9,9 @@ sim:
   table_friction: 1.0            # 1: the object's objects.yaml coefficient rules object-table friction
   rest_linear_m_s: 0.002         # the object is at rest below 2 mm/s ...
   rest_angular_rad_s: 0.05       # ... and 0.05 rad/s (learner.yaml's settle thresholds)
+  settle_limit_s: 5.0            # idle at most 5 s after the arm and gripper stopped even if the object still
+                                 # moves (pressed against the hand): --rate max stops its clock there, as the
+                                 # in-process world does, so both give the same run
 
   drive:                         # position-controlled joints (Bullet btMultiBodyJointMotor)
     kp: 0.3                      # 30 % of the position error corrected per step (time constant ~7 ms at 2 ms steps)
@@ -40,6 +43,11 @@ sim:
     width_tolerance_m: 0.001     # OPEN / WIDTH done within 1 mm
     hold_speed_m_s: 0.002        # CLOSE done once the pads move slower than 2 mm/s ...
     hold_s: 0.05                 # ... for 50 ms (they hold the object, or met)
+    pads_replace_fingers: true   # the pads are the hand's fingers: the hand's capsules at the pads' level
+                                 # (|z_G| <= pad_depth_m / 2: robot.yaml's finger capsules, past the palm) are
+                                 # not built, so the object fits between the pads; pushes are made with the
+                                 # pads closed, their faces at y_G = 0 centred on the tool origin (the push
+                                 # point of the maps)
 
   camera:                        # OBJECT_STATE, as a camera reports the object
     rate_hz: 30

@@ -54,7 +54,11 @@ same one/models/SSL.pgmodel cluster/models/SSL.pgmodel "the sharded SSL model"
 bench=(--runs 1 --random 1 --mode push --map cluster/map.pgmap --model cluster/models/SSL.pgmodel)
 "$bin/pushgrasp-exec" bench "${bench[@]}" --json --out one/bench.json >/dev/null
 "$submit" bench --shards 2 --time 10 --wait -- "${bench[@]}" --out cluster/bench.json
-same one/bench.json cluster/bench.json "the sharded bench result"
+# results and provenance byte for byte; "timing" (wall clock, the last key) is measured anew
+sed '/"timing"/,$d' one/bench.json > one/bench-results.json
+sed '/"timing"/,$d' cluster/bench.json > cluster/bench-results.json
+grep -q '"results"' cluster/bench-results.json && grep -q '"timing"' cluster/bench.json || fail "cluster/bench.json has no results or timing"
+same one/bench-results.json cluster/bench-results.json "the sharded bench result (without its timing)"
 
 # a shard that fails: the merge job never runs, --wait says so and exits 1
 set +e

@@ -49,10 +49,10 @@ foreach(case IN ITEMS track refuse reset garbage)
     ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
 endforeach()
 
-# pushgrasp-exec with the arm over LCM: a dead or silent pushgrasp-sim ends the task failed with
-# the reason. (Case `same`, arm and lcm giving the same run, is not registered: today both agree
-# for the first actions of its task and then differ by millimetres; see libs/execution/README.md.)
-foreach(case IN ITEMS dead silent)
+# pushgrasp-exec with the arm over LCM: the same task and seed give the same run in process
+# (--world arm) and over LCM against pushgrasp-sim (--world lcm); a dead or silent pushgrasp-sim
+# ends the task failed with the reason.
+foreach(case IN ITEMS same dead silent)
   add_test(NAME exec_world_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_world_test.py ${case})
   set_tests_properties(exec_world_${case} PROPERTIES
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900 RUN_SERIAL TRUE

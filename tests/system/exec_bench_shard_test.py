@@ -6,8 +6,8 @@
 Runs a small benchmark (one run per table IV case, three random tasks, mixed mode, the RRT and the
 optimal policy) on the
 fixture's ubiquitous map and SSL model once in one process and once as three shards, merges the
-shards (given in another order) and compares the printed table, the printed JSON and the --out
-file with the one-process run's. Then merge must refuse, with one `error:` line and exit 2: a
+shards (given in another order) and compares the printed JSON and the --out file with the
+one-process run's: "results" and "provenance" byte for byte, "timing" (wall clock) in shape. Then merge must refuse, with one `error:` line and exit 2: a
 missing shard, a shard given twice, a shard of another seed, a shard of a benchmark with other
 tasks, a truncated file, a file that is not a shard, and --shard without --out. Last, two maps
 written with the same SOURCE_DATE_EPOCH are the same bytes, and a SOURCE_DATE_EPOCH that is not
@@ -53,8 +53,21 @@ with tempfile.TemporaryDirectory() as tmp:
         shard_files.append(os.path.join(tmp, f"b.shard{k}of3.json"))
         check(os.path.exists(shard_files[-1]), f"shard {k}: {r.stdout} {os.listdir(tmp)}")
     merged_json = run("merge", "--json", "--out", out, shard_files[2], shard_files[0], shard_files[1]).stdout
-    check(merged_json == one_json, f"merged JSON differs from one run:\n{merged_json}\n---\n{one_json}")
-    check(open(out, "rb").read() == open(os.path.join(tmp, "one.json"), "rb").read(), "merged --out file differs")
+
+    def identical_part(text):
+        # the JSON text before "timing" (keys are sorted: provenance, results, timing)
+        cut = text.index('"timing"')
+        check(cut > 0 and set(json.loads(text)) == {"provenance", "results", "timing"}, f"top-level keys in {text[:200]}")
+        return text[:cut]
+
+    check(identical_part(merged_json) == identical_part(one_json),
+          f"merged JSON differs from one run:\n{merged_json}\n---\n{one_json}")
+    check(identical_part(open(out).read()) == identical_part(open(os.path.join(tmp, "one.json")).read()),
+          "merged --out file differs")
+    t_one, t_merged = json.loads(one_json)["timing"], json.loads(merged_json)["timing"]
+    check(len(t_one) == len(t_merged) == len(json.loads(one_json)["results"]) and
+          all(a["sim_time_s"] == b["sim_time_s"] and b["wall_time_s"] > 0 for a, b in zip(t_one, t_merged)),
+          f"timing: simulated time must add up to one run's, wall time be measured:\n{t_merged}\n---\n{t_one}")
     result = json.loads(one_json)
     rows = result["results"]
     check(len(rows) == 10 and {r["tasks"] for r in rows} == {"table4", "random3"} and

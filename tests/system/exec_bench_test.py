@@ -31,9 +31,15 @@ r = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--runs", "1",
                     "--map", os.path.join(DATA, "reach.pgmap"), "--model", os.path.join(DATA, "SSL.pgmodel")],
                    capture_output=True, text=True, timeout=900)
 check(r.returncode == 0, f"bench failed ({r.returncode}): {r.stderr[-2000:]}")
-rows = json.loads(r.stdout)["results"]
-keys = {"tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "success_rate", "mean_actions", "mean_replans",
-        "mean_planned_probability"}
+result = json.loads(r.stdout)
+rows = result["results"]
+timing = result["timing"]
+check(len(timing) == len(rows) and all(t["sim_time_s"] >= 0 and t["wall_time_s"] > 0 and
+                                       abs(t["real_time_factor"] - t["sim_time_s"] / t["wall_time_s"]) <
+                                       1e-9 * max(1, t["real_time_factor"]) for t in timing), f"timing {timing}")
+keys = {"world", "engine", "tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "success_rate",
+        "mean_actions", "mean_replans", "mean_planned_probability", "arm_contacts", "table_contacts",
+        "mean_tracking_error_m"}
 seen = set()
 for row in rows:
     check(set(row) == keys, f"keys {sorted(row)}")
@@ -41,6 +47,9 @@ for row in rows:
     check(row["tasks"] in ("table4", "random50") and row["mode"] in ("push", "mixed") and
           row["rule"] in ("paper", "ours"), f"row {row}")
     check(row["runs"] == (2 if row["tasks"] == "table4" else 50), f"runs {row}")
+    # the point world has no arm: nothing but the pusher touches the object, no tracking
+    check(row["world"] == "point" and row["engine"] == "bullet" and row["arm_contacts"] == 0 and
+          row["table_contacts"] == 0 and row["mean_tracking_error_m"] == 0, f"point world row {row}")
     check(0 <= row["reached"] <= row["runs"], f"reached {row}")
     check(abs(row["success_rate"] - row["reached"] / row["runs"]) < 1e-12, f"rate {row}")
     check(0 <= row["mean_planned_probability"] <= 1, f"planned probability {row}")
@@ -67,10 +76,13 @@ for row in rows:
 mixed = next(row for row in rows if row["tasks"] == "random10" and row["mode"] == "mixed")
 check(mixed["success_rate"] >= 0.9, f"the policy, mixed, on the ubiquitous map: {mixed}")
 
-bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--mode", "push,fly"], capture_output=True,
-                     text=True, timeout=60)
-check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1,
-      f"bad mode: {bad.returncode} {bad.stderr!r}")
+for args, words in ((["bench", "--mode", "push,fly"], "fly"), (["--world", "point,lcm", "bench"], "lcm"),
+                    (["--world", "point,point", "bench"], "twice"), (["bench", "--rule", "best"], "best"),
+                    (["bench", "--replanning", "maybe"], "maybe"),
+                    (["--world", "arm", "--engine", "ode", "bench"], "Bullet only")):
+    bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), *args], capture_output=True, text=True, timeout=60)
+    check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1 and words in bad.stderr,
+          f"{args}: {bad.returncode} {bad.stderr!r}")
 for planners in ("rrt,mdp", "policy,policy", ""):
     bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--planner", planners], capture_output=True,
                          text=True, timeout=60)

@@ -22,11 +22,11 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kShardFormat = 1;
+constexpr int kShardFormat = 2;
 
 json paramsJson(const BenchParams& p) {
-  json j = {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"modes", p.modes}, {"seed", p.seed},
-            {"engine", p.engine}, {"inputs", p.inputs}};
+  json j = {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"worlds", p.worlds}, {"modes", p.modes},
+            {"rules", p.rules}, {"replanning", p.replanning}, {"seed", p.seed}, {"engine", p.engine}, {"inputs", p.inputs}};
   if (p.planners != std::vector<std::string>{"rrt"}) j["planners"] = p.planners;  // older shard files: rrt only
   return j;
 }
@@ -35,7 +35,10 @@ BenchParams paramsFrom(const json& j) {
   BenchParams p;
   p.runs = j.at("runs").get<int>();
   p.random_tasks = j.at("random_tasks").get<int>();
+  p.worlds = j.at("worlds").get<std::vector<std::string>>();
   p.modes = j.at("modes").get<std::vector<std::string>>();
+  p.rules = j.at("rules").get<std::vector<std::string>>();
+  p.replanning = j.at("replanning").get<std::vector<bool>>();
   p.seed = j.at("seed").get<std::uint64_t>();
   p.engine = j.at("engine").get<std::string>();
   p.inputs = j.at("inputs");
@@ -44,6 +47,23 @@ BenchParams paramsFrom(const json& j) {
 }
 
 std::string shardText(const core::Shard& s) { return std::to_string(s.k) + "/" + std::to_string(s.n); }
+
+// "a,b" -> {"a", "b"}, each checked by `check`, none twice
+template <class T, class F>
+std::vector<T> parseList(const std::string& text, const char* what, F check) {
+  std::vector<T> out;
+  std::vector<std::string> seen;
+  for (std::size_t b = 0; b <= text.size();) {
+    const std::size_t e = std::min(text.find(',', b), text.size());
+    const std::string item = text.substr(b, e - b);
+    if (std::find(seen.begin(), seen.end(), item) != seen.end())
+      throw std::invalid_argument(std::string(what) + " '" + item + "' is given twice");
+    seen.push_back(item);
+    out.push_back(check(item));
+    b = e + 1;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -58,6 +78,28 @@ std::vector<std::string> parseModes(const std::string& text) {
   return modes;
 }
 
+std::vector<std::string> parseBenchWorlds(const std::string& text) {
+  return parseList<std::string>(text, "world", [](const std::string& w) {
+    if (w != "point" && w != "arm")
+      throw std::invalid_argument("bench world '" + w + "': expected point or arm (the bench runs its worlds in this process)");
+    return w;
+  });
+}
+
+std::vector<std::string> parseRules(const std::string& text) {
+  return parseList<std::string>(text, "rule", [](const std::string& r) {
+    if (r != "paper" && r != "ours") throw std::invalid_argument("rule '" + r + "': expected paper or ours");
+    return r;
+  });
+}
+
+std::vector<bool> parseReplanning(const std::string& text) {
+  return parseList<bool>(text, "replanning", [](const std::string& r) {
+    if (r != "yes" && r != "no") throw std::invalid_argument("replanning '" + r + "': expected yes or no");
+    return r == "yes";
+  });
+}
+
 std::vector<std::string> parsePlanners(const std::string& text) {
   std::vector<std::string> out;
   for (const execution::PlannerKind k : execution::parsePlannerList(text)) out.push_back(execution::plannerKindName(k));
@@ -69,6 +111,8 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
   if (p.random_tasks < 0)
     throw std::invalid_argument("bench: random tasks must be 0 or more, got " + std::to_string(p.random_tasks));
   if (p.modes.empty()) throw std::invalid_argument("bench: no planner mode given");
+  if (p.worlds.empty() || p.rules.empty() || p.replanning.empty())
+    throw std::invalid_argument("bench: no world, rule or replanning setting given");
   for (const std::string& m : p.modes) planning::parseMode(m);
   if (p.planners.empty()) throw std::invalid_argument("bench: no planner given");
   std::string planners;
@@ -82,20 +126,25 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
 
   std::vector<BenchTask> tasks;
   const std::string random_name = "random" + std::to_string(p.random_tasks);
+  for (const std::string& world : p.worlds)
   for (const std::string& set : {std::string("table4"), random_name}) {
     const std::vector<Case>& cases = set == "table4" ? table4 : random;
     const int per_case = set == "table4" ? p.runs : 1;
     for (const std::string& planner : p.planners)
       for (const std::string& mode : p.modes) {
-        // the RRT with each rule, replanning and open loop; the policy once (no rule, per state)
-        const std::vector<std::pair<std::string, bool>> variants =
-            planner == "rrt" ? std::vector<std::pair<std::string, bool>>{{"paper", true}, {"paper", false},
-                                                                        {"ours", true}, {"ours", false}}
-                             : std::vector<std::pair<std::string, bool>>{{"-", true}};
+        // the RRT with each rule, replanning and open loop (as chosen); the policy once (no rule, per state)
+        std::vector<std::pair<std::string, bool>> variants;
+        if (planner == "rrt") {
+          for (const std::string& rule : p.rules)
+            for (const bool replanning : p.replanning) variants.emplace_back(rule, replanning);
+        } else {
+          variants.emplace_back("-", true);
+        }
         for (const auto& [rule, replanning] : variants)
           for (std::size_t ci = 0; ci < cases.size(); ++ci)
             for (int k = 0; k < per_case; ++k) {
               BenchTask t;
+              t.world = world;
               t.set = set;
               t.planner = planner;
               t.mode = mode;
@@ -114,8 +163,8 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
 
 std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, const core::Shard& shard,
                                        const core::ObjectSpec& object, physics::Engine engine,
-                                       const ExecSettings& settings, World& world, PlanSource& rrt,
-                                       PlanSource* policy, bool failures, bool progress) {
+                                       const ExecSettings& settings, const std::map<std::string, BenchWorld>& worlds,
+                                       PlanSource& rrt, PlanSource* policy, bool failures, bool progress) {
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < tasks.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(shard.n)) == shard.k) mine.push_back(i);
@@ -136,14 +185,18 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
     t.replanning = b.replanning;
     t.engine = engine;
     if (b.planner == "policy" && !policy) throw std::invalid_argument("bench: the policy's tasks need a policy source");
-    const TaskResult r = execution::runTask(t, settings, world, b.planner == "policy" ? *policy : rrt, {}, nullptr);
+    const auto w = worlds.find(b.world);
+    if (w == worlds.end() || !w->second.world) throw std::invalid_argument("bench: no " + b.world + " world given");
+    const TaskResult r = execution::runTask(t, settings, *w->second.world, b.planner == "policy" ? *policy : rrt, {},
+                                            nullptr, w->second.motions);
     if (!r.reached && failures)
-      std::fprintf(stderr, "%s %s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", b.set.c_str(),
+      std::fprintf(stderr, "%s %s %s %s %s %s task %lld (%.3f, %.3f, %d) -> (%.3f, %.3f, %d): %s\n", b.world.c_str(), b.set.c_str(),
                    b.planner.c_str(), b.mode.c_str(), b.rule.c_str(),
                    b.planner == "policy" ? "per-state" : b.replanning ? "replan" : "open-loop",
                    static_cast<long long>(t.task_id), t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y,
                    t.goal.ori, r.message.c_str());
-    records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability});
+    records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact,
+                       r.table_contact, r.tracking_error_sum_m, r.tracked_actions, r.sim_time_s, r.wall_time_s});
     bar.advance();
   }
   bar.finish();
@@ -162,16 +215,16 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
     by_index[r.index] = &r;
   }
   // rows in list order; sums in list order, as one process makes them
-  json results = json::array();
+  json results = json::array(), timing = json::array();
   for (std::size_t b = 0; b < tasks.size();) {
     std::size_t e = b;
     const auto same = [&](const BenchTask& x, const BenchTask& y) {
-      return x.set == y.set && x.planner == y.planner && x.mode == y.mode && x.rule == y.rule &&
+      return x.world == y.world && x.set == y.set && x.planner == y.planner && x.mode == y.mode && x.rule == y.rule &&
              x.replanning == y.replanning;
     };
     while (e < tasks.size() && same(tasks[e], tasks[b])) ++e;
-    int total = 0, reached = 0;
-    double actions = 0, replans = 0, planned = 0;
+    int total = 0, reached = 0, arm_contacts = 0, table_contacts = 0, tracked = 0;
+    double actions = 0, replans = 0, planned = 0, tracking = 0, sim_s = 0, wall_s = 0;
     for (std::size_t i = b; i < e; ++i) {
       const BenchRecord& r = *by_index[i];
       ++total;
@@ -179,33 +232,51 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
       actions += r.actions;
       replans += r.replans;
       planned += r.planned_probability;
+      arm_contacts += r.arm_contact;
+      table_contacts += r.table_contact;
+      tracking += r.tracking_error_sum_m;
+      tracked += r.tracked_actions;
+      sim_s += r.sim_time_s;
+      wall_s += r.wall_time_s;
     }
     const double rate = total ? static_cast<double>(reached) / total : 0;
     const BenchTask& t = tasks[b];
-    results.push_back({{"tasks", t.set}, {"planner", t.planner}, {"mode", t.mode}, {"rule", t.rule}, {"replanning", t.replanning},
-                       {"runs", total}, {"reached", reached}, {"success_rate", rate},
-                       {"mean_actions", actions / total}, {"mean_replans", replans / total},
-                       {"mean_planned_probability", planned / total}});
+    results.push_back({{"world", t.world}, {"engine", params.engine}, {"tasks", t.set}, {"planner", t.planner},
+                       {"mode", t.mode}, {"rule", t.rule}, {"replanning", t.replanning}, {"runs", total},
+                       {"reached", reached}, {"success_rate", rate}, {"mean_actions", actions / total},
+                       {"mean_replans", replans / total}, {"mean_planned_probability", planned / total},
+                       {"arm_contacts", arm_contacts}, {"table_contacts", table_contacts},
+                       {"mean_tracking_error_m", tracked ? tracking / tracked : 0.0}});
+    timing.push_back({{"world", t.world}, {"tasks", t.set}, {"planner", t.planner}, {"mode", t.mode}, {"rule", t.rule},
+                      {"replanning", t.replanning}, {"sim_time_s", sim_s}, {"wall_time_s", wall_s},
+                      {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}});
     b = e;
   }
-  return {{"results", results}, {"provenance", paramsJson(params)}};
+  return {{"results", results}, {"provenance", paramsJson(params)}, {"timing", timing}};
 }
 
 std::string benchTable(const json& result) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s\n", "tasks", "planner",
-                "mode", "rule", "replanning", "runs", "reached", "rate", "mean_actions", "mean_replans", "planned_p");
+  std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s %-6s %-7s %6s %8s %9s %7s\n",
+                "tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "rate", "mean_actions",
+                "mean_replans", "planned_p", "world", "engine", "arm_c", "table_c", "track_mm", "x_real");
   out += line;
+  const json& timing = result.at("timing");
+  std::size_t row = 0;
   for (const json& r : result.at("results")) {
+    const double rtf = row < timing.size() ? timing[row].at("real_time_factor").get<double>() : 0.0;
+    ++row;
     const std::string planner = r.value("planner", std::string("rrt"));
-    std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f\n",
+    std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f %-6s %-7s %6d %8d %9.2f %7.1f\n",
                   r.at("tasks").get<std::string>().c_str(), planner.c_str(), r.at("mode").get<std::string>().c_str(),
                   r.at("rule").get<std::string>().c_str(),
                   planner == "policy" ? "per-state" : r.at("replanning").get<bool>() ? "yes" : "no",
                   r.at("runs").get<int>(), r.at("reached").get<int>(), 100 * r.at("success_rate").get<double>(),
                   r.at("mean_actions").get<double>(), r.at("mean_replans").get<double>(),
-                  r.at("mean_planned_probability").get<double>());
+                  r.at("mean_planned_probability").get<double>(), r.at("world").get<std::string>().c_str(),
+                  r.at("engine").get<std::string>().c_str(), r.at("arm_contacts").get<int>(),
+                  r.at("table_contacts").get<int>(), 1e3 * r.at("mean_tracking_error_m").get<double>(), rtf);
     out += line;
   }
   return out;
@@ -213,10 +284,14 @@ std::string benchTable(const json& result) {
 
 json benchShardJson(const BenchParams& params, const core::Shard& shard, const std::vector<BenchRecord>& records) {
   json recs = json::array();
-  for (const BenchRecord& r : records)
-    recs.push_back({r.index, r.reached, r.actions, r.replans, r.planned_probability});
+  json times = json::array();
+  for (const BenchRecord& r : records) {
+    recs.push_back({r.index, r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact, r.table_contact,
+                    r.tracking_error_sum_m, r.tracked_actions});
+    times.push_back({r.index, r.sim_time_s, r.wall_time_s});
+  }
   return {{"pushgrasp_bench_shard", kShardFormat}, {"shard", shardText(shard)}, {"params", paramsJson(params)},
-          {"records", recs}};
+          {"records", recs}, {"timing", times}};
 }
 
 json mergeBenchShards(const std::vector<fs::path>& files) {
@@ -244,9 +319,22 @@ json mergeBenchShards(const std::vector<fs::path>& files) {
         throw std::invalid_argument("not a bench shard file (pushgrasp-exec bench --shard K/N --out FILE)");
       s = core::parseShard(j.at("shard").get<std::string>());
       p = paramsFrom(j.at("params"));
+      const json& times = j.at("timing");
+      if (!times.is_array() || times.size() != j.at("records").size())
+        throw std::invalid_argument(std::to_string(j.at("records").size()) + " records but " +
+                                    std::to_string(times.is_array() ? times.size() : 0) + " timing entries");
+      std::size_t ri = 0;
       for (const json& r : j.at("records")) {
-        if (!r.is_array() || r.size() != 5) throw std::invalid_argument("a record is not [index, reached, actions, replans, p]");
-        BenchRecord b{r[0].get<std::int64_t>(), r[1].get<bool>(), r[2].get<int>(), r[3].get<int>(), r[4].get<double>()};
+        if (!r.is_array() || r.size() != 9)
+          throw std::invalid_argument("a record is not [index, reached, actions, replans, p, arm_contact, table_contact, "
+                                      "tracking_error_sum_m, tracked_actions]");
+        BenchRecord b{r[0].get<std::int64_t>(), r[1].get<bool>(), r[2].get<int>(), r[3].get<int>(), r[4].get<double>(),
+                      r[5].get<bool>(), r[6].get<bool>(), r[7].get<double>(), r[8].get<int>()};
+        const json& tm = times[ri++];
+        if (!tm.is_array() || tm.size() != 3 || tm[0].get<std::int64_t>() != b.index)
+          throw std::invalid_argument("timing entry of task " + std::to_string(b.index) + " is not [index, sim_time_s, wall_time_s]");
+        b.sim_time_s = tm[1].get<double>();
+        b.wall_time_s = tm[2].get<double>();
         if (b.index < 0 || b.index % s.n != s.k)
           throw std::invalid_argument("record of task " + std::to_string(b.index) + " does not belong to shard " +
                                       shardText(s));
@@ -265,7 +353,7 @@ json mergeBenchShards(const std::vector<fs::path>& files) {
       tasks = benchTasks(p);
     } else if (j.at("params") != params_json) {
       throw std::invalid_argument(name + ": another benchmark than " + first +
-                                  " (its seed, runs, modes, planners, engine, config, map or model differ)");
+                                  " (its seed, runs, worlds, modes, planners, rules, replanning, engine, config, map or model differ)");
     } else if (s.n != n) {
       throw std::invalid_argument(name + ": shard " + shardText(s) + " of " + std::to_string(s.n) + " shards, " +
                                   first + " is one of " + std::to_string(n));

@@ -442,7 +442,7 @@ int run(const Common& c, const RunArgs& a) {
 struct BenchArgs {
   int runs = 20, random = 50;
   bool json = false, failures = false;
-  std::string map, model, modes = "push,mixed", planners = "rrt", shard = "0/1", out;
+  std::string map, model, modes = "push,mixed", planners = "rrt", rules = "paper,ours", replanning = "yes,no", shard = "0/1", out;
   std::uint64_t seed = 1;
 };
 
@@ -456,8 +456,14 @@ int bench(const Common& c, const BenchArgs& a) {
   p.random_tasks = a.random;
   p.modes = exec_app::parseModes(a.modes);
   p.planners = exec_app::parsePlanners(a.planners);
+  p.worlds = exec_app::parseBenchWorlds(c.world);
+  p.rules = exec_app::parseRules(a.rules);
+  p.replanning = exec_app::parseReplanning(a.replanning);
   p.seed = a.seed;
   p.engine = c.engine;
+  const bool arm = std::find(p.worlds.begin(), p.worlds.end(), "arm") != p.worlds.end();
+  if (arm && physics::engineFromName(c.engine) != physics::Engine::Bullet)
+    throw std::invalid_argument("--engine " + c.engine + ": the arm world runs in Bullet only (give --world point for ODE)");
   const core::Shard shard = core::parseShard(a.shard);
   if (shard.n > 1 && a.out.empty()) throw std::invalid_argument("--shard " + a.shard + ": give --out FILE for the shard's records");
   const std::vector<exec_app::BenchTask> tasks = exec_app::benchTasks(p);
@@ -475,8 +481,13 @@ int bench(const Common& c, const BenchArgs& a) {
   std::unique_ptr<exec::PolicyPlanSource> policy;
   if (std::find(p.planners.begin(), p.planners.end(), "policy") != p.planners.end())
     policy = makePolicySource(cfg, local, {});
-  exec::PointWorld world(cfg.table, learner, settings.noise);
-  const auto records = exec_app::runBenchShard(tasks, shard, ssl, physics::engineFromName(c.engine), settings, world,
+  std::map<std::string, exec_app::BenchWorld> worlds;
+  std::vector<exec::WorldSetup> setups;
+  for (const std::string& w : p.worlds) {
+    setups.push_back(exec::makeWorld(exec::worldFromName(w), cfg, learner, settings, nullptr));
+    worlds[w] = {setups.back().world.get(), setups.back().motions.get()};
+  }
+  const auto records = exec_app::runBenchShard(tasks, shard, ssl, physics::engineFromName(c.engine), settings, worlds,
                                                source, policy.get(), a.failures, !a.json);
   if (shard.n > 1) {
     const fs::path file = exec_app::benchShardPath(a.out, shard);
@@ -526,8 +537,8 @@ int main(int argc, char** argv) {
     app.add_option("--lcm-url", c.lcm_url, "LCM URL (ttl=0 only)")->capture_default_str();
     app.add_option("--engine", c.engine, "physics engine of the simulated robot: bullet or ode")->capture_default_str();
     app.add_option("--world", c.world,
-                   "where actions run (serve, run; bench runs the point world): point (the learning scene's free pusher), arm (the arm from the "
-                   "URDF in Bullet, in this process) or lcm (pushgrasp-sim over LCM)")
+                   "where actions run: point (the learning scene's free pusher), arm (the arm from the URDF in Bullet, in this process) "
+                   "or lcm (pushgrasp-sim over LCM); bench takes a comma-separated list of point and arm (the same tasks in each)")
         ->capture_default_str();
     app.require_subcommand(1);
     app.fallthrough();  // --config, --engine also after the subcommand
@@ -577,6 +588,9 @@ int main(int argc, char** argv) {
     b->add_option("--planner", ba.planners, "planners to compare, comma-separated: rrt (both rules, replanning on and "
                                             "off) and/or policy (the optimal policy, per state)")
         ->capture_default_str();
+    b->add_option("--rule", ba.rules, "the RRT's action rules to compare, comma-separated: paper, ours")->capture_default_str();
+    b->add_option("--replanning", ba.replanning, "the RRT with (yes) and/or without (no) replanning, comma-separated")
+        ->capture_default_str();
     b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason");
     b->add_option("--shard", ba.shard, "K/N: execute only tasks i with i mod N == K and write their records to "
                                        "--out with .shardKofN (join them with merge)")->capture_default_str();
@@ -587,7 +601,10 @@ int main(int argc, char** argv) {
               "  pushgrasp-exec bench --shard 0/2 --out bench.json   # -> bench.shard0of2.json, on one machine ...\n"
               "  pushgrasp-exec bench --shard 1/2 --out bench.json   # -> bench.shard1of2.json, ... and another\n"
               "  pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json\n"
-              "The merged table is the one a single bench with the same options prints.");
+              "  pushgrasp-exec --world point,arm bench --runs 10 --mode mixed --rule ours --replanning yes --json\n"
+              "                                # the same tasks by the free pusher and by the iCub's arm, side by side\n"
+              "The merged results are the ones a single bench with the same options prints (the timing part,\n"
+              "wall-clock real-time factors, is summed over the shards and differs from run to run).");
 
     auto* m = app.add_subcommand("merge", "join bench shard files into the table one bench run prints");
     std::vector<std::string> merge_in;
@@ -611,7 +628,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument(e.what());
     }
     physics::engineFromName(c.engine);
-    exec::worldFromName(c.world);
+    if (!b->parsed()) exec::worldFromName(c.world);  // bench reads a list (exec_app::parseBenchWorlds)
     if (s->parsed()) return serve(c, sa);
     if (r->parsed()) return run(c, ra);
     if (bl->parsed()) {

@@ -380,14 +380,15 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   if (!reached && !solve(X_pre, q0, nullptr, q_pre)) q_pre = q0;
   TransitMethod method = TransitMethod::None;
   out.push_back(approach(q0, q_pre, &obstacle, method));
+  out.back().gripper_closed = settings_.push_closed;
   if (!reached) out.back().feasible = false;
   // contact: the standoff and the push length along the push direction
   const Eigen::Isometry3d X_end = translated(X_contact, cmd.length_m * cmd.direction_W);
-  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_end}, false));
+  out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_end}, settings_.push_closed));
   // retreat: back and up
   const Eigen::Isometry3d X_back =
       translated(X_end, -settings_.retreat_m * cmd.direction_W + Eigen::Vector3d(0, 0, settings_.retreat_m));
-  out.push_back(cartesian(JointPath::Kind::Retreat, out.back().q.back(), {X_back}, false));
+  out.push_back(cartesian(JointPath::Kind::Retreat, out.back().q.back(), {X_back}, settings_.push_closed));
   return out;
 }
 

@@ -186,14 +186,17 @@ bool InProcessArmDriver::reset(const physics::WorldReset& r, physics::Engine eng
 
 bool InProcessArmDriver::track(const physics::ArmCommand& c, physics::ArmState& state, std::string&) {
   const physics::CommandResult r = world_->commandTrajectory(c);
-  if (r.accepted()) world_->runUntilIdle(c.time_s.back() + kArmSettleLimitS);
+  // until idle: the world bounds that itself (done at most settle_timeout_s after the last
+  // waypoint, the object's settling at most settle_limit_s after that), as pushgrasp-sim's clock
+  // does with --rate max; the cap only guards against a world that never stops
+  if (r.accepted()) world_->runUntilIdle(c.time_s.back() + settings_.drive.settle_timeout_s + settings_.settle_limit_s + kArmSettleLimitS);
   state = world_->armState();
   return true;
 }
 
 bool InProcessArmDriver::grip(const physics::GripperCommand& c, physics::GripperState& state, std::string&) {
   const physics::CommandResult r = world_->commandGripper(c);
-  if (r.accepted()) world_->runUntilIdle(kArmSettleLimitS);
+  if (r.accepted()) world_->runUntilIdle(settings_.settle_limit_s + 2 * kArmSettleLimitS);
   state = world_->gripperState();
   return true;
 }

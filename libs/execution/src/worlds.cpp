@@ -21,6 +21,7 @@ WorldSetup makeWorld(WorldKind kind, const core::Config& config, const physics::
   ms.pad_length_m = sim.gripper.pad_length_m;
   ms.pad_depth_m = sim.gripper.pad_depth_m;
   ms.pad_offset_y_m = sim.gripper.pad_offset_y_m;
+  ms.push_closed = sim.gripper.pads_replace_fingers;
   w.motions = std::make_unique<ArmMotionPlanner>(*w.robot, ms);
   if (kind == WorldKind::Arm) {
     w.world = std::make_unique<ArmDriverWorld>(std::make_unique<InProcessArmDriver>(*w.robot, config.table, sim), *w.robot);

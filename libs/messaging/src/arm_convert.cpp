@@ -33,8 +33,11 @@ void requireId(const std::string& type, const std::string& field, std::int64_t i
 Eigen::Quaterniond unitQuaternion(const std::string& type, const std::string& field, const double q[4]) {
   for (int i = 0; i < 4; ++i) requireFinite(type, field, q[i]);
   const Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
-  if (std::abs(r.norm() - 1.0) > 1e-3) bad(type, field, "not a unit quaternion (norm " + std::to_string(r.norm()) + ")");
-  return r.normalized();
+  const double norm = r.norm();
+  if (std::abs(norm - 1.0) > 1e-3) bad(type, field, "not a unit quaternion (norm " + std::to_string(norm) + ")");
+  // unit to rounding: kept as sent, bit for bit (renormalizing changes the last bits, and an
+  // observation over LCM must be the one the in-process world gives)
+  return std::abs(norm - 1.0) <= 1e-12 ? r : r.normalized();
 }
 
 std::vector<std::string> links(const std::string& type, const std::string& field, int n,

@@ -42,6 +42,7 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
   num(r, "table_friction", c.table_friction, 0, 10);
   pos(r, "rest_linear_m_s", c.rest_linear_m_s);
   pos(r, "rest_angular_rad_s", c.rest_angular_rad_s);
+  num(r, "settle_limit_s", c.settle_limit_s, 0, 600);
   if (r.has("drive")) {
     const auto d = r.child("drive");
     auto& s = c.drive;
@@ -73,6 +74,7 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     pos(g, "width_tolerance_m", s.width_tolerance_m);
     pos(g, "hold_speed_m_s", s.hold_speed_m_s);
     pos(g, "hold_s", s.hold_s);
+    if (g.has("pads_replace_fingers")) s.pads_replace_fingers = g.boolean("pads_replace_fingers");
     if (s.min_width_m >= s.max_width_m) g.fail("min_width_m", "must be below max_width_m");
   }
   if (r.has("camera")) {

@@ -6,12 +6,14 @@
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/transforms.hpp"
+#include "pushgrasp/kinematics/collision.hpp"
 #include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/physics/arm_world.hpp"
 #include "pushgrasp/physics/trials.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +141,10 @@ TEST_CASE("sim.yaml loads, and its bad values are refused naming the key", "[phy
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {min_width_m: 0.2}}", "s.yaml", {}),
                     Catch::Contains("min_width_m"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("other: 1", "s.yaml", {}), Catch::Contains("sim"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {pads_replace_fingers: maybe}}", "s.yaml", {}),
+                    Catch::Contains("sim.gripper.pads_replace_fingers"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {settle_limit_s: -1}", "s.yaml", {}), Catch::Contains("sim.settle_limit_s"));
+  CHECK_FALSE(physics::parseArmWorldSettings("sim: {gripper: {pads_replace_fingers: false}}", "s.yaml", {}).gripper.pads_replace_fingers);
 }
 
 TEST_CASE("the iCub multibody puts every link where the chain's FK does", "[physics][arm]") {
@@ -162,6 +168,45 @@ TEST_CASE("the iCub multibody puts every link where the chain's FK does", "[phys
     REQUIRE(w.commandTrajectory(icubMove(w, 1, 0.15, 1.0)).accepted());
     w.runUntilIdle(3.0);
   }
+}
+
+TEST_CASE("on the iCub the pads are the fingers: nothing of the hand is left between the open pads", "[physics][arm]") {
+  const core::Config c = projectConfig();
+  const kinematics::Robot& r = icub();
+  physics::GripperSpec g = defaultSettings(c).gripper;
+  REQUIRE(g.pads_replace_fingers);
+  // the space between the open pads, in the tool frame G: x_G from the finger's inner face to the
+  // thumb's, the pads' length along y_G and depth along z_G
+  kinematics::Box between;
+  between.min_W = Eigen::Vector3d(-g.max_width_m, g.pad_offset_y_m - 0.5 * g.pad_length_m, -0.5 * g.pad_depth_m);
+  between.max_W = Eigen::Vector3d(0, g.pad_offset_y_m + 0.5 * g.pad_length_m, 0.5 * g.pad_depth_m);
+  const Eigen::Isometry3d X_GJ = (r.chain.X_last_tip * r.chain.X_tip_tool).inverse();
+  const auto hits = [&](const std::vector<bool>& built) {
+    int n = 0;
+    for (std::size_t i = 0; i < r.collision.capsules.size(); ++i) {
+      const kinematics::Capsule& cap = r.collision.capsules[i];
+      const kinematics::LinkFrame& lf = r.chain.links[static_cast<std::size_t>(cap.link_index)];
+      if (!built[i] || lf.joint != r.chain.dof() - 1) continue;
+      const Eigen::Isometry3d X_GL = X_GJ * lf.X_joint_link;
+      if (kinematics::segmentBoxDistance(X_GL * cap.from_L, X_GL * cap.to_L, between) < cap.radius_m) ++n;
+    }
+    return n;
+  };
+  const std::vector<bool> built = physics::builtCapsules(r, g);
+  INFO("capsules left out: " << std::count(built.begin(), built.end(), false) << " of " << built.size());
+  CHECK(hits(built) == 0);
+  // the hand's capsules that are built: the palm (at least one on the hand), none off the hand left out
+  int hand_built = 0;
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    const kinematics::Capsule& cap = r.collision.capsules[i];
+    const bool hand = r.chain.links[static_cast<std::size_t>(cap.link_index)].joint == r.chain.dof() - 1;
+    if (!hand) CHECK(built[i]);
+    if (hand && built[i]) ++hand_built;
+  }
+  CHECK(hand_built >= 1);
+  // with every capsule built, the iCub's fingers lie between the pads (why they are left out)
+  g.pads_replace_fingers = false;
+  CHECK(hits(physics::builtCapsules(r, g)) >= 1);
 }
 
 TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends within the goal tolerance", "[physics][arm]") {
@@ -301,6 +346,7 @@ TEST_CASE("an arm push moves the box as the learning scene's point pusher does f
   // speed (the pads 2 cm behind the finger, so that the finger alone pushes, as the sphere does)
   physics::ArmWorldSettings s = defaultSettings(c);
   s.gripper.pad_offset_y_m = 0.03;
+  s.gripper.pads_replace_fingers = false;  // the finger pushes, the pads stay out of the way
   physics::ArmWorld w(gantry(true), c.table, dice, s, 1);
   const core::ObjectPose start{0.15, 0.15, 0};
   const Eigen::Vector3d contact(start.x - 0.5 * dice.dims.x, start.y, 0.5 * dice.dims.z);

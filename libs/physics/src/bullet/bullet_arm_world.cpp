@@ -127,6 +127,26 @@ double gauss(std::mt19937_64& rng) {
 
 }  // namespace
 
+std::vector<bool> builtCapsules(const kinematics::Robot& robot, const GripperSpec& gripper) {
+  const kinematics::ChainModel& chain = robot.chain;
+  const std::vector<kinematics::Capsule>& caps = robot.collision.capsules;
+  std::vector<bool> built(caps.size(), true);
+  if (!gripper.pads_replace_fingers) return built;
+  // X_GJ: the last joint's frame seen from the tool frame
+  const Eigen::Isometry3d X_GJ = (chain.X_last_tip * chain.X_tip_tool).inverse();
+  const double half_depth = 0.5 * gripper.pad_depth_m;
+  for (std::size_t i = 0; i < caps.size(); ++i) {
+    const kinematics::Capsule& c = caps[i];
+    if (!c.gripper || c.link_index < 0 || c.link_index >= static_cast<int>(chain.links.size())) continue;
+    const kinematics::LinkFrame& lf = chain.links[static_cast<std::size_t>(c.link_index)];
+    if (lf.joint != chain.dof() - 1) continue;
+    const Eigen::Isometry3d X_GL = X_GJ * lf.X_joint_link;
+    const double za = (X_GL * c.from_L).z(), zb = (X_GL * c.to_L).z();
+    if (std::min(za, zb) - c.radius_m <= half_depth && std::max(za, zb) + c.radius_m >= -half_depth) built[i] = false;
+  }
+  return built;
+}
+
 struct ArmWorld::Impl {
   // model (fixed at construction)
   kinematics::Robot robot;
@@ -182,6 +202,7 @@ struct ArmWorld::Impl {
   std::vector<double> times;
   std::vector<Eigen::VectorXd> points;
   double accepted_at = 0;
+  double quiet_since = 0;  // the arm and the gripper have been still since this time
   Eigen::VectorXd q_hold;             // target when not tracking
   double err_sum = 0;
   std::int64_t err_count = 0;
@@ -273,7 +294,9 @@ struct ArmWorld::Impl {
     link_names[static_cast<std::size_t>(thumbLink())] = kThumbPadLink;
     link_names[static_cast<std::size_t>(fingerLink())] = kFingerPadLink;
     capsules_of.assign(static_cast<std::size_t>(n + 3), {});
+    const std::vector<bool> built = builtCapsules(robot, settings.gripper);
     for (std::size_t c = 0; c < robot.collision.capsules.size(); ++c) {
+      if (!built[c]) continue;  // a finger the pads stand for
       const int li = robot.collision.capsules[c].link_index;
       if (li < 0 || li >= static_cast<int>(chain.links.size())) continue;
       const int j = chain.links[static_cast<std::size_t>(li)].joint;
@@ -577,6 +600,7 @@ struct ArmWorld::Impl {
     object = obj;
     seed = sd;
     time = 0;
+    quiet_since = 0;
     steps = 0;
     tracking = false;
     tracked_id = 0;
@@ -757,6 +781,7 @@ struct ArmWorld::Impl {
         }
       }
     }
+    if (tracking || gripping) quiet_since = time;
     // camera
     const double period = 1.0 / settings.camera.rate_hz;
     if (time + 1e-12 >= double(frame + 1) * period) {
@@ -848,7 +873,12 @@ void ArmWorld::advance(double seconds) {
   const auto k = static_cast<std::int64_t>(std::ceil(seconds / impl_->dt - 1e-9));
   for (std::int64_t i = 0; i < k; ++i) impl_->step();
 }
-bool ArmWorld::busy() const { return impl_->tracking || impl_->gripping || !impl_->objectAtRest(); }
+bool ArmWorld::busy() const {
+  const Impl& d = *impl_;
+  if (d.tracking || d.gripping) return true;
+  // the object still moves: for at most settle_limit_s after the arm and the gripper stopped
+  return !d.objectAtRest() && d.time - d.quiet_since < d.settings.settle_limit_s;
+}
 double ArmWorld::runUntilIdle(double max_s) {
   const double t0 = impl_->time;
   while (busy() && impl_->time - t0 < max_s) impl_->step();

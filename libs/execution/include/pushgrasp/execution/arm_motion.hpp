@@ -42,6 +42,9 @@ struct MotionSettings {
   // the thumb's inner face at x_G = 0, the finger's at x_G = -open_width_m (open)
   double open_width_m = 0.10;
   double pad_thickness_m = 0.01, pad_length_m = 0.02, pad_depth_m = 0.015, pad_offset_y_m = 0.01;
+  // pushes with the pads closed (physics::GripperSpec::pads_replace_fingers: the pads are the
+  // hand's fingers, closed they are its pushing surface centred on the tool origin)
+  bool push_closed = false;
   double grasp_clearance_m = 0.005;  // a grasp's thumb stops this far outside the facet before closing
   double max_joint_step_rad = 0.2; // Cartesian segment: larger jumps between waypoints mark it infeasible
 };

@@ -58,7 +58,17 @@ struct GripperSpec {
   double width_tolerance_m = 0.001; // WIDTH/OPEN done within this
   double hold_speed_m_s = 0.002;    // CLOSE done when the pad moves slower than this ...
   double hold_s = 0.05;             // ... for this long (the pads hold)
+  /// The pads are the hand's fingers: the robot's gripper capsules that reach the pads' slab
+  /// along Z_G (|z_G| <= pad_depth_m / 2: the fingers of the iCub, past the palm) are not built,
+  /// and a push is made with the pads closed (their faces at y_G = 0 centred on the tool origin).
+  /// false: every capsule is built and the pads are extra (the gantry test's finger pushes).
+  bool pads_replace_fingers = true;
 };
+
+/// Which of robot.collision.capsules the arm world builds (GripperSpec::pads_replace_fingers):
+/// false for a gripper capsule on the links the last joint moves whose segment, grown by its
+/// radius, reaches the pads' slab |z_G| <= pad_depth_m / 2; true for every other capsule.
+std::vector<bool> builtCapsules(const kinematics::Robot& robot, const GripperSpec& gripper);
 
 /// Joint drives and trajectory checks.
 struct ArmDriveSettings {
@@ -94,6 +104,10 @@ struct ArmWorldSettings {
   double table_friction = 1.0;       // combined with the object's friction (product), so the object's objects.yaml value rules
   double rest_linear_m_s = 0.002;    // the object is at rest below this speed ...
   double rest_angular_rad_s = 0.05;  // ... and this angular speed
+  /// The world is idle (busy() false) once the arm and the gripper are still and the object is at
+  /// rest, or this long after they stopped when it is not (pressed against the hand, rocking):
+  /// pushgrasp-sim --rate max stops its clock there, as the in-process world does.
+  double settle_limit_s = 5.0;
   std::string hash;                  // of sim.yaml's text
 };
 
@@ -256,7 +270,8 @@ class ArmWorld {
   void step();
   /// Steps for at least `seconds` (whole steps).
   void advance(double seconds);
-  /// Something is moving: the arm tracks a command, the gripper moves, or the object is not at rest.
+  /// Something is moving: the arm tracks a command, the gripper moves, or the object is not at
+  /// rest and the arm and gripper stopped less than settle_limit_s ago.
   bool busy() const;
   /// Steps until !busy() or `max_s` passed; returns the simulated time spent.
   double runUntilIdle(double max_s);
