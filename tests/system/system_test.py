@@ -2,7 +2,8 @@
 """Integration tests of the whole system: real processes over real LCM (udpm, ttl=0, a private
 port per test), driven from Python with the generated types and PyPI's lcm.
 
-  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client, policy
+  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client, policy,
+                               objects
 
 Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
 Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
@@ -398,6 +399,55 @@ def case_policy(s):
           f"{asked} requests for {end.actions_done} actions, states {seen}")
     check(0 < end.planned_probability <= 1, f"planned probability {end.planned_probability}")
     check("planner policy" in s.log("exec"), "the executor does not say it follows the policy")
+
+
+def objects_yaml():
+    import yaml
+    with open(os.path.join(ROOT, "config", "objects.yaml")) as f:
+        return {o["class"]: o for o in yaml.safe_load(f)["objects"]}
+
+
+def case_objects(s):
+    """the client's --object: the example object of objects.yaml (class or name), the defaults
+    mixed + ours; a bad objects.yaml or object is refused in one line, exit 2."""
+    want = objects_yaml()
+    for which, cls in (("MMM", "MMM"), ("glue_stick", "SSL"), (None, "SSL")):
+        tasks = []
+        sub = s.lc.subscribe("PUSHGRASP_TASK", lambda _c, d: tasks.append(pushgrasp.task_t.decode(d)))
+        args = ["task", "--start", CASE1[0], "--goal", CASE1[1], "--timeout", "1", "--task-id", "5"]
+        p = subprocess.Popen([sys.executable, CLIENT, "--lcm-url", s.url, *args, *(["--object", which] if which else [])],
+                             env=s.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 10
+        while not tasks and time.time() < deadline:
+            s.handle(0.1)
+        p.communicate(timeout=20)
+        s.lc.unsubscribe(sub)
+        check(tasks, f"--object {which}: no task published")
+        t, o = tasks[0], want[cls]
+        check(t.object.class_name == cls and t.object.name == o["name"], f"--object {which}: {t.object.name}")
+        check(abs(t.object.mass - o["mass_kg"]) < 1e-12 and abs(t.object.friction - o["friction"]) < 1e-12,
+              f"--object {which}: mass {t.object.mass} friction {t.object.friction}, objects.yaml {o}")
+        check(list(t.object.dims) == sorted(o["dims_m"]), f"--object {which}: dims {list(t.object.dims)}")
+        check(t.mode == "mixed" and t.rule == "ours", f"defaults: mode {t.mode}, rule {t.rule}")
+    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--object", "teapot")
+    check(r.returncode == 2 and r.stderr.startswith("error: --object 'teapot'") and len(r.stderr.splitlines()) == 1,
+          f"unknown object: {r.returncode} {r.stderr}")
+    cdir = os.path.join(s.dir, "config")
+    with open(os.path.join(cdir, "objects.yaml")) as f:
+        text = f.read()
+    with open(os.path.join(cdir, "objects.yaml"), "w") as f:
+        f.write(text.replace("mass_kg: 0.040", "mass_kg: -1"))
+    r = s.client("--config", s.config, "task", "--start", CASE1[0], "--goal", CASE1[1])
+    check(r.returncode == 2 and "objects[2].mass_kg" in r.stderr and len(r.stderr.splitlines()) == 1,
+          f"bad mass: {r.returncode} {r.stderr}")
+    with open(os.path.join(cdir, "objects.yaml"), "w") as f:
+        f.write("objects: [\n")
+    r = s.client("task", "--config", s.config, "--start", CASE1[0], "--goal", CASE1[1])
+    check(r.returncode == 2 and "not YAML" in r.stderr, f"malformed YAML: {r.returncode} {r.stderr}")
+    r = s.client("frobnicate")
+    check(r.returncode == 2 and "frobnicate" in r.stderr, f"unknown command: {r.returncode} {r.stderr}")
+    r = s.client("watch", "--timeout", "-3")
+    check(r.returncode == 2 and r.stderr.startswith("error:"), f"negative timeout: {r.returncode} {r.stderr}")
 
 
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}

@@ -1,14 +1,22 @@
 #!/usr/bin/env python3
 """pushgrasp client: send a task to the executor over LCM and follow it to the end.
 
-  pushgrasp_client.py task --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0
+examples:
+  pushgrasp_client.py objects                                 # the objects of config/objects.yaml
   pushgrasp_client.py wait pushgrasp-plan pushgrasp-exec      # until their heartbeats arrive
-  pushgrasp_client.py status                                  # print the status stream
+  pushgrasp_client.py watch --task-id 1 --timeout 300         # (another terminal) task 1's status, to its end
+  pushgrasp_client.py task --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0   # case 1, mixed, our rule
+  pushgrasp_client.py task --task-id 2 --object glue_stick --start 0.25,0.12,90:0:210 --goal 0.10,0.20,90:0:0  # case 2
+
+--mode push --rule paper sends the paper's own experiment (push-only, its action rule): on the
+iCub map it seldom reaches a goal on the robot's left (README, Benchmarks: Execution).
 
 Poses are X,Y,ORI: metres in the table frame and an orientation index 0..71 or alpha:beta:gamma
-in degrees (snapped to the paper's table II). The LCM URL comes from --lcm-url or
-$PUSHGRASP_LCM_URL (ttl=0 only). Exit codes: 0 reached / ready, 1 failed / timed out, 2 bad input.
-Needs the generated Python types (build/python) and PyPI's lcm; tools/bootstrap provides both.
+in degrees (snapped to the paper's table II). The object of a task is the example object of its
+class (or name) in objects.yaml, read through --config exactly as the C++ apps read it. The LCM
+URL comes from --lcm-url or $PUSHGRASP_LCM_URL (ttl=0 only). Exit codes: 0 reached / ready,
+1 failed / timed out, 2 bad input. Needs the generated Python types (build/python), PyPI's lcm
+and PyYAML; tools/bootstrap provides them.
 """
 import argparse
 import math
@@ -24,17 +32,80 @@ sys.path.insert(0, os.environ.get("PUSHGRASP_PYTHON_TYPES", os.path.join(ROOT, "
 try:
     import lcm
     import pushgrasp
+    import yaml
 except ImportError as e:  # pragma: no cover - a set-up problem, reported plainly
     sys.stderr.write(f"error: {e} (run tools/bootstrap, then use .venv/bin/python)\n")
     sys.exit(2)
 
 DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
-SSL = ("SSL", (0.03, 0.03, 0.10), 0.1, 0.5)
+DEFAULT_CONFIG = os.path.join(ROOT, "config", "pushgrasp.yaml")
+CLASSES = ("SSS", "SSM", "SSL", "SMM", "SML", "MMM", "SLL", "MML", "MLL", "LLL")
+STATES = ("claimed", "taken", "accepted", "planning", "executing", "replanning", "reached", "failed")
 
 
 def fail(msg):
     sys.stderr.write(f"error: {msg}\n")
     sys.exit(2)
+
+
+def load_yaml(path, key):
+    """The top-level mapping of a config file; `key` must be in it."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+    except yaml.YAMLError as e:
+        fail(f"{path}: not YAML ({str(e).splitlines()[0]})")
+    if not isinstance(doc, dict) or key not in doc:
+        fail(f"{path}: {key}: missing")
+    return doc
+
+
+def load_objects(config):
+    """The example objects of objects.yaml as named by the top-level config (relative to its
+    folder), checked as libs/core checks them: {class: (name, (x, y, z) sorted, mass, friction)}."""
+    top = load_yaml(config, "objects")
+    name = top["objects"]
+    if not isinstance(name, str):
+        fail(f"{config}: objects: expected a file name")
+    path = os.path.join(os.path.dirname(os.path.abspath(config)), name)
+    doc = load_yaml(path, "objects")
+    if not isinstance(doc["objects"], list) or not doc["objects"]:
+        fail(f"{path}: objects: expected a list of objects")
+    out = {}
+    for i, o in enumerate(doc["objects"]):
+        where = f"{path}: objects[{i}]"
+        if not isinstance(o, dict):
+            fail(f"{where}: expected a mapping")
+        for k in ("name", "class", "dims_m", "mass_kg", "friction"):
+            if k not in o:
+                fail(f"{where}.{k}: missing")
+        cls = o["class"]
+        if cls not in CLASSES:
+            fail(f"{where}.class: unknown object class '{cls}' (expected one of {' '.join(CLASSES)})")
+        dims = o["dims_m"]
+        if (not isinstance(dims, list) or len(dims) != 3
+                or not all(isinstance(d, (int, float)) and not isinstance(d, bool) and 0 < d <= 1 for d in dims)):
+            fail(f"{where}.dims_m: expected three sides in (0, 1] metres")
+        mass, friction = o["mass_kg"], o["friction"]
+        if isinstance(mass, bool) or not isinstance(mass, (int, float)) or not 0 < mass <= 100:
+            fail(f"{where}.mass_kg: expected a mass in (0, 100] kg")
+        if isinstance(friction, bool) or not isinstance(friction, (int, float)) or not 0 <= friction <= 10:
+            fail(f"{where}.friction: expected a number in [0, 10]")
+        if cls in out:
+            fail(f"{where}.class: a second object of class {cls}")
+        out[cls] = (str(o["name"]), tuple(sorted(float(d) for d in dims)), float(mass), float(friction))
+    return out
+
+
+def find_object(objects, which, config):
+    """An object by class (SSL) or by name (glue_stick)."""
+    for cls, spec in objects.items():
+        if which in (cls, spec[0]):
+            return cls, spec
+    known = ", ".join(f"{spec[0]}/{cls}" for cls, spec in objects.items())
+    fail(f"--object '{which}': not in the objects of {config} ({known})")
 
 
 def rotation(a, b, g):
@@ -170,9 +241,9 @@ def cmd_task(args):
     task.utime = int(time.time() * 1e6)
     task.task_id = args.task_id
     task.seed = args.seed
-    name, dims, mass, friction = SSL
-    task.object.name = f"{name} example"
-    task.object.class_name = name
+    cls, (name, dims, mass, friction) = find_object(load_objects(args.config), args.object, args.config)
+    task.object.name = name
+    task.object.class_name = cls
     task.object.dims = list(dims)
     task.object.mass = mass
     task.object.friction = friction
@@ -192,8 +263,7 @@ def cmd_task(args):
         if s.task_id != args.task_id:
             return
         end["heard"] = True
-        print(f"[{s.state:<10}] {s.message}  ({s.actions_done} actions, {s.replans} replans, "
-              f"{s.distance:.3f} m to go)", flush=True)
+        print(status_line(s), flush=True)
         if s.state in ("reached", "failed"):
             end["state"] = s.state
 
@@ -213,45 +283,126 @@ def cmd_task(args):
     return 0 if end["state"] == "reached" else 1
 
 
-def cmd_status(args):
+def status_line(s, with_task=False):
+    head = f"task {s.task_id} " if with_task else ""
+    return (f"{head}[{s.state:<10}] {s.message}  ({s.actions_done} actions, {s.replans} replans, "
+            f"{s.distance:.3f} m to go)")
+
+
+def cmd_watch(args):
+    """Prints the status of a live task (--task-id) until it ends, or every task's until the
+    timeout. A task already finished before watch started is not heard: LCM keeps no history."""
     lc = connect(args.lcm_url)
+    end = {}
 
     def on_status(_channel, data):
         try:
             s = pushgrasp.exec_status_t.decode(data)
-        except ValueError:
+        except Exception:  # a message that does not decode: not ours, skipped
             return
-        print(f"task {s.task_id} [{s.state}] {s.message}", flush=True)
+        if args.task_id is not None and s.task_id != args.task_id:
+            return
+        if s.state not in STATES:
+            return
+        print(status_line(s, with_task=args.task_id is None), flush=True)
+        if args.task_id is not None and s.state in ("reached", "failed"):
+            end["state"] = s.state
 
     lc.subscribe("PUSHGRASP_EXEC_STATUS", on_status)
     deadline = time.time() + args.timeout
-    while time.time() < deadline:
+    while time.time() < deadline and "state" not in end:
         handle(lc, 0.2)
+    if args.task_id is None:
+        return 0
+    if "state" not in end:
+        sys.stderr.write(f"error: task {args.task_id} did not end within {args.timeout:g} s\n")
+        return 1
+    return 0 if end["state"] == "reached" else 1
+
+
+def cmd_objects(args):
+    for cls, (name, dims, mass, friction) in load_objects(args.config).items():
+        print(f"{cls}  {name:<14} {dims[0]:.3f} x {dims[1]:.3f} x {dims[2]:.3f} m  {mass:.3f} kg  friction {friction:g}")
     return 0
 
 
+def positive_seconds(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds")
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"'{text}': expected seconds > 0")
+    return v
+
+
+def id_number(text):
+    if not text.isdigit() or len(text) > 19 or int(text) >= 2 ** 63:
+        raise argparse.ArgumentTypeError(f"'{text}': expected an integer 0..2^63-1")
+    return int(text)
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, as every pushgrasp command
+        fail(f"{message} (try --help)")
+
+
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    p.add_argument("--lcm-url", default=os.environ.get("PUSHGRASP_LCM_URL", DEFAULT_URL))
-    sub = p.add_subparsers(dest="cmd", required=True)
-    t = sub.add_parser("task", help="send a task and follow its status to the end")
-    t.add_argument("--start", required=True)
-    t.add_argument("--goal", required=True)
-    t.add_argument("--task-id", type=int, default=1)
-    t.add_argument("--seed", type=int, default=1)
-    t.add_argument("--mode", default="push", choices=["push", "grasp", "mixed"])
-    t.add_argument("--rule", default="paper", choices=["paper", "ours"])
-    t.add_argument("--engine", default="bullet", choices=["bullet", "ode"])
-    t.add_argument("--no-replan", action="store_true")
-    t.add_argument("--timeout", type=float, default=120)
-    w = sub.add_parser("wait", help="wait for the services' heartbeats")
-    w.add_argument("services", nargs="+")
-    w.add_argument("--timeout", type=float, default=30)
-    s = sub.add_parser("status", help="print the status stream")
-    s.add_argument("--timeout", type=float, default=60)
+    p = Parser(description=__doc__.split("\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter,
+               epilog=__doc__.split("\n", 2)[2])
+    # global options, accepted before or after the command
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--lcm-url", default=argparse.SUPPRESS,
+                        help=f"LCM URL, ttl=0 only (default: $PUSHGRASP_LCM_URL, else {DEFAULT_URL})")
+    common.add_argument("--config", default=argparse.SUPPRESS,
+                        help="top-level config whose objects.yaml gives the object "
+                             f"(default: $PUSHGRASP_CONFIG, else {os.path.relpath(DEFAULT_CONFIG)})")
+    for a in common._actions:
+        p._add_action(a)
+    sub = p.add_subparsers(dest="cmd", metavar="COMMAND", parser_class=Parser)
+    t = sub.add_parser("task", parents=[common], help="send a task and follow its status to the end",
+                       description="Sends a task on PUSHGRASP_TASK (again every 3 s until the executor answers) "
+                                   "and prints its status until it is reached (exit 0) or fails (exit 1).")
+    t.add_argument("--start", required=True, help="start pose X,Y,ORI (metres; index 0..71 or a:b:g degrees)")
+    t.add_argument("--goal", required=True, help="goal pose X,Y,ORI")
+    t.add_argument("--object", default="SSL", help="object class (SSL) or name (glue_stick) in objects.yaml "
+                                                   "(default: %(default)s)")
+    t.add_argument("--task-id", type=id_number, default=1, help="task id (default: %(default)s)")
+    t.add_argument("--seed", type=id_number, default=1, help="seed of planning, sensing and simulation "
+                                                             "(default: %(default)s)")
+    t.add_argument("--mode", default="mixed", choices=["push", "grasp", "mixed"],
+                   help="planner mode (default: %(default)s; push with --rule paper is the paper's experiment)")
+    t.add_argument("--rule", default="ours", choices=["paper", "ours"],
+                   help="action rule: ours (expected progress) or paper's (default: %(default)s)")
+    t.add_argument("--engine", default="bullet", choices=["bullet", "ode"],
+                   help="physics engine of the simulated robot (default: %(default)s)")
+    t.add_argument("--no-replan", action="store_true", help="execute the first plan open-loop")
+    t.add_argument("--timeout", type=positive_seconds, default=120,
+                   help="give up after this many seconds, exit 1 (default: %(default)s)")
+    w = sub.add_parser("wait", parents=[common], help="wait for the services' heartbeats",
+                       description="Waits until every named process has sent its heartbeat (exit 0), "
+                                   "or the timeout (exit 1).")
+    w.add_argument("services", nargs="+", metavar="PROCESS",
+                   help="process names as in their heartbeats: pushgrasp-plan, pushgrasp-exec, pushgrasp-learn, "
+                        "pushgrasp-sim")
+    w.add_argument("--timeout", type=positive_seconds, default=30, help="seconds (default: %(default)s)")
+    wa = sub.add_parser("watch", parents=[common], help="print a live task's status until it ends",
+                        description="Prints PUSHGRASP_EXEC_STATUS as it arrives. With --task-id: that task "
+                                    "until it is reached (exit 0) or fails (exit 1); without: every task's "
+                                    "until the timeout (exit 0).")
+    wa.add_argument("--task-id", type=id_number, default=None, help="only this task, and stop when it ends")
+    wa.add_argument("--timeout", type=positive_seconds, default=60, help="seconds (default: %(default)s)")
+    o = sub.add_parser("objects", parents=[common], help="list the objects of objects.yaml as tasks send them",
+                       description="Prints class, name, sides (sorted, m), mass and friction of each object.")
+    del o
     args = p.parse_args(argv)
-    return {"task": cmd_task, "wait": cmd_wait, "status": cmd_status}[args.cmd](args)
+    if args.cmd is None:
+        fail("a command is required: task, wait, watch or objects (try --help)")
+    if not hasattr(args, "lcm_url"):
+        args.lcm_url = os.environ.get("PUSHGRASP_LCM_URL") or DEFAULT_URL
+    if not hasattr(args, "config"):
+        args.config = os.environ.get("PUSHGRASP_CONFIG") or DEFAULT_CONFIG
+    return {"task": cmd_task, "wait": cmd_wait, "watch": cmd_watch, "objects": cmd_objects}[args.cmd](args)
 
 
 if __name__ == "__main__":
