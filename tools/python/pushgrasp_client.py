@@ -32,7 +32,6 @@ sys.path.insert(0, os.environ.get("PUSHGRASP_PYTHON_TYPES", os.path.join(ROOT, "
 try:
     import lcm
     import pushgrasp
-    import yaml
 except ImportError as e:  # pragma: no cover - a set-up problem, reported plainly
     sys.stderr.write(f"error: {e} (run tools/bootstrap, then use .venv/bin/python)\n")
     sys.exit(2)
@@ -50,6 +49,10 @@ def fail(msg):
 
 def load_yaml(path, key):
     """The top-level mapping of a config file; `key` must be in it."""
+    try:
+        import yaml  # only the commands that read config need PyYAML (task, objects)
+    except ImportError as e:
+        fail(f"{e} (run tools/bootstrap, then use .venv/bin/python)")
     try:
         with open(path, encoding="utf-8") as f:
             doc = yaml.safe_load(f)
