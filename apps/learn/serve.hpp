@@ -17,8 +17,10 @@ namespace pushgrasp::learn {
 void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const pushgrasp::action_outcome_t& m,
                   const learning::ExperienceSettings& settings = {});
 
-/// `pushgrasp-learn serve`: loads the models, applies every PUSHGRASP_ACTION_OUTCOME, saves the
-/// updated model atomically (to out_dir/<file name>, or in place) and publishes it on PUSHGRASP_MODEL.
+/// `pushgrasp-learn serve`: loads the models, applies every PUSHGRASP_ACTION_OUTCOME as it comes,
+/// and at most every 0.2 s publishes each changed model on PUSHGRASP_MODEL and saves it atomically
+/// (to out_dir/<file name>, or in place) on a thread of its own, so that the bus is read without
+/// pause; on SIGINT/SIGTERM the last state is published and saved before it exits.
 int serveModels(const std::vector<std::filesystem::path>& models, const std::filesystem::path& out_dir,
                 const std::string& lcm_url, const learning::ExperienceSettings& settings = {});
 

@@ -7,7 +7,7 @@ endif()
 pushgrasp_add_library(execution
   SOURCES src/executor.cpp src/point_world.cpp src/plan_source.cpp src/policy_source.cpp src/kinematic_arm.cpp src/arm_motion.cpp
           src/arm_world.cpp src/lcm_world.cpp src/worlds.cpp
-          src/bench_tasks.cpp src/learning_bench.cpp
+          src/bench_tasks.cpp src/learning_bench.cpp src/world_model.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::kinematics pushgrasp::physics pushgrasp::planning
               pushgrasp::messaging
   PRIVATE_LIBS spdlog::spdlog)
@@ -20,5 +20,6 @@ target_link_libraries(pushgrasp_execution PRIVATE ${execution_ompl_libs})
 
 if(BUILD_TESTING)
   pushgrasp_add_test(execution_test SOURCES test/execution_test.cpp test/arm_motion_test.cpp test/policy_source_test.cpp
+    test/world_model_test.cpp
     LIBS pushgrasp::execution)
 endif()

@@ -40,7 +40,7 @@ with tempfile.TemporaryDirectory() as tmp:
                         "--quiet", "--out", world], capture_output=True, text=True, timeout=600)
     check(r.returncode == 0, f"learn push: {r.stderr}")
     args = [EXEC, "bench-learning", "--world", "point", "--engine", "ode", "--prior", MODEL, "--map", MAP,
-            "--world-model", world, "--tasks", "8", "--window", "4", "--seed", "3", "--push-weight", "20", "--json"]
+            "--world-model", world, "--trials-model", world, "--tasks", "8", "--window", "4", "--seed", "3", "--push-weight", "20", "--json"]
     runs = [subprocess.run(args, capture_output=True, text=True, timeout=900) for _ in range(2)]
     for r in runs:
         check(r.returncode == 0, f"bench-learning failed ({r.returncode}): {r.stderr[-2000:]}")
@@ -61,7 +61,24 @@ with tempfile.TemporaryDirectory() as tmp:
     # saw only the outcome it already held keeps its distance), the control kept the prior's distance
     check(fin["outcomes_learned"] >= fin["executed_pushes"], f"pushes not learned: {fin}")
     check(0 <= fin["tv_to_world"] <= 1 and 0 <= fin["prior_tv_to_world"] <= 1, f"distances: {fin}")
+    # the same file as both yardsticks: the same distances
+    check(fin["tv_to_trials_model"] == fin["tv_to_world"] and fin["prior_tv_to_trials_model"] == fin["prior_tv_to_world"],
+          f"two readings of one model: {fin}")
+    check(res["world_model"] == world, f"world_model {res['world_model']}")
     check(all(w["tv_to_world"] == fin["prior_tv_to_world"] for w in res["control"]["windows"]), "control moved")
+
+    # the default yardstick: a model learned now with the executor's own pushes in that world
+    i = args.index("--world-model")
+    own = args[:i] + args[i + 2:] + ["--world-trials", "2", "--no-control"]
+    r = subprocess.run(own, capture_output=True, text=True, timeout=900)
+    check(r.returncode == 0, f"bench-learning (own world model) failed: {r.stderr[-2000:]}")
+    res_own = json.loads(r.stdout)
+    check(res_own["world_model"] == "executor pushes, 2 per row", f"world_model {res_own['world_model']}")
+    # the yardstick changes the distances only: the same tasks, outcomes and success
+    strip = lambda ws: [(w["success_rate"], w["mean_actions"]) for w in ws]
+    check(strip(res_own["windows"]) == strip(res["windows"]), "another yardstick changed the run")
+    check(res_own["final"]["tv_to_trials_model"] == fin["tv_to_trials_model"], "the trial model reading moved")
+    check(0 <= res_own["final"]["tv_to_world"] <= 1, f"distance {res_own['final']}")
 
     result = os.path.join(tmp, "result.json")
     with open(result, "w") as f:

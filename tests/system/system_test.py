@@ -236,6 +236,97 @@ def case_learning(s):
     check(os.path.exists(os.path.join(s.dir, "models", "SSL.pgmodel")), "learner did not save its model")
 
 
+def case_experience(s):
+    """The live system learns with the learner's setting (learner.experience.push_weight): after tasks in
+    a world unlike the prior (the Bullet fixture model, executed in ODE), every row an executed push
+    used holds its observed outcomes with more probability, by that weight, and the planner plans
+    with the moved rows."""
+    weight = 10
+    learner_yaml = os.path.join(os.path.dirname(s.config), "learner.yaml")
+    with open(learner_yaml) as f:
+        text = f.read()
+    text2 = text.replace("    push_weight: 1 ", f"    push_weight: {weight} ").replace("    grasp_weight: 1 ",
+                                                                                   f"    grasp_weight: {weight} ")
+    check(text2 != text and text2.count(f"_weight: {weight} ") == 2, "learner.yaml: no experience weights to set")
+    with open(learner_yaml, "w") as f:
+        f.write(text2)
+    def model_file(path):
+        events = [ev for ev in lcm.EventLog(path, "r") if ev.channel == "PUSHGRASP_MODEL"]
+        check(len(events) == 1, f"{path}: {len(events)} models")
+        return pushgrasp.transition_model_t.decode(events[0].data)
+
+    prior = model_file(MODEL)
+    s.plan()
+    s.learn()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
+    planned_before = plan_trials(s, 900011)
+    for k, (start, goal) in enumerate([((0.20, 0.10, 38), (0.10, 0.20, 60)), ((0.15, 0.20, 0), (0.15, 0.09, 0))]):
+        t = task_msg(30 + k, start, goal)
+        t.mode, t.rule, t.engine = "push", "ours", "ode"
+        run_task(s, t)
+    # every outcome the executor reported, from its experience file (what the learner was sent)
+    time.sleep(3)
+    outcomes = [pushgrasp.action_outcome_t.decode(ev.data)
+                for ev in lcm.EventLog(os.path.join(s.dir, "experience.lcmlog"), "r")
+                if ev.channel == "PUSHGRASP_ACTION_OUTCOME"]
+    pushes = [o for o in outcomes if o.kind == 0]
+    check(pushes, f"no push was executed ({len(outcomes)} outcomes)")
+    learned = s.log("learn").count("learned from task")
+    check(learned == len(outcomes), f"the learner learned {learned} of the {len(outcomes)} outcomes sent")
+    after = model_file(os.path.join(s.dir, "models", "SSL.pgmodel"))
+
+    def table(m):
+        counts, totals = {}, {}
+        for r, o, c in zip(m.push_row, m.push_outcome, m.push_count):
+            counts[(r, o)] = c
+            totals[r] = totals.get(r, 0.0) + c
+        return counts, totals
+
+    def canonical_row(m, ori, part):
+        # canonicalOf: the face down and up of orientation `ori` (72 = 6 faces x 12 yaws)
+        return (ori // 12) * m.num_parts + part
+
+    c0, t0 = table(prior)
+    c1, t1 = table(after)
+    alpha = prior.push_prior
+    used = {}
+    for o in pushes:
+        row = canonical_row(prior, o.ori, o.part)
+        used.setdefault(row, []).append(o.cell * 72 + o.outcome_ori)
+    for row, seen in used.items():
+        check(abs(t1.get(row, 0) - t0.get(row, 0) - weight * len(seen)) < 1e-6,
+              f"row {row}: {len(seen)} pushes moved its trials {t0.get(row, 0)} -> {t1.get(row, 0)}, not by {weight} each")
+        # moved towards what was observed: closer in total variation to the row's observed outcomes
+        def tv(counts, total):
+            seen_p = {o: seen.count(o) / len(seen) for o in set(seen)}
+            model_p = {o: (counts.get((row, o), 0) + alpha) / (total + 648 * alpha) for o in range(648)}
+            return 0.5 * sum(abs(model_p[o] - seen_p.get(o, 0.0)) for o in range(648))
+        d0, d1 = tv(c0, t0.get(row, 0)), tv(c1, t1.get(row, 0))
+        check(d1 < d0, f"row {row}: {len(seen)} observed outcomes, the row moved away from them ({d0} -> {d1})")
+    planned_after = plan_trials(s, 900012)
+    check(abs(planned_after - planned_before - weight * len(pushes)) < 1e-6,
+          f"the planner's model: {planned_before} -> {planned_after} trials after {len(pushes)} pushes of weight {weight}")
+
+
+def plan_trials(s, rid):
+    """model_trials of the planner's answer to a small push request."""
+    req = pushgrasp.plan_request_t()
+    req.request_id = rid
+    req.seed = 5
+    req.object = task_msg(0, (0, 0, 0), (0, 0, 0)).object
+    req.start.x, req.start.y, req.start.ori = 0.15, 0.15, 0
+    req.goal.x, req.goal.y, req.goal.ori = 0.09, 0.15, 0
+    req.mode, req.rule = "push", "paper"
+    for _ in range(3):
+        s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
+        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 5, until=lambda g: any(p.request_id == rid for p in g))
+        plans = [p for p in plans if p.request_id == rid]
+        if plans:
+            return plans[0].model_trials
+    raise AssertionError(f"no plan for request {rid}")
+
+
 def case_replay(s):
     """lcm-logplayer on a captured log drives a fresh planner to the same plans."""
     log = os.path.join(s.dir, "run.lcmlog")

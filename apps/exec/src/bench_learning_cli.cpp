@@ -1,6 +1,8 @@
 #include "bench_learning_cli.hpp"
 #include "pushgrasp/execution/learning_bench.hpp"
 #include "pushgrasp/execution/plan_source.hpp"
+#include "pushgrasp/execution/point_world.hpp"
+#include "pushgrasp/execution/world_model.hpp"
 
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/files.hpp"
@@ -26,8 +28,14 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->add_option("--prior", a.prior, "the model the robot starts with (default: <model_dir>/SSL.pgmodel)");
   b->add_option("--map", a.map, "reach map (default: config's map_file)");
   b->add_option("--world-model", a.world_model,
-                "the world's own model to measure the distance to (default: learned now in --engine with "
-                "config/learner.yaml's push trials and --seed)");
+                "the world's own model to measure the distance to (default: learned now in --world and --engine "
+                "with the executor's own pushes, learner.push.trials_per_part per row, --seed)");
+  b->add_option("--world-trials", a.world_trials,
+                "executor pushes per row for the world's own model (default: learner.push.trials_per_part)")
+      ->check(CLI::Range(1, 100000));
+  b->add_option("--trials-model", a.trials_model,
+                "the learner's trial model of --engine, reported beside (default: learned now with config/learner.yaml's "
+                "push trials and --seed)");
   b->add_option("--tasks", a.tasks, "tasks in the sequence")->capture_default_str()->check(CLI::Range(1, 100000));
   b->add_option("--window", a.window, "tasks per reported window")->capture_default_str()->check(CLI::Range(1, 100000));
   b->add_option("--seed", a.seed, "seed of the task sequence, planning, sensing and the world's model")->capture_default_str();
@@ -48,7 +56,10 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "  pushgrasp-report learning result.json --out report/   # the learning curve as a PNG\n"
       "Every fourth task is one of table IV's cases, the others random lying-box tasks (the same for a seed).\n"
       "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"
-      "the pushes the learning run executed in it; tv_all_rows: the mean over all rows.");
+      "the pushes the learning run executed in it; tv_all_rows: the mean over all rows. The world's own model is\n"
+      "learned with the executor's pushes (facet centre of the seen box, straight in, outcome between two noisy\n"
+      "observations), as the experience the run learns from: the learner's trials (random offsets, a 15 deg\n"
+      "tilt cone, the box known exactly) give another distribution (reported as tv_to_trials_model).");
   return b;
 }
 
@@ -97,18 +108,31 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
     // a push-only prior: grasps and mixed plans will say so
   }
 
-  // the world's own model
-  learning::PushModel world;
+  // the world's own model: learned with the executor's pushes in that world (the yardstick), and
+  // the learner's trial model of that engine beside it
+  learning::PushModel world, trials_model;
+  const int per_row = a.world_trials > 0 ? a.world_trials : learner.push.trials_per_part;
   if (!a.world_model.empty()) {
     world = messaging::loadPushModel(a.world_model);
     learning::checkModelObject(world, object.dims, "--world-model " + a.world_model);
   } else {
+    PointWorld point(cfg.table, learner, settings.noise);
+    core::Progress progress("world model (" + a.world + ", " + a.engine + ", executor pushes)",
+                            worldModelPushCount(object, cfg.table, per_row), !a.json);
+    world = learnPushModelInWorld(point, object, cfg.table, settings, engine, per_row, learner.prior.push_alpha, a.seed,
+                                  [&] { progress.advance(); });
+    progress.finish();
+  }
+  if (!a.trials_model.empty()) {
+    trials_model = messaging::loadPushModel(a.trials_model);
+    learning::checkModelObject(trials_model, object.dims, "--trials-model " + a.trials_model);
+  } else {
     physics::RunOptions ro;
     ro.seed = a.seed;
     ro.threads = a.threads;
-    core::Progress progress("world model (" + a.engine + ")", physics::pushTrialCount(object, cfg.table, learner, ro), !a.json);
+    core::Progress progress("trial model (" + a.engine + ")", physics::pushTrialCount(object, cfg.table, learner, ro), !a.json);
     ro.progress = [&](std::int64_t n) { progress.advance(n); };
-    world = physics::learnPushModel(object, cfg.table, learner, engine, ro);
+    trials_model = physics::learnPushModel(object, cfg.table, learner, engine, ro);
     progress.finish();
   }
 
@@ -131,6 +155,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                      {"seed", a.seed},
                      {"mode", a.mode},
                      {"rule", a.rule},
+                     {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" : a.world_model},
                      {"experience", {{"push_weight", opt.experience.push_weight}, {"grasp_weight", opt.experience.grasp_weight}}},
                      {"windows", windowsJson(r.learning.windows)}};
     if (r.control) j["control"] = {{"windows", windowsJson(r.control->windows)}, {"success_rate", r.control->success_rate(0, a.tasks)}};
@@ -143,6 +168,8 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                   {"tv_ratio", r.prior_tv_to_world > 0 ? r.final_tv_to_world / r.prior_tv_to_world : 0.0},
                   {"prior_tv_all_rows", r.prior_tv_all_rows},
                   {"tv_all_rows", r.final_tv_all_rows},
+                  {"prior_tv_to_trials_model", weightedTv(prior, trials_model, r.visits)},
+                  {"tv_to_trials_model", weightedTv(r.final_push, trials_model, r.visits)},
                   {"executed_pushes", r.executed_pushes},
                   {"outcomes_learned", r.learning.outcomes.learned},
                   {"outcomes_refused", r.learning.outcomes.refused}};
@@ -166,6 +193,8 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   std::printf("; tv_to_world %.3f -> %.3f (all rows %.3f -> %.3f); %ld outcomes learned, %ld refused\n", r.prior_tv_to_world,
               r.final_tv_to_world, r.prior_tv_all_rows, r.final_tv_all_rows, r.learning.outcomes.learned,
               r.learning.outcomes.refused);
+  std::printf("tv_to_trials_model (the learner's own trials in %s) %.3f -> %.3f\n", a.engine.c_str(),
+              weightedTv(prior, trials_model, r.visits), weightedTv(r.final_push, trials_model, r.visits));
   return 0;
 }
 

@@ -10,8 +10,8 @@
 namespace pushgrasp::exec_app {
 
 struct BenchLearningArgs {
-  std::string world = "point", engine = "ode", prior, map, world_model, mode = "mixed", rule = "ours";
-  int tasks = 200, window = 25, threads = 2;
+  std::string world = "point", engine = "ode", prior, map, world_model, trials_model, mode = "mixed", rule = "ours";
+  int tasks = 200, window = 25, threads = 2, world_trials = 0;  // 0: learner.push.trials_per_part
   std::uint64_t seed = 1;
   double push_weight = -1, grasp_weight = -1;  // < 0: learner.yaml's
   bool no_control = false, json = false;

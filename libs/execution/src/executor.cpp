@@ -53,8 +53,17 @@ std::string fmtPose(const core::ObjectPose& p) {
   return buf;
 }
 
-/// The contact point of part `part` on the object as seen, and the push direction: the inward
-/// facet normal kept horizontal (the hand pushes over the table).
+/// The tool pose at part `part` of the seen object with table III row `g` (eq. 5).
+Eigen::Isometry3d toolAtPart(const core::ObjectSpec& object, const Observation& seen, int part, int g) {
+  const std::vector<core::Part> parts = core::objectParts(object.dims);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = seen.q_WO.toRotationMatrix();
+  X_WO.translation() = seen.position_W;
+  return X_WO * core::gripperInObject(parts.at(static_cast<std::size_t>(part)), g);
+}
+
+}  // namespace
+
 void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int part, Eigen::Vector3d& contact_W,
                   Eigen::Vector3d& dir_W) {
   const std::vector<core::Part> parts = core::objectParts(object.dims);
@@ -66,17 +75,6 @@ void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int p
   dir_W.normalize();
   contact_W = seen.position_W + R * p.center;
 }
-
-/// The tool pose at part `part` of the seen object with table III row `g` (eq. 5).
-Eigen::Isometry3d toolAtPart(const core::ObjectSpec& object, const Observation& seen, int part, int g) {
-  const std::vector<core::Part> parts = core::objectParts(object.dims);
-  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-  X_WO.linear() = seen.q_WO.toRotationMatrix();
-  X_WO.translation() = seen.position_W;
-  return X_WO * core::gripperInObject(parts.at(static_cast<std::size_t>(part)), g);
-}
-
-}  // namespace
 
 std::string jointPathKindName(JointPath::Kind k) {
   switch (k) {
@@ -345,10 +343,8 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
     out.cell = static_cast<int8_t>(lo.cell);
     out.outcome_ori = static_cast<int16_t>(lo.ori);
     if (events.state) events.state(stateMsg(task, result.actions, seen));
-    if (!seen.on_table) {
-      if (events.outcome) events.outcome(out);
+    if (!seen.on_table)  // no outcome to learn: the model's cells are on the table (status and state say it)
       return finish(false, "the object fell off the table");
-    }
     if (events.outcome) events.outcome(out);
     report("observed", "after action " + std::to_string(result.actions) + ": at (" + fmtPose(seen.pose) +
                            "), the plan expected (" + fmtPose(expected) + ")",

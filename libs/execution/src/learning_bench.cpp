@@ -45,7 +45,8 @@ std::size_t rowOf(const learning::PushModel& m, int ori, int part) {
   return static_cast<std::size_t>(core::canonicalOf(ori) / core::kYawSteps) * m.parts() + part;
 }
 
-// total variation to the world's model, over the rows weighted by `visits`
+}  // namespace
+
 double weightedTv(const learning::PushModel& m, const learning::PushModel& world, const std::vector<double>& visits) {
   double sum = 0, weight = 0;
   for (int c = 0; c < learning::kCanonical; ++c)
@@ -57,8 +58,6 @@ double weightedTv(const learning::PushModel& m, const learning::PushModel& world
     }
   return weight > 0 ? sum / weight : 0.0;
 }
-
-}  // namespace
 
 std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed) {
   const std::vector<BenchCase> table4 = table4Cases();
@@ -170,6 +169,8 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
     }
   result.final_tv_to_world = snapshots.empty() ? result.prior_tv_to_world : result.learning.windows.back().tv_to_world;
   result.final_tv_all_rows = snapshots.empty() ? result.prior_tv_all_rows : result.learning.windows.back().tv_all_rows;
+  result.visits = std::move(visits);
+  result.final_push = snapshots.empty() ? prior_push : snapshots.back();
   return result;
 }
 

@@ -96,6 +96,12 @@ class ArmSolver {
                                               int gripper_world_ori, double speed_m_s) = 0;
 };
 
+/// The contact point of part `part` on the object as seen, and the push direction: the inward
+/// facet normal kept horizontal (the hand pushes over the table). What every push the executor
+/// makes starts from.
+void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int part, Eigen::Vector3d& contact_W,
+                  Eigen::Vector3d& dir_W);
+
 /// The request the executor sends for a task and a replan count (ids and seeds are derived
 /// from the task so that a replayed log gives the same requests).
 pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,

@@ -57,7 +57,13 @@ struct LearningBenchResult {
   double prior_tv_to_world = 0, prior_tv_all_rows = 0;  // the prior before any task
   double final_tv_to_world = 0, final_tv_all_rows = 0;
   long executed_pushes = 0;
+  std::vector<double> visits;     // executed pushes per push row (canonical * parts + part) in the learning run
+  learning::PushModel final_push;  // the learning run's push model at the end
 };
+
+/// Total variation of model `m` to `world` over the push rows, each weighted by `visits` (indexed
+/// canonical * parts + part); 0 when no row was visited.
+double weightedTv(const learning::PushModel& m, const learning::PushModel& world, const std::vector<double>& visits);
 
 /// Runs the bench. `prior_push` / `prior_grasp` must be of `object` (the caller checks with
 /// learning::checkModelObject); `world` is the push model learned in options.engine.

@@ -1,0 +1,38 @@
+#pragma once
+// A push model learned in a world the way the executor acts there: the yardstick of learning from
+// experience (`pushgrasp-exec bench-learning`). The learner's own trials (libs/physics) push with
+// a random contact offset and a tilted direction at a box it knows exactly; the executor pushes at
+// the facet centre of the box it sees (sensing noise), straight into the facet, and reports the
+// outcome between two noisy observations. The outcomes an executor folds into its model are of
+// the second kind, so the model they converge to is the one learned here, not the learner's.
+
+#include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/learning/models.hpp"
+
+#include <cstdint>
+#include <functional>
+
+namespace pushgrasp::execution {
+
+struct WorldModelStats {
+  long pushes = 0;    // pushes made
+  long counted = 0;   // outcomes added to the model
+  long fell_off = 0;  // the object left the table (not counted)
+};
+
+/// Pushes of every pushable row (canonical orientation, part): `trials_per_row` times with the
+/// object placed at the table's centre in the row's orientation, each with its own sensing noise
+/// (task seeds derived from `seed`), the contact and direction as the executor computes them
+/// (pushGeometry on the observation), the outcome as the executor reports it (core::toLocalOutcome
+/// of the observed poses before and after). Worlds that need arm motions are refused
+/// (std::invalid_argument). The model's prior is `prior_alpha`. `progress` gets one call a push.
+learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
+                                          const ExecSettings& settings, physics::Engine engine, int trials_per_row,
+                                          double prior_alpha, std::uint64_t seed,
+                                          const std::function<void()>& progress = {},
+                                          WorldModelStats* stats = nullptr);
+
+/// Pushes learnPushModelInWorld makes for this object and trial count.
+long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row);
+
+}  // namespace pushgrasp::execution

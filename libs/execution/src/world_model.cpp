@@ -1,0 +1,77 @@
+#include "pushgrasp/execution/world_model.hpp"
+
+#include "pushgrasp/core/grid.hpp"
+#include "pushgrasp/core/orientation.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace pushgrasp::execution {
+namespace {
+
+// canonical orientation c is orientation 12 c (yaw 0), as the learner's rows
+constexpr int kOrisPerCanonical = 12;
+
+}  // namespace
+
+long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row) {
+  const learning::PushModel shape(object.dims, table.D_m, 0.0);
+  long n = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < shape.parts(); ++p)
+      if (shape.pushable(kOrisPerCanonical * c, p)) n += trials_per_row;
+  return n;
+}
+
+learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
+                                          const ExecSettings& settings, physics::Engine engine, int trials_per_row,
+                                          double prior_alpha, std::uint64_t seed,
+                                          const std::function<void()>& progress, WorldModelStats* stats) {
+  if (world.needsArmMotions())
+    throw std::invalid_argument("the " + world.name() +
+                                " world needs arm motions: a model learned in it is not supported yet (use the point world)");
+  if (trials_per_row < 1) throw std::invalid_argument("world model: trials per row must be at least 1");
+  learning::PushModel model(object.dims, table.D_m, prior_alpha);
+  model.provenance.engine = physics::engineName(engine);
+  WorldModelStats st;
+  std::int64_t trial = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int part = 0; part < model.parts(); ++part) {
+      const int ori = kOrisPerCanonical * c;
+      if (!model.pushable(ori, part)) continue;
+      for (int k = 0; k < trials_per_row; ++k, ++trial) {
+        TaskSpec t;
+        t.task_id = trial + 1;
+        t.seed = seed + 7919u * static_cast<std::uint64_t>(trial);
+        t.object = object;
+        t.start = core::ObjectPose{0.5 * table.size_x_m, 0.5 * table.size_y_m, ori};
+        t.goal = t.start;
+        t.engine = engine;
+        std::string why;
+        Observation before, after;
+        if (world.reset(t, why) != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
+          throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why);
+        PushCommand cmd;
+        cmd.part = part;
+        cmd.length_m = settings.push_length_m;
+        pushGeometry(object, before, part, cmd.contact_W, cmd.direction_W);
+        const ActionReport done = world.push(before, cmd);
+        if (done.status != WorldStatus::Done || world.observe(after, why) != WorldStatus::Done)
+          throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why +
+                                   done.reason);
+        ++st.pushes;
+        if (progress) progress();
+        if (!after.on_table) {
+          ++st.fell_off;
+          continue;
+        }
+        const core::LocalOutcome lo = core::toLocalOutcome(before.pose, after.pose, settings.push_length_m);
+        model.add(before.pose.ori, part, lo.cell, lo.ori);
+        ++st.counted;
+      }
+    }
+  if (stats) *stats = st;
+  return model;
+}
+
+}  // namespace pushgrasp::execution
