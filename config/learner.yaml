@@ -65,9 +65,12 @@ learner:
 
   # learning from experience (pushgrasp-learn serve / experience, pushgrasp-exec bench-learning):
   # an executed outcome is added to its row as this many trials. The simulated rows hold
-  # trials_per_part = 40 push trials and trials_per_roll = 10 grasp trials, so with weight 1 an
-  # executed action barely moves a row.
+  # trials_per_part = 40 push trials and trials_per_roll = 10 grasp trials.
+  # Chosen by measurement (README, "Learning from experience, measured": the Bullet prior in ODE,
+  # 200 tasks): weight 1 lifts the last 50 tasks from 74 % to 94 % and is the only weight whose
+  # rows move towards the world's own model (distance -20 %); 3 and 10 reach 92-94 % while the
+  # distance rises (a row becomes the frequencies of its few executed pushes).
   experience:
-    push_weight: 1               # 1: one executed outcome counts as one simulated trial (as before
-    grasp_weight: 1              # this setting); pushgrasp-exec bench-learning --push-weight W
-                                 # --grasp-weight W measures another value against the control
+    push_weight: 1               # one executed outcome counts as one simulated trial;
+    grasp_weight: 1              # pushgrasp-exec bench-learning --push-weight W --grasp-weight W
+                                 # measures another value against the control
