@@ -4,6 +4,9 @@ pushgrasp_add_library(planning
     src/plan.cpp
     src/params.cpp
     src/planner.cpp
+    src/planner_grasp.cpp
+    src/planner_mixed.cpp
+    src/planner_rrt.cpp
     src/policy.cpp
     src/service.cpp
     src/termination.cpp

@@ -19,6 +19,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <random>
 #include <vector>
@@ -65,6 +66,16 @@ enum class StateCheck {
   OffTable = 3,        // the footprint leaves the table top
   InObstacle = 4,      // the footprint overlaps an obstacle
 };
+
+/// How the local push planner (algorithm 4) picks each step (algorithm 5), one per rule:
+/// Sampled (the paper: N random pushes with sampled outcomes, the closest kept), Scored (ours:
+/// every observed outcome of every pushable part, scored by the rule), ScoredGraspPlace (the
+/// mixed RRT: Scored, then a grasp, carry and place competing with the push it found).
+enum class ActionSelector { Sampled = 0, Scored = 1, ScoredGraspPlace = 2 };
+/// The selector of a rule: paper -> Sampled, progress / probability -> Scored.
+ActionSelector actionSelector(ActionRule rule);
+/// The grasp-and-place decorator: Scored -> ScoredGraspPlace; the paper's selector is kept.
+ActionSelector withGraspPlace(ActionSelector base);
 
 class Planner {
  public:
@@ -153,12 +164,23 @@ class Planner {
     int best = 0;  // node closest to the goal
     int targets = 0;
   };
-  // one search: its parameters, its termination (the request's, handed down), its RNG
+  // one search: its parameters, its termination (the request's, handed down), its RNG, its
+  // action selector
   struct Search {
     const PlannerParams& p;
     const Termination& stop;
     std::mt19937_64& rng;
     std::uint64_t seed = 0;
+    ActionSelector select = ActionSelector::Sampled;
+  };
+  // one step of the local planner as a selector chose it
+  struct Step {
+    int part = -1;                     // the part pushed or grasped; -1: nothing closer found
+    core::ObjectPose state;            // where the step leaves the object
+    double p = 0;                      // its probability
+    double score = -std::numeric_limits<double>::infinity();  // the selector's score
+    double d = std::numeric_limits<double>::infinity();       // distance to the target
+    std::optional<GraspChoice> grasp;  // a grasp, carry and place instead of a push
   };
   // a finished push RRT's nodes and actions, handed to the mixed planner as a value
   struct PushTree {
@@ -171,12 +193,22 @@ class Planner {
   core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
   // `stop` is the search's termination with the RRT's own target budget
   RrtResult rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
-                const Termination& stop, bool grasps);
+                const Termination& stop);
   // algorithm 4; returns whether the goal was reached on the way. `unobserved`: rules other
   // than the paper's may use never-observed outcomes when no observed one gets closer;
-  // `grasps`: the mixed RRT's local planner may also grasp, carry and place
+  // each step is the one the search's action selector picks
   bool localPushPlanner(const Search& s, int near, const core::ObjectPose& target, const core::ObjectPose& goal,
-                        bool unobserved, bool grasps);
+                        bool unobserved);
+  // the action selectors (algorithm 5) of a local planner step from `cur` towards `target`,
+  // given the distance `best` still to beat: sampled pushes (the paper), every observed outcome
+  // scored (ours; `unobserved`: then the unobserved ones when none gets closer), and a grasp,
+  // carry and place competing with the step already in `step` (the mixed RRT)
+  void selectSampled(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
+                     Step& step) const;
+  void selectScored(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
+                    bool unobserved, Step& step);
+  void selectGraspPlace(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
+                        Step& step) const;
   core::ObjectPose randomState(std::mt19937_64& rng) const;
   // nearest-neighbour index: per orientation, a grid of table cells with node chains
   void indexClear();
@@ -188,7 +220,7 @@ class Planner {
   void finishPlan(Plan& plan) const;
   // the push RRT with a budget of `max_targets`; `tree` receives its nodes when given
   Plan solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
-                 bool grasps = false, PushTree* tree = nullptr);
+                 PushTree* tree = nullptr);
   Plan solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
   Plan solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
   Plan solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);

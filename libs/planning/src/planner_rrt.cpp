@@ -1,0 +1,362 @@
+#include "planner_internal.hpp"
+
+#include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/core/transforms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+// The push RRT (algorithms 1-5): nearest neighbour, the local push planner, solvePush.
+
+namespace pushgrasp::planning {
+
+using detail::graspAction;
+using detail::kInf;
+using detail::kPi;
+using detail::uniform01;
+using detail::uniformInt;
+
+// ---------------------------------------------------------------------------------------------
+// nearest neighbour (algorithm 3, exact): per orientation a grid of table cells; buckets whose
+// orientation term alone exceeds the best distance are skipped, rings of cells stop as soon as
+// their lower bound exceeds it.
+
+void Planner::indexClear() {
+  for (int h : touched_) head_[h] = -1;
+  touched_.clear();
+  std::fill(bucket_count_.begin(), bucket_count_.end(), 0);
+}
+
+void Planner::indexAdd(int node) {
+  Node& n = nodes_[node];
+  const int ix = std::clamp(static_cast<int>(n.pose.x / gcell_), 0, gx_ - 1);
+  const int iy = std::clamp(static_cast<int>(n.pose.y / gcell_), 0, gy_ - 1);
+  const int h = (n.pose.ori * gy_ + iy) * gx_ + ix;
+  if (head_[h] < 0) touched_.push_back(h);
+  n.next_in_cell = head_[h];
+  head_[h] = node;
+  ++bucket_count_[n.pose.ori];
+}
+
+int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
+  int best = -1;
+  double best2 = kInf;
+  const int tx = std::clamp(static_cast<int>(t.x / gcell_), 0, gx_ - 1);
+  const int ty = std::clamp(static_cast<int>(t.y / gcell_), 0, gy_ - 1);
+  const int rmax = std::max(gx_, gy_);
+  auto scanBucket = [&](int o) {
+    const double w = angle_[t.ori * 72 + o], w2 = w * w;
+    if (w2 >= best2) return;
+    for (int r = 0; r <= rmax; ++r) {
+      const double lb = std::max(0, r - 1) * gcell_;
+      if (w2 + lb * lb >= best2) break;
+      for (int iy = ty - r; iy <= ty + r; ++iy) {
+        if (iy < 0 || iy >= gy_) continue;
+        const bool edge_row = (iy == ty - r || iy == ty + r);
+        for (int ix = tx - r; ix <= tx + r; ix += (edge_row || r == 0) ? 1 : 2 * r) {
+          if (ix < 0 || ix >= gx_) continue;
+          for (int k = head_[(o * gy_ + iy) * gx_ + ix]; k >= 0; k = nodes_[k].next_in_cell) {
+            if (skip_goal_tried && nodes_[k].goal_tried) continue;
+            const double dx = nodes_[k].pose.x - t.x, dy = nodes_[k].pose.y - t.y;
+            const double d2 = dx * dx + dy * dy + w2;
+            if (d2 < best2 || (d2 == best2 && k < best)) best2 = d2, best = k;
+          }
+        }
+      }
+    }
+  };
+  if (bucket_count_[t.ori] > 0) scanBucket(t.ori);
+  for (int o = 0; o < 72; ++o)
+    if (o != t.ori && bucket_count_[o] > 0) scanBucket(o);
+  return best;  // -1 only when every node was skipped
+}
+
+core::ObjectPose Planner::randomState(std::mt19937_64& rng) const {
+  core::ObjectPose s;
+  for (int tries = 0; tries < 100; ++tries) {
+    s.x = uniform01(rng) * problem_.table.size_x_m;
+    s.y = uniform01(rng) * problem_.table.size_y_m;
+    s.ori = uniformInt(rng, 72);
+    if (stateValid(s)) break;
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// RRT (algorithms 1-5)
+
+ActionSelector actionSelector(ActionRule rule) {
+  return rule == ActionRule::Paper ? ActionSelector::Sampled : ActionSelector::Scored;
+}
+
+ActionSelector withGraspPlace(ActionSelector base) {
+  return base == ActionSelector::Scored ? ActionSelector::ScoredGraspPlace : base;
+}
+
+void Planner::selectSampled(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
+                            Step& step) const {
+  // algorithm 5: N random pushes, each outcome sampled from the model; keep the closest
+  const auto& model = *problem_.push_model;
+  const auto& cand = candidates_[cur.ori];
+  const int nc = static_cast<int>(cand.size());
+  for (int i = 0; i < s.p.pushes_per_step; ++i) {
+    if ((i & 1023) == 1023 && s.stop.stop()) break;  // N up to 10^6: a long step
+    const int p = cand[uniformInt(s.rng, nc)];
+    if (allowed_[p] < 0) continue;  // not pushable in the map
+    const auto out = model.sample(cur.ori, p, s.rng);
+    if (out.probability <= 0) continue;
+    const core::ObjectPose s2 = outcomeState(cur, out.cell, out.ori);
+    const double d = distance(s2, target);
+    if (d >= best) continue;
+    if (!stateValid(s2) || !pushClear(cur, p, s2)) continue;
+    best = d, step.part = p, step.state = s2, step.p = out.probability, step.d = d;
+  }
+}
+
+void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
+                           bool unobserved, Step& step) {
+  // ours: every observed outcome of every pushable part is a candidate, scored by
+  // expected progress p * (bestDist - d) ("progress") or by its probability ("probability").
+  // Observed outcomes alone may never reach the goal (a sparse model on a map that allows
+  // few pushes: on the iCub map no observed push carries the object into the goal region,
+  // the paper's rule gets there only through outcomes sampled from their prior mass). So
+  // when `unobserved` (towards the goal, after the search stalled) and no observed outcome
+  // gets closer, the unobserved outcomes are candidates too, scored the same way by their
+  // posterior probability: an improbable push is taken only where no likely one helps.
+  const auto& model = *problem_.push_model;
+  const auto& cand = candidates_[cur.ori];
+  const int c = core::canonicalOf(cur.ori) / 12;
+  auto consider = [&](int p, int cell, int ori, double q) {
+    const core::ObjectPose s2 = outcomeState(cur, cell, ori);
+    const double d = distance(s2, target);
+    if (d >= best) return;
+    const double score = s.p.rule == ActionRule::Progress ? q * (best - d) : q;
+    if (score < step.score - 1e-12 || (std::abs(score - step.score) <= 1e-12 && d >= step.d)) return;
+    if (!stateValid(s2) || !pushClear(cur, p, s2)) return;
+    step.score = score, step.d = d, step.part = p, step.state = s2;
+    step.p = model.probability(cur.ori, p, cell, ori);
+  };
+  // a push whose observed outcomes put the footprint off the table top with more than
+  // max_edge_risk probability is not taken: the executed push may land on any of them
+  // (an outcome moves the centre by at most 1.5 L per axis: far from the edges, none can)
+  const double margin = 1.5 * L_ + footprint_radius_;
+  const bool near_edge = cur.x < margin || cur.y < margin || cur.x > problem_.table.size_x_m - margin ||
+                         cur.y > problem_.table.size_y_m - margin;
+  for (int p : cand) {
+    if (allowed_[p] < 0) continue;
+    const Support& sup = support_[c * parts_ + p];
+    double off = 0;
+    for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
+      if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
+    if (off > s.p.max_edge_risk) {
+      allowed_[p] = -1;
+      continue;
+    }
+    for (std::size_t k = 0; k < sup.p.size(); ++k) consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
+  }
+  if (step.part < 0 && unobserved && model.priorAlpha() > 0) {
+    for (int p : cand) {
+      if (allowed_[p] < 0) continue;
+      const Support& sup = support_[c * parts_ + p];
+      if (sup.p.empty()) continue;  // an unobserved row: nothing is known of this push
+      const double q = sup.prior_p;
+      for (int o = 0; o < learning::kOutcomes; ++o)
+        if (model.count(c, p, o) <= 0) consider(p, o / 72, o % 72, q);
+    }
+  }
+}
+
+void Planner::selectGraspPlace(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target,
+                               double best, Step& step) const {
+  // the mixed RRT (our rules): a grasp, carry and place towards the target competes with the
+  // step the pushes offer, scored the same way; the carry keeps the face, the place takes the
+  // yaw closest to the target's
+  const int fam = core::canonicalOf(cur.ori);
+  int yaw = 0;
+  for (int k = 1; k < core::kYawSteps; ++k)
+    if (angle_[(fam + k) * 72 + target.ori] < angle_[(fam + yaw) * 72 + target.ori]) yaw = k;
+  const core::ObjectPose q{target.x, target.y, fam + yaw};
+  const double d = distance(q, target);
+  if (!(d < best) || !stateValid(q)) return;
+  for (int part = 0; part < parts_; ++part)
+    for (int roll = 0; roll < 4; ++roll) {
+      const auto g = graspAt(cur, part, roll);
+      if (!g || !g->observed) continue;
+      const double score = s.p.rule == ActionRule::Progress ? g->probability * (best - d) : g->probability;
+      if (score <= step.score + 1e-12 || !placeable(q, part, roll)) continue;
+      step.score = score, step.d = d, step.part = part, step.state = q, step.p = g->probability, step.grasp = g;
+    }
+}
+
+bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose& target,
+                               const core::ObjectPose& goal, bool unobserved) {
+  core::ObjectPose cur = nodes_[near].pose;
+  double best = distance(cur, target);
+  double new_dist = best;
+  int n_iter = 0, n_fail = 0;
+  const int begin = static_cast<int>(actions_.size());
+  double cost = nodes_[near].cost;
+  bool reached = false;
+  // the search's termination is checked at every step, so that no MaxIter / MaxFail / N makes
+  // one extension outlast the request's time limit
+  while (new_dist > s.p.eps_m && n_iter < s.p.max_iter && n_fail < s.p.max_fail && !s.stop.stop()) {
+    const auto& cand = candidates_[cur.ori];
+    if (cand.empty()) break;  // nothing pushable in this orientation
+    for (int p : cand) allowed_[p] = pushRoll(cur, p);
+    Step step;
+    switch (s.select) {
+      case ActionSelector::Sampled: selectSampled(s, cur, target, best, step); break;
+      case ActionSelector::Scored: selectScored(s, cur, target, best, unobserved, step); break;
+      case ActionSelector::ScoredGraspPlace:
+        selectScored(s, cur, target, best, false, step);
+        selectGraspPlace(s, cur, target, best, step);
+        break;
+    }
+    if (step.part >= 0) best = step.d;
+    if (step.part < 0) {
+      ++n_fail;
+      continue;
+    }
+    if (step.grasp) {
+      actions_.push_back(graspAction(*step.grasp, cur));
+      actions_.push_back(placeAction(*step.grasp, cur, step.state));
+    } else {
+      actions_.push_back(pushAction(cur, step.part, allowed_[step.part], step.state, step.p));
+    }
+    cost += 1.0 - step.p;
+    cur = step.state;
+    ++n_iter;
+    new_dist = best;
+    if (distance(cur, goal) <= s.p.goal_threshold_m) {
+      reached = true;
+      break;
+    }
+  }
+  const int end = static_cast<int>(actions_.size());
+  if (end == begin) return false;  // no push found: the tree does not grow
+  Node n;
+  n.pose = cur;
+  n.parent = near;
+  n.action_begin = begin;
+  n.action_end = end;
+  n.cost = cost;
+  nodes_.push_back(n);
+  indexAdd(static_cast<int>(nodes_.size()) - 1);
+  return reached;
+}
+
+Planner::RrtResult Planner::rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
+                                const Termination& stop) {
+  nodes_.clear();
+  actions_.clear();
+  indexClear();
+  Node root;
+  root.pose = start;
+  nodes_.push_back(root);
+  indexAdd(0);
+  RrtResult res;
+  double best_d = distance(start, goal);
+  int last_progress = 0;  // target count when the closest node to the goal last improved
+  if (best_d <= s.p.goal_threshold_m) {
+    res.solved = true;
+    return res;
+  }
+  const Search sub{s.p, stop, s.rng, s.seed, s.select};  // the local planner stops with this RRT
+  while (true) {
+    res.stop = stop.check();
+    if (res.stop != StopReason::None) break;
+    // algorithm 2: the goal with probability p, else a random state
+    const bool to_goal = uniform01(s.rng) < s.p.goal_bias;
+    const core::ObjectPose target = to_goal ? goal : randomState(s.rng);
+    ++res.targets;
+    int near = to_goal && s.p.goal_once ? nearest(target, true) : -1;
+    if (near < 0) near = nearest(target);
+    if (to_goal) nodes_[near].goal_tried = true;
+    const std::size_t before = nodes_.size();
+    const bool unobserved =
+        to_goal && res.targets - last_progress > s.p.unobserved_after;
+    const bool reached = localPushPlanner(sub, near, target, goal, unobserved);
+    stop.countTarget();  // after the extension: its last target is extended like the others
+    if (nodes_.size() > before) {
+      const int k = static_cast<int>(nodes_.size()) - 1;
+      const double d = distance(nodes_[k].pose, goal);
+      if (d < best_d) best_d = d, res.best = k, last_progress = res.targets;
+    }
+    if (reached) {
+      res.solved = true;
+      res.stop = StopReason::None;
+      res.best = static_cast<int>(nodes_.size()) - 1;
+      break;
+    }
+  }
+  return res;
+}
+
+void Planner::appendPath(int node, Plan& plan) const {
+  appendPath(PushTree{nodes_, actions_}, node, plan);
+}
+
+void Planner::appendPath(const PushTree& tree, int node, Plan& plan) const {
+  const int offset = static_cast<int>(plan.tree.size());
+  plan.tree.reserve(plan.tree.size() + tree.nodes.size());
+  for (const auto& n : tree.nodes)
+    plan.tree.push_back({n.pose, n.parent < 0 ? -1 : n.parent + offset});
+  std::vector<int> chain;
+  for (int k = node; k >= 0; k = tree.nodes[static_cast<std::size_t>(k)].parent) chain.push_back(k);
+  std::reverse(chain.begin(), chain.end());
+  for (int k : chain) {
+    plan.path_nodes.push_back(k + offset);
+    for (int a = tree.nodes[static_cast<std::size_t>(k)].action_begin; a < tree.nodes[static_cast<std::size_t>(k)].action_end; ++a)
+      plan.actions.push_back(tree.actions[static_cast<std::size_t>(a)]);
+  }
+}
+
+void Planner::finishPlan(Plan& plan) const {
+  plan.cost = 0;
+  plan.success_probability = 1;
+  for (const auto& a : plan.actions) {
+    plan.cost += 1.0 - a.probability;
+    plan.success_probability *= a.probability;
+  }
+  plan.final_pose = plan.actions.empty() ? plan.start : plan.actions.back().expected;
+  plan.distance = distance(plan.final_pose, plan.goal);
+}
+
+std::string Planner::stopText(const Search& s, StopReason why, int targets) const {
+  const std::string after = " after " + std::to_string(targets) + " targets";
+  switch (why) {
+    case StopReason::Time: return "time limit of " + std::to_string(s.p.time_limit_s) + " s reached" + after;
+    case StopReason::Cancelled: return "cancelled" + after;
+    case StopReason::Targets:
+    case StopReason::None: break;
+  }
+  return "no path within " + std::to_string(s.p.goal_threshold_m) + " m of the goal" + after;
+}
+
+Plan Planner::solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
+                        int max_targets, PushTree* tree) {
+  Plan plan;
+  plan.seed = s.seed;
+  plan.mode = PlanMode::Push;
+  plan.start = start;
+  plan.goal = goal;
+  const RrtResult res = rrt(s, start, goal, s.stop || Termination::targets(max_targets));
+  plan.targets = res.targets;
+  appendPath(res.best, plan);
+  finishPlan(plan);
+  if (tree) tree->nodes = nodes_, tree->actions = actions_;
+  if (res.solved) {
+    plan.status = PlanStatus::Solved;
+  } else {
+    plan.reason = stopText(s, res.stop, res.targets);
+    plan.status = plan.distance < distance(start, goal) - 1e-12 ? PlanStatus::Approximate
+                                                                 : PlanStatus::Failed;
+  }
+  return plan;
+}
+
+}  // namespace pushgrasp::planning
