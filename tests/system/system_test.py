@@ -2,8 +2,8 @@
 """Integration tests of the whole system: real processes over real LCM (udpm, ttl=0, a private
 port per test), driven from Python with the generated types and PyPI's lcm.
 
-  system_test.py CASE          CASE: task, learning, replay, kill, garbage, silent, client, policy,
-                               objects
+  system_test.py CASE          CASE: task, learning, experience, replay, kill, garbage, silent, client,
+                               objects, watch, policy
 
 Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
 Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
@@ -539,6 +539,48 @@ def case_objects(s):
     check(r.returncode == 2 and "frobnicate" in r.stderr, f"unknown command: {r.returncode} {r.stderr}")
     r = s.client("watch", "--timeout", "-3")
     check(r.returncode == 2 and r.stderr.startswith("error:"), f"negative timeout: {r.returncode} {r.stderr}")
+
+
+def case_watch(s):
+    """pushgrasp-report watch renders a live run's pages as its plans arrive (the same PNGs as
+    pushgrasp-report run of the run's log), through a garbage plan message; the client's watch
+    prints the task's status to its end."""
+    log = os.path.join(s.dir, "run.lcmlog")
+    s.logger(log)
+    s.plan()
+    s.exec()
+    live = os.path.join(s.dir, "live")
+    s.start("report", f"{BIN}/pushgrasp-report", "--config", s.config, "watch", "--out", live, "--tasks", "1",
+            "--timeout", "300")
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-report")
+    s.lc.publish("PUSHGRASP_PLAN", b"\x00garbage, not a plan_t")
+    watcher = subprocess.Popen([sys.executable, CLIENT, "--lcm-url", s.url, "watch", "--task-id", "23",
+                                "--timeout", "300"], env=s.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    time.sleep(0.5)
+    r = s.client("task", "--start", CASE1[0], "--goal", CASE1[1], "--task-id", "23")
+    check(r.returncode == 0, f"task: {r.returncode} {r.stdout} {r.stderr}")
+    out, err = watcher.communicate(timeout=60)
+    check(watcher.returncode == 0 and "[reached" in out and "[executing" in out,
+          f"client watch: {watcher.returncode}\n{out}\n{err}")
+    rc = s.procs["report"].wait(timeout=60)
+    check(rc == 0, f"pushgrasp-report watch exited {rc}:\n{s.log('report')}")
+    index = open(os.path.join(live, "index.html")).read()
+    check("Task 23" in index and "reached" in index and "1 undecodable" in index, f"live index:\n{index}")
+    check("does not decode" in s.log("report"), "the garbage plan was not logged")
+    time.sleep(0.5)
+    s.procs["logger"].send_signal(signal.SIGINT)
+    s.procs["logger"].wait(timeout=10)
+    after = os.path.join(s.dir, "after")
+    r = subprocess.run([f"{BIN}/pushgrasp-report", "--config", s.config, "run", log, "--out", after],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f"report run: {r.stderr}")
+    pngs = sorted(f for f in os.listdir(after) if f.endswith(".png"))
+    check(pngs and pngs == sorted(f for f in os.listdir(live) if f.endswith(".png")),
+          f"pages: live {sorted(os.listdir(live))}, from the log {pngs}")
+    for f in pngs:
+        with open(os.path.join(live, f), "rb") as a, open(os.path.join(after, f), "rb") as b:
+            check(a.read() == b.read(), f"{f}: the live page differs from the log's")
 
 
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}

@@ -50,9 +50,9 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->add_flag("--json", a.json, "print JSON: windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], control, final");
   b->footer(
       "Examples:\n"
-      "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 200\n"
-      "                               # the Bullet model executed in ODE: does it climb?\n"
-      "  pushgrasp-exec bench-learning --tasks 50 --window 10 --push-weight 5 --json\n"
+      "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
+      "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
+      "  pushgrasp-exec bench-learning --tasks 20 --window 10 --push-weight 5 --json > result.json\n"
       "  pushgrasp-report learning result.json --out report/   # the learning curve as a PNG\n"
       "Every fourth task is one of table IV's cases, the others random lying-box tasks (the same for a seed).\n"
       "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"

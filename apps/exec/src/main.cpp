@@ -329,7 +329,7 @@ int serve(const Common& c, const ServeArgs& a) {
 // --- run ---------------------------------------------------------------------------------------
 
 struct RunArgs {
-  std::string start, goal, object = "SSL", dims, mode = "push", rule = "paper", map, model, experience, planner = "rrt",
+  std::string start, goal, object = "SSL", dims, mode = "mixed", rule = "ours", map, model, experience, planner = "rrt",
       policy;
   std::uint64_t seed = 1;
   bool no_replan = false, local = false, json = false, arm = true;
@@ -518,20 +518,24 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  pushgrasp-exec serve                       # take tasks on PUSHGRASP_TASK, plan over LCM\n"
         "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local\n"
-        "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
-        "                                             # pushes and grasps: what reaches case 1 on the iCub\n"
-        "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --mode mixed --planner policy\n"
-        "                                             # the optimal policy: the action of every observed state\n"
-        "  pushgrasp-exec bench --runs 20 --json      # executed success rate, table IV + 50 random tasks,\n"
+        "                                             # case 1, mixed (pushes and grasps), our rule: the defaults\n"
+        "  pushgrasp-exec run --start 0.25,0.12,90:0:210 --goal 0.10,0.20,90:0:0 --local --json   # case 2\n"
+        "  pushgrasp-exec bench --runs 2 --random 4 --json   # executed success rate: table IV + random tasks,\n"
         "                                             # push-only and mixed, both rules, with and without replanning\n"
-        "  pushgrasp-exec bench --planner rrt,policy  # ... and the optimal policy's rows beside the RRT's\n"
-        "  pushgrasp-exec bench --shard 0/4 --out b.json   # a quarter of the tasks (tools/cluster/submit bench)\n"
-        "  pushgrasp-exec merge --out b.json b.shard*of4.json   # the table of one whole run\n"
-        "  pushgrasp-exec --world arm run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --local --mode mixed --rule ours\n"
-        "                                             # the same task done by the iCub's arm in Bullet (in this process)\n"
+        "                                             # (the README's table: --runs 20, 50 random tasks)\n"
+        "  pushgrasp-exec run --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --planner policy\n"
+        "                                             # the optimal policy: the action of every observed state\n"
+        "  pushgrasp-exec bench --runs 2 --random 4 --planner rrt,policy   # ... and the optimal policy's rows\n"
+        "  pushgrasp-exec bench --runs 2 --random 4 --shard 0/2 --out b.json   # half the tasks ...\n"
+        "  pushgrasp-exec bench --runs 2 --random 4 --shard 1/2 --out b.json   # ... the other half, elsewhere\n"
+        "  pushgrasp-exec merge --out b.json b.shard*of2.json   # the table of one whole run\n"
+        "  pushgrasp-exec --world arm run --start 0.15,0.15,90:0:0 --goal 0.18,0.15,90:0:0 --local --mode push\n"
+        "                                             # a push done by the iCub's arm in Bullet (in this process; its\n"
+        "                                             # grasps do not hold the box yet, see the README)\n"
         "  pushgrasp-exec --world lcm serve           # act through pushgrasp-sim (start: pushgrasp-sim serve --rate max)\n"
         "Poses are X,Y,ORI: metres in the table frame (origin at a table corner) and an orientation\n"
-        "index 0..71 or alpha:beta:gamma in degrees (paper table II).");
+        "index 0..71 or alpha:beta:gamma in degrees (paper table II). --mode push --rule paper is the\n"
+        "paper's own experiment (push-only, its action rule); on the iCub map it seldom reaches a goal.");
     Common c;
     app.add_option("--config", c.config, "top-level config file")->capture_default_str();
     app.add_option("--lcm-url", c.lcm_url, "LCM URL (ttl=0 only)")->capture_default_str();
@@ -560,8 +564,9 @@ int main(int argc, char** argv) {
     r->add_option("--goal", ra.goal, "goal pose X,Y,ORI")->required();
     r->add_option("--object", ra.object, "object class (an example object of config/objects.yaml)")->capture_default_str();
     r->add_option("--dims", ra.dims, "object sides in metres a,b,c (instead of --object)");
-    r->add_option("--mode", ra.mode, "push, grasp or mixed")->capture_default_str();
-    r->add_option("--rule", ra.rule, "planner action rule: paper or ours")->capture_default_str();
+    r->add_option("--mode", ra.mode, "push, grasp or mixed (--mode push --rule paper: the paper's experiment)")
+        ->capture_default_str();
+    r->add_option("--rule", ra.rule, "planner action rule: ours (expected progress) or paper")->capture_default_str();
     r->add_option("--seed", ra.seed, "seed of planning, sensing and simulation")->check(core::seedProblem)->capture_default_str();
     r->add_flag("--no-replan", ra.no_replan, "execute the first plan open-loop");
     r->add_flag("--local", ra.local, "plan in this process (map and model files) instead of over LCM");
@@ -596,10 +601,10 @@ int main(int argc, char** argv) {
                                        "--out with .shardKofN (join them with merge)")->capture_default_str();
     b->add_option("--out", ba.out, "also write the result JSON to this file (with --shard: the shard's records)");
     b->footer("Examples:\n"
-              "  pushgrasp-exec bench --runs 20 --json\n"
-              "  pushgrasp-exec bench --planner rrt,policy --mode mixed   # the RRT's rows and the policy's\n"
-              "  pushgrasp-exec bench --shard 0/2 --out bench.json   # -> bench.shard0of2.json, on one machine ...\n"
-              "  pushgrasp-exec bench --shard 1/2 --out bench.json   # -> bench.shard1of2.json, ... and another\n"
+              "  pushgrasp-exec bench --runs 5 --random 10 --mode mixed --json   # the README's table: --runs 20, 50 random\n"
+              "  pushgrasp-exec bench --runs 2 --random 4 --planner rrt,policy --mode mixed   # the RRT's rows and the policy's\n"
+              "  pushgrasp-exec bench --runs 2 --random 4 --shard 0/2 --out bench.json   # -> bench.shard0of2.json, on one machine ...\n"
+              "  pushgrasp-exec bench --runs 2 --random 4 --shard 1/2 --out bench.json   # -> bench.shard1of2.json, ... and another\n"
               "  pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json\n"
               "  pushgrasp-exec --world point,arm bench --runs 10 --mode mixed --rule ours --replanning yes --json\n"
               "                                # the same tasks by the free pusher and by the iCub's arm, side by side\n"

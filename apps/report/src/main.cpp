@@ -7,9 +7,12 @@
 #include "policy_page.hpp"
 #include "report_io.hpp"
 #include "run_log.hpp"
+#include "run_report.hpp"
+#include "watch.hpp"
 
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/bus.hpp"
 #include "pushgrasp/render/image.hpp"
 
 #include <CLI/CLI.hpp>
@@ -28,6 +31,7 @@ namespace fs = std::filesystem;
 
 struct Common {
   std::string config = core::defaultConfigPath().string();
+  std::string lcm_url = messaging::defaultLcmUrl();
   bool json = false;
   std::string out;
 };
@@ -59,111 +63,6 @@ std::pair<int, int> parsePair(const std::string& text, const char* what) {
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
 }
 
-std::string html(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
-
-std::string cm(double m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f cm", 100 * m);
-  return buf;
-}
-
-report::PlanFigureOptions planOptions(const core::Config& cfg, const core::ObjectSpec& spec, int width,
-                                      int height, bool no_tree) {
-  report::PlanFigureOptions opt;
-  opt.dims = spec.dims;
-  opt.object_label = core::className(spec.cls) + (spec.name.empty() ? "" : " " + spec.name);
-  opt.table = cfg.table;
-  opt.view_width = width;
-  opt.view_height = height;
-  opt.draw_tree = !no_tree;
-  return opt;
-}
-
-/// One page per plan of each task, and index.html linking them with the numbers.
-std::vector<fs::path> runReport(const core::Config& cfg, const core::ObjectSpec& fallback,
-                                const fs::path& log_file, const fs::path& out, int width, int height) {
-  const report::RunLog log = report::readRunLog(log_file);
-  if (log.tasks.empty())
-    throw std::invalid_argument(log_file.string() + ": no tasks in the log (" + std::to_string(log.events) +
-                                " events; expected PUSHGRASP_TASK, PUSHGRASP_PLAN, PUSHGRASP_EXEC_STATUS)");
-  report::prepareOutDir(out);
-  std::vector<fs::path> written;
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pushgrasp run report</title>\n"
-    << "<style>body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1500px}"
-    << "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}"
-    << "img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}.reached{color:#1a7f1a}.failed{color:#b00}</style>"
-    << "</head><body>\n<h1>Run report</h1>\n<p>log: <code>" << html(log_file.filename().string()) << "</code>, "
-    << log.events << " events, " << log.tasks.size() << " task(s)"
-    << (log.undecodable ? ", " + std::to_string(log.undecodable) + " undecodable messages skipped" : "")
-    << "</p>\n";
-  for (const auto& t : log.tasks) {
-    const core::ObjectSpec& spec = t.has_object ? t.object : fallback;
-    const std::string state = t.last_status ? t.last_status->state : "no status";
-    h << "<h2>Task " << t.task_id << ": <span class=\"" << html(state) << "\">" << html(state) << "</span></h2>\n<table>\n";
-    auto row = [&](const std::string& k, const std::string& v) {
-      h << "<tr><th>" << html(k) << "</th><td>" << html(v) << "</td></tr>\n";
-    };
-    row("object", core::className(spec.cls) + " " + spec.name);
-    if (t.has_object || t.has_task) {
-      row("start", report::poseText(t.start));
-      row("goal", report::poseText(t.goal));
-    }
-    if (!t.mode.empty()) row("mode", t.mode);
-    if (!t.engine.empty()) row("engine", t.engine);
-    row("plans (first + replans)", std::to_string(t.plans.size()));
-    row("observed states", std::to_string(t.observed.size()));
-    if (t.last_status) {
-      const auto& s = *t.last_status;
-      row("actions executed", std::to_string(s.actions_done));
-      row("replans", std::to_string(s.replans));
-      row("final pose (observed)", report::poseText(s.pose));
-      row("final distance to goal", cm(s.distance_m));
-      char p[32];
-      std::snprintf(p, sizeof p, "%.3f", s.planned_probability);
-      row("planned success probability", p);
-      if (!s.message.empty()) row("message", s.message);
-    }
-    h << "</table>\n";
-    for (std::size_t k = 0; k < t.plans.size(); ++k) {
-      const planning::Plan& plan = t.plans[k];
-      report::PlanFigureOptions opt = planOptions(cfg, spec, width, height, false);
-      opt.observed = t.observed;
-      opt.title = "Task " + std::to_string(t.task_id) + ", plan " + std::to_string(k + 1) + " of " +
-                  std::to_string(t.plans.size()) + (k == 0 ? "" : " (replan)") + ": " + state;
-      if (t.last_status) {
-        const auto& s = *t.last_status;
-        opt.extra_lines.push_back("executed: " + s.state + ", " + std::to_string(s.actions_done) + " actions, " +
-                                  std::to_string(s.replans) + " replans, final error " + cm(s.distance_m));
-        opt.extra_lines.push_back("observed final: " + report::poseText(s.pose));
-      }
-      const report::PlanFigure f = report::drawPlan(plan, opt);
-      const std::string name = "task_" + std::to_string(t.task_id) + "_plan_" + std::to_string(k + 1) + ".png";
-      written.push_back(report::writePng(out, name, render::encodePng(f.page)));
-      h << "<h3>Plan " << (k + 1) << (k == 0 ? "" : " (replan)") << ": request " << plan.request_id << ", "
-        << plan.actions.size() << " actions, cost " << plan.cost << ", success probability "
-        << plan.success_probability << ", " << plan.time_ms << " ms</h3>\n"
-        << "<a href=\"" << name << "\"><img src=\"" << name << "\" alt=\"" << name << "\"></a>\n";
-    }
-    if (t.plans.empty()) h << "<p>No plan was logged for this task.</p>\n";
-  }
-  h << "</body></html>\n";
-  const fs::path index = out / "index.html";
-  core::writeFileAtomic(index, h.str());
-  written.push_back(index);
-  return written;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,14 +72,17 @@ int main(int argc, char** argv) {
     Common common;
     app.add_option("--config", common.config, "top-level config (table and objects)")->capture_default_str();
     app.add_flag("--json", common.json, "print the files written as JSON");
+    app.add_option("--lcm-url", common.lcm_url, "LCM URL for watch (ttl=0 only)")->capture_default_str();
     app.footer(
         "Examples:\n"
-        "  pushgrasp-report plan --plan data/plan.pgplan --object SSL --out data/report\n"
-        "  pushgrasp-report map data/icub.pgmap --out data/report\n"
-        "  pushgrasp-report map data/icub.pgmap --compare data/ubiquitous.pgmap --cell 4,3 --out r\n"
-        "  pushgrasp-report model data/models/SSL.pgmodel --row 36,0 --out data/report\n"
-        "  pushgrasp-report run data/runs/demo.lcmlog --out data/report/demo\n"
-        "  pushgrasp-report policy data/case1.pgpolicy --out data/report   # pushgrasp-plan policy --out\n"
+        "  pushgrasp-report plan --plan case1.pgplan --object SSL --out report   # pushgrasp-plan solve --out\n"
+        "  pushgrasp-report map build/data/icub.pgmap --out report\n"
+        "  pushgrasp-report map build/data/icub.pgmap --compare all.pgmap --cell 4,3 --out report\n"
+        "                                 # all.pgmap: pushgrasp-reach build --ubiquitous --out all.pgmap\n"
+        "  pushgrasp-report model build/data/models/SSL.pgmodel --row 36,0 --out report\n"
+        "  pushgrasp-report run build/data/runs/demo.lcmlog --out report/demo   # tools/demo's last run\n"
+        "  pushgrasp-report policy build/data/case2.pgpolicy --out report   # pushgrasp-plan policy --out\n"
+        "  pushgrasp-report watch --out report/live --tasks 1 --timeout 300   # a live run's pages as its plans arrive\n"
         "Distances in the figures are in cm, orientations are table II indices with their\n"
         "fixed-XYZ angles. The same input always gives byte-identical PNGs.");
 
@@ -210,8 +112,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     plan_cmd->add_option("--out", common.out, "output folder")->required();
     plan_cmd->footer("Writes plan_<request>.png (page), plan_<request>_perspective.png and plan_<request>_top.png.\n"
-                     "Example: pushgrasp-report plan --plan p.pgplan --out report\n"
-                     "         pushgrasp-report plan --log run.lcmlog --request 4 --out report");
+                     "Example: pushgrasp-report plan --plan case1.pgplan --out report\n"
+                     "         pushgrasp-report plan --log build/data/runs/demo.lcmlog --request 1000 --out report   # task 1's first plan");
 
     // run
     auto* run_cmd = app.add_subcommand("run", "a captured run: one page per plan of each task + index.html");
@@ -221,6 +123,23 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--object", object, "object when the log has no task or request for it")->capture_default_str();
     run_cmd->footer("Writes task_<id>_plan_<k>.png and index.html (open it in a browser).\n"
                     "Example: pushgrasp-report run build/data/runs/demo.lcmlog --out build/data/reports/demo");
+
+    // watch
+    auto* watch_cmd = app.add_subcommand("watch", "a live run: its pages rendered as the plans arrive");
+    int watch_tasks = 0;
+    double watch_timeout = 0;
+    watch_cmd->add_option("--out", common.out, "output folder")->required();
+    watch_cmd->add_option("--tasks", watch_tasks, "stop after this many tasks ended (0: until SIGINT/SIGTERM)")
+        ->check(CLI::Range(0, 1000000))->capture_default_str();
+    watch_cmd->add_option("--timeout", watch_timeout, "stop after this many seconds (0: no limit)")
+        ->check(CLI::Range(0.0, 1e7))->capture_default_str();
+    watch_cmd->add_option("--object", object, "object when the traffic has no task or request for it")->capture_default_str();
+    watch_cmd->footer("Listens to PUSHGRASP_TASK, _PLAN_REQUEST, _PLAN, _OBJECT_STATE and _EXEC_STATUS and writes the\n"
+                      "pages of `run` (task_<id>_plan_<k>.png, index.html) as each plan arrives and as each task\n"
+                      "ends, every file written atomically. Heartbeat: pushgrasp-report. Exit 1 when --timeout\n"
+                      "passes before --tasks tasks ended.\n"
+                      "Example: pushgrasp-report watch --out build/data/reports/live --tasks 1 --timeout 300\n"
+                      "         (then send a task: tools/python/pushgrasp_client.py task ...)");
 
     // map
     auto* map_cmd = app.add_subcommand("map", "a reach map as in fig. 8 (and fig. 10 with --compare)");
@@ -233,7 +152,7 @@ int main(int argc, char** argv) {
     map_cmd->add_option("--labels", labels_text, "A,B: panel labels (default: robot names)");
     map_cmd->add_option("--out", common.out, "output folder")->required();
     map_cmd->footer("Writes map.png, and map_cell_<ix>_<iy>.png with --cell.\n"
-                    "Example: pushgrasp-report map icub.pgmap --compare ubiquitous.pgmap --out report");
+                    "Example: pushgrasp-report map build/data/icub.pgmap --compare all.pgmap --out report");
 
     // model
     auto* model_cmd = app.add_subcommand("model", "one push-model row as in fig. 6");
@@ -242,7 +161,7 @@ int main(int argc, char** argv) {
     model_cmd->add_option("--row", row_text, "ORI,PART: orientation 0..71 and object part")->required();
     model_cmd->add_option("--out", common.out, "output folder")->required();
     model_cmd->footer("Writes model_<class>_ori<ORI>_part<PART>.png.\n"
-                      "Example: pushgrasp-report model SSL.pgmodel --row 36,0 --out report");
+                      "Example: pushgrasp-report model build/data/models/SSL.pgmodel --row 36,0 --out report");
 
     // learning
     auto* learning_cmd = app.add_subcommand("learning", "the learning curve of a pushgrasp-exec bench-learning --json result");
@@ -305,7 +224,7 @@ int main(int argc, char** argv) {
         const auto it = log.request_objects.find(plan.request_id);
         if (it != log.request_objects.end()) spec = it->second;
       }
-      report::PlanFigureOptions opt = planOptions(cfg, spec, width, height, no_tree);
+      report::PlanFigureOptions opt = report::planOptions(cfg, spec, width, height, no_tree);
       if (arm) {
         const kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
         const report::ArmDrawing a = report::armAtActions(robot, plan, spec.dims, arm_action - 1, seed);
@@ -348,7 +267,13 @@ int main(int argc, char** argv) {
             render::encodePng(f.cell_detail->image)));
     } else if (*run_cmd) {
       const core::Config cfg = core::loadConfig(common.config);
-      written = runReport(cfg, findObject(cfg, object), run_file, out, width, height);
+      written = report::writeRunReport(cfg, findObject(cfg, object), run_file, out, width, height);
+    } else if (*watch_cmd) {
+      const core::Config cfg = core::loadConfig(common.config);
+      const report::WatchResult w =
+          report::watchRun(cfg, findObject(cfg, object), out, common.lcm_url, watch_tasks, watch_timeout, width, height);
+      printFiles(common, w.files);
+      return w.tasks_ended >= watch_tasks ? 0 : 1;
     } else if (*learning_cmd) {
       nlohmann::json result;
       try {

@@ -17,8 +17,8 @@ namespace pushgrasp::report {
 namespace {
 
 template <class Msg>
-bool decode(const messaging::LogEvent& ev, Msg& m) {
-  return m.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) >= 0;
+bool decode(const void* data, int size, Msg& m) {
+  return m.decode(data, 0, size) == size;
 }
 
 LoggedTask& taskFor(RunLog& log, std::int64_t id) {
@@ -31,6 +31,85 @@ LoggedTask& taskFor(RunLog& log, std::int64_t id) {
 
 }  // namespace
 
+RunLogChange RunLogBuilder::add(const std::string& ch, const void* data, int size, std::int64_t* task_id) {
+  using namespace messaging;
+  RunLog& log = log_;
+  std::int64_t id = 0;
+  RunLogChange change = RunLogChange::None;
+  try {
+    if (ch == kChannelTask) {
+      pushgrasp::task_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("task");
+      LoggedTask& t = taskFor(log, m.task_id);
+      t.has_task = true;
+      t.object = fromMsg(m.object);
+      t.has_object = true;
+      t.start = fromMsg(m.start);
+      t.goal = fromMsg(m.goal);
+      t.mode = m.mode;
+      t.engine = m.engine;
+      id = m.task_id;
+      change = RunLogChange::Task;
+    } else if (ch == kChannelPlanRequest) {
+      pushgrasp::plan_request_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("request");
+      const core::ObjectSpec spec = fromMsg(m.object);
+      log.request_objects[m.request_id] = spec;
+      if (m.task_id != 0) {
+        LoggedTask& t = taskFor(log, m.task_id);
+        if (!t.has_object) {
+          t.object = spec;
+          t.has_object = true;
+          t.start = fromMsg(m.start);
+          t.goal = fromMsg(m.goal);
+          t.mode = m.mode;
+        }
+        id = m.task_id;
+      }
+      change = RunLogChange::Task;
+    } else if (ch == kChannelPlan) {
+      pushgrasp::plan_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("plan");
+      planning::Plan p = fromMsg(m);
+      log.plans.push_back(p);
+      if (m.task_id != 0) {
+        taskFor(log, m.task_id).plans.push_back(p);
+        id = m.task_id;
+        change = RunLogChange::NewPlan;
+      }
+    } else if (ch == kChannelObjectState) {
+      pushgrasp::object_state_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("state");
+      taskFor(log, m.task_id).observed.push_back(fromMsg(m.pose));
+      id = m.task_id;
+      change = RunLogChange::Task;
+    } else if (ch == kChannelExecStatus) {
+      pushgrasp::exec_status_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("status");
+      LoggedStatus s;
+      s.state = m.state;
+      s.message = m.message;
+      s.actions_done = m.actions_done;
+      s.actions_planned = m.actions_planned;
+      s.replans = m.replans;
+      s.pose = fromMsg(m.pose);
+      s.distance_m = m.distance;
+      s.planned_probability = m.planned_probability;
+      LoggedTask& t = taskFor(log, m.task_id);
+      const bool ended_before = t.last_status && (t.last_status->state == "reached" || t.last_status->state == "failed");
+      t.last_status = s;
+      id = m.task_id;
+      change = !ended_before && (s.state == "reached" || s.state == "failed") ? RunLogChange::TaskEnded
+                                                                              : RunLogChange::Task;
+    }
+  } catch (const std::exception&) {  // lcm-gen throws std::length_error for a corrupt string
+    ++log.undecodable;  // a message that does not decode or convert: skipped
+    return RunLogChange::None;
+  }
+  if (task_id) *task_id = id;
+  return change;
+}
+
 RunLog readRunLog(const std::filesystem::path& file) {
   constexpr std::uint64_t kMaxLogBytes = 4ull << 30;
   {
@@ -42,67 +121,13 @@ RunLog readRunLog(const std::filesystem::path& file) {
       throw std::invalid_argument(file.string() + ": not an LCM log");
   }
   messaging::LogReader lf(file, kMaxLogBytes);  // every claimed length checked before it is used
-  RunLog log;
-  using namespace messaging;
-  messaging::LogEvent event;
-  for (const messaging::LogEvent* ev = &event; lf.next(event) == messaging::LogReader::Next::Event;) {
-    ++log.events;
-    const std::string& ch = ev->channel;
-    try {
-      if (ch == kChannelTask) {
-        pushgrasp::task_t m;
-        if (!decode(*ev, m)) throw std::invalid_argument("task");
-        LoggedTask& t = taskFor(log, m.task_id);
-        t.has_task = true;
-        t.object = fromMsg(m.object);
-        t.has_object = true;
-        t.start = fromMsg(m.start);
-        t.goal = fromMsg(m.goal);
-        t.mode = m.mode;
-        t.engine = m.engine;
-      } else if (ch == kChannelPlanRequest) {
-        pushgrasp::plan_request_t m;
-        if (!decode(*ev, m)) throw std::invalid_argument("request");
-        const core::ObjectSpec spec = fromMsg(m.object);
-        log.request_objects[m.request_id] = spec;
-        if (m.task_id != 0) {
-          LoggedTask& t = taskFor(log, m.task_id);
-          if (!t.has_object) {
-            t.object = spec;
-            t.has_object = true;
-            t.start = fromMsg(m.start);
-            t.goal = fromMsg(m.goal);
-            t.mode = m.mode;
-          }
-        }
-      } else if (ch == kChannelPlan) {
-        pushgrasp::plan_t m;
-        if (!decode(*ev, m)) throw std::invalid_argument("plan");
-        planning::Plan p = fromMsg(m);
-        log.plans.push_back(p);
-        if (m.task_id != 0) taskFor(log, m.task_id).plans.push_back(p);
-      } else if (ch == kChannelObjectState) {
-        pushgrasp::object_state_t m;
-        if (!decode(*ev, m)) throw std::invalid_argument("state");
-        taskFor(log, m.task_id).observed.push_back(fromMsg(m.pose));
-      } else if (ch == kChannelExecStatus) {
-        pushgrasp::exec_status_t m;
-        if (!decode(*ev, m)) throw std::invalid_argument("status");
-        LoggedStatus s;
-        s.state = m.state;
-        s.message = m.message;
-        s.actions_done = m.actions_done;
-        s.actions_planned = m.actions_planned;
-        s.replans = m.replans;
-        s.pose = fromMsg(m.pose);
-        s.distance_m = m.distance;
-        s.planned_probability = m.planned_probability;
-        taskFor(log, m.task_id).last_status = s;
-      }
-    } catch (const std::exception&) {  // lcm-gen throws std::length_error for a corrupt string
-      ++log.undecodable;  // a message that does not decode or convert: skipped
-    }
+  RunLogBuilder builder;
+  messaging::LogEvent ev;
+  while (lf.next(ev) == messaging::LogReader::Next::Event) {
+    ++builder.log().events;
+    builder.add(ev.channel, ev.data.data(), static_cast<int>(ev.data.size()));
   }
+  RunLog log = std::move(builder.log());
   log.undecodable += lf.damaged() + (lf.truncated() ? 1 : 0);  // damaged stretches, a cut-short tail
   return log;
 }

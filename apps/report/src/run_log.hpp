@@ -44,6 +44,26 @@ struct RunLog {
   int undecodable = 0;                         // events on our channels that did not decode
 };
 
+/// What one message changed in a RunLog.
+enum class RunLogChange {
+  None,      // not a channel of the report, or a message that did not decode (counted)
+  Task,      // a task, request, observed state or a status that is not the task's last
+  NewPlan,   // a plan for a task (its pages change)
+  TaskEnded  // a task's status became "reached" or "failed"
+};
+
+/// Builds a RunLog one message at a time, as a log file or live LCM traffic delivers them.
+class RunLogBuilder {
+ public:
+  /// Folds one message in; `task_id` is set to the task it concerns (0 when none).
+  RunLogChange add(const std::string& channel, const void* data, int size, std::int64_t* task_id = nullptr);
+  RunLog& log() { return log_; }
+  const RunLog& log() const { return log_; }
+
+ private:
+  RunLog log_;
+};
+
 /// Reads an LCM event log. Throws std::invalid_argument when the file is missing or not an LCM
 /// log; events that do not decode are counted and skipped.
 RunLog readRunLog(const std::filesystem::path& file);

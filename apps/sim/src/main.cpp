@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  pushgrasp-sim serve\n"
         "  pushgrasp-sim serve --rate 1 --object MMM\n"
-        "  pushgrasp-sim serve --config my/pushgrasp.yaml --lcm-url 'udpm://239.255.76.67:7701?ttl=0'");
+        "  pushgrasp-sim serve --config config/pushgrasp.yaml --lcm-url 'udpm://239.255.76.67:7701?ttl=0'");
 
     Common bc;
     sim::BenchOptions bo;

@@ -370,9 +370,9 @@ TaskSpec taskFromMsg(const pushgrasp::task_t& m) {
   t.object = messaging::fromMsg(m.object);
   t.start = messaging::fromMsg(m.start);
   t.goal = messaging::fromMsg(m.goal);
-  t.mode = m.mode.empty() ? "push" : m.mode;
+  t.mode = m.mode.empty() ? TaskSpec{}.mode : m.mode;  // the defaults: mixed, our rule
   planning::parseMode(t.mode);  // validates
-  t.rule = m.rule.empty() ? "paper" : m.rule;
+  t.rule = m.rule.empty() ? TaskSpec{}.rule : m.rule;
   planning::withRuleName({}, t.rule);  // validates
   t.replanning = m.replanning;
   t.engine = physics::engineFromName(m.engine.empty() ? "bullet" : m.engine);

@@ -28,8 +28,8 @@ struct TaskSpec {
   std::uint64_t seed = 1;
   core::ObjectSpec object;
   core::ObjectPose start, goal;
-  std::string mode = "push";
-  std::string rule = "paper";
+  std::string mode = "mixed";  // the project's default everywhere: mixed mode with our rule
+  std::string rule = "ours";
   bool replanning = true;
   physics::Engine engine = physics::Engine::Bullet;
 };
