@@ -57,7 +57,8 @@ void addLearn(CLI::App* c, LearnArgs& a) {
   c->add_option("--trials", a.trials, "trials per row (default: from config/learner.yaml)")->check(CLI::PositiveNumber);
   c->add_option("--threads", a.threads, "worker threads (the result does not depend on it)")->check(pg::core::threadsProblem);
   c->add_option("--shard", a.shard, "K/N: run only trials i with i mod N == K (join the parts with merge)");
-  c->add_option("--out", a.out, "output model file (default: <model_dir>/<CLASS>-<engine>-push|grasp.pgmodel)");
+  c->add_option("--out", a.out, "output model file (default: <model_dir>/<CLASS>.pgmodel; an existing file of the object keeps its other "
+                "section; with --shard: <CLASS>-<engine>-push|grasp-<K>of<N>.pgmodel)");
 }
 
 struct Loaded {
@@ -102,11 +103,18 @@ json statsJson(const pg::physics::RunStats& s) {
           {"seconds", s.seconds}, {"trials_per_s", s.seconds > 0 ? double(s.trials) / s.seconds : 0.0}};
 }
 
+// The one rule for model files: <model_dir>/<CLASS>.pgmodel holds a class's push and grasp
+// models (what pushgrasp-plan, -exec and -learn serve look for). A shard's partial file is
+// <CLASS>-<engine>-<push|grasp>-<K>of<N>.pgmodel beside it, until merge joins the shards.
 std::filesystem::path defaultOut(const Loaded& l, const pg::core::ObjectSpec& obj, const std::string& engine,
                                  const std::string& kind, const pg::core::Shard& shard) {
-  std::string name = pg::core::className(obj.cls) + "-" + engine + "-" + kind;
-  if (shard.n > 1) name += "-" + std::to_string(shard.k) + "of" + std::to_string(shard.n);
-  return l.cfg.model_dir / (name + ".pgmodel");
+  if (shard.n == 1) return pg::core::modelFile(l.cfg, obj.cls);
+  return l.cfg.model_dir / (pg::core::className(obj.cls) + "-" + engine + "-" + kind + "-" + std::to_string(shard.k) +
+                            "of" + std::to_string(shard.n) + ".pgmodel");
+}
+
+bool sameDims(const pg::core::ObjectDims& a, const pg::core::ObjectDims& b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z;
 }
 
 pg::learning::PushModel runPush(const Loaded& l, const pg::core::ObjectSpec& obj, pg::physics::Engine engine,
@@ -139,18 +147,34 @@ int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
   const auto opt = runOptions(common, a);
   const auto out = a.out.empty() ? defaultOut(l, obj, engine_name, push ? "push" : "grasp", opt.shard)
                                  : std::filesystem::path(a.out);
+  // an existing file of this object keeps its other section (push learns the push section of
+  // <CLASS>.pgmodel, grasp the grasp section); a file of another object is replaced whole
+  std::optional<pg::learning::PushModel> kept_push;
+  std::optional<pg::learning::GraspModel> kept_grasp;
+  std::error_code ec;
+  if (opt.shard.n == 1 && std::filesystem::exists(out, ec)) {
+    const pg::messaging::ModelSections has = pg::learn::store::modelSections(out);
+    if (push && has.grasp) {
+      auto g = pg::learn::store::loadGraspModel(out);
+      if (sameDims(g.dims(), obj.dims)) kept_grasp = std::move(g);
+    } else if (!push && has.push) {
+      auto p = pg::learn::store::loadPushModel(out);
+      if (sameDims(p.dims(), obj.dims)) kept_push = std::move(p);
+    }
+  }
   pg::physics::RunStats stats;
   if (push) {
     const auto model = runPush(l, obj, engine, opt, common.quiet, stats);
-    pg::learn::store::savePushModel(out, model);
+    pg::learn::store::saveModels(out, &model, kept_grasp ? &*kept_grasp : nullptr);
   } else {
     const auto model = runGrasp(l, obj, engine, opt, common.quiet, stats);
-    pg::learn::store::saveGraspModel(out, model);
+    pg::learn::store::saveModels(out, kept_push ? &*kept_push : nullptr, &model);
   }
   json j = statsJson(stats);
   j["class"] = pg::core::className(obj.cls);
   j["engine"] = engine_name;
   j["out"] = out.string();
+  j["kept"] = kept_grasp ? "grasp" : kept_push ? "push" : "";
   if (common.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -158,6 +182,7 @@ int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
                 engine_name.c_str(), push ? "push" : "grasp", obj.name.c_str(), pg::core::className(obj.cls).c_str(),
                 static_cast<long long>(stats.trials), static_cast<long long>(stats.counted), stats.seconds,
                 j["trials_per_s"].get<double>(), out.string().c_str());
+    if (kept_grasp || kept_push) std::printf("  kept the file's %s section\n", kept_grasp ? "grasp" : "push");
     if (push)
       std::printf("  toppled %lld, fell off %lld, unsettled %lld\n", static_cast<long long>(stats.toppled),
                   static_cast<long long>(stats.fell_off), static_cast<long long>(stats.unsettled));
@@ -447,15 +472,15 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.footer(
         "Examples:\n"
-        "  pushgrasp-learn push --class SSL --engine bullet --threads 2\n"
+        "  pushgrasp-learn push --class SSL --engine bullet --threads 2   # the push section of <model_dir>/SSL.pgmodel\n"
         "  pushgrasp-learn push --dims 0.03,0.03,0.10 --engine ode --trials 100 --out ssl-ode.pgmodel\n"
-        "  pushgrasp-learn grasp --class SSL --engine bullet\n"
-        "  pushgrasp-learn all --engine bullet --threads 2\n"
+        "  pushgrasp-learn grasp --class SSL --engine bullet               # ... and its grasp section\n"
+        "  pushgrasp-learn all --engine bullet --threads 2                # every class: <model_dir>/<CLASS>.pgmodel\n"
         "  pushgrasp-learn push --class SSL --shard 0/2 --out a.pgmodel   # on one machine ...\n"
         "  pushgrasp-learn push --class SSL --shard 1/2 --out b.pgmodel   # ... and another\n"
         "  pushgrasp-learn merge --out ssl.pgmodel a.pgmodel b.pgmodel\n"
         "  pushgrasp-learn info ssl.pgmodel --row 36,0                    # the row of the paper's fig. 6\n"
-        "  pushgrasp-learn compare ssl-bullet.pgmodel ssl-ode.pgmodel --json\n"
+        "  pushgrasp-learn compare build/data/models/SSL.pgmodel ssl-ode.pgmodel --json   # Bullet vs ODE\n"
         "  pushgrasp-learn bench --json");
     Common common;
     LearnArgs la;
@@ -468,7 +493,7 @@ int main(int argc, char** argv) {
     auto* grasp = app.add_subcommand("grasp", "learn the grasp model of one class (orientations x parts x 4 rolls)");
     addCommon(grasp, common, true);
     addLearn(grasp, la);
-    grasp->footer("Example: pushgrasp-learn grasp --class SSL --engine bullet --trials 20");
+    grasp->footer("Example: pushgrasp-learn grasp --class SSL --engine bullet --trials 20 --out ssl-grasp-20.pgmodel");
 
     std::string out_dir;
     auto* all = app.add_subcommand("all", "learn push and grasp models of all ten classes of config/objects.yaml");
@@ -480,7 +505,7 @@ int main(int argc, char** argv) {
     all->add_option("--out-dir", out_dir, "folder for <CLASS>.pgmodel (default: <model_dir>)");
     std::vector<std::string> all_only;
     all->add_option("--class", all_only, "only these classes (repeat the option)");
-    all->footer("Example: pushgrasp-learn all --engine ode --threads 2 --out-dir models/");
+    all->footer("Example: pushgrasp-learn all --engine ode --threads 2 --class SSL --class MMM --out-dir models/");
 
     std::string info_file, info_row;
     int top = 20;
@@ -489,14 +514,14 @@ int main(int argc, char** argv) {
     info->add_option("file", info_file, "model file")->required();
     info->add_option("--row", info_row, "ORI,PART: push row (ORI 0..71 or alpha:beta:gamma in degrees)");
     info->add_option("--top", top, "rows of the table to print")->check(CLI::PositiveNumber);
-    info->footer("Example: pushgrasp-learn info SSL-bullet-push.pgmodel --row 36,0");
+    info->footer("Example: pushgrasp-learn info build/data/models/SSL.pgmodel --row 36,0");
 
     std::string ca, cb;
     auto* compare = app.add_subcommand("compare", "Bullet vs ODE: per-row total variation and modal agreement");
     addCommon(compare, common, false);
     compare->add_option("a", ca, "first model file")->required();
     compare->add_option("b", cb, "second model file")->required();
-    compare->footer("Example: pushgrasp-learn compare SSL-bullet-push.pgmodel SSL-ode-push.pgmodel --json\n"
+    compare->footer("Example: pushgrasp-learn compare build/data/models/SSL.pgmodel models/SSL.pgmodel --json   # all's example: ODE\n"
                     "JSON: {\"rows\": [{ori, part, tv, modal_agree, ...}], \"modal_agreement\", \"mean_tv\"}");
 
     std::string merge_out;
@@ -506,7 +531,7 @@ int main(int argc, char** argv) {
     addCommon(merge, common, false);
     merge->add_option("--out", merge_out, "merged model file")->required();
     merge->add_option("inputs", merge_in, "shard model files")->required();
-    merge->footer("Example: pushgrasp-learn merge --out SSL.pgmodel SSL-0of2.pgmodel SSL-1of2.pgmodel");
+    merge->footer("Example: pushgrasp-learn merge --out ssl.pgmodel a.pgmodel b.pgmodel   # push --shard K/2 --out a|b.pgmodel");
 
     int bench_threads = 2, bench_trials = 0;
     bool bench_no_all = false;
@@ -536,7 +561,8 @@ int main(int argc, char** argv) {
     experience->add_option("file", exp_file, "experience file (LCM log of PUSHGRASP_ACTION_OUTCOME)")->required();
     experience->add_option("--model", exp_model, "base model file")->required();
     experience->add_option("--out", exp_out, "output model file")->required();
-    experience->footer("Example: pushgrasp-learn experience build/data/experience.lcmlog --model SSL.pgmodel --out SSL-exp.pgmodel");
+    experience->footer("Example: pushgrasp-learn experience build/data/runs/experience.lcmlog --model build/data/models/SSL.pgmodel "
+                       "--out SSL-exp.pgmodel   # tools/demo's last run");
 
     try {
       app.parse(argc, argv);
@@ -557,7 +583,7 @@ int main(int argc, char** argv) {
       if (files.empty()) {
         const pg::core::Config cfg = pg::core::loadConfig(common.config.empty() ? pg::core::defaultConfigPath() : std::filesystem::path(common.config));
         for (const auto& obj : cfg.objects) {
-          const auto f = cfg.model_dir / (pg::core::className(obj.cls) + ".pgmodel");
+          const auto f = pg::core::modelFile(cfg, obj.cls);
           if (std::filesystem::exists(f)) files.push_back(f);
         }
       }

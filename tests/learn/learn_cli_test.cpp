@@ -203,6 +203,26 @@ TEST_CASE("learn grasp writes a grasp model", "[cli]") {
   CHECK_THROWS_AS(messaging::loadPushModel(path("sss-grasp.pgmodel")), std::invalid_argument);
 }
 
+TEST_CASE("learn push and grasp write their sections of one model file, keeping the other", "[cli]") {
+  // the one rule: <model_dir>/<CLASS>.pgmodel holds both models; push and grasp each update theirs
+  const std::string f = path("sss-both.pgmodel");
+  fs::remove(f);
+  REQUIRE(run("grasp --class SSS --engine ode --trials 1 --quiet --out " + f).code == 0);
+  const auto p = run("push --class SSS --engine ode --trials 1 --quiet --json --out " + f);
+  INFO(p.err);
+  REQUIRE(p.code == 0);
+  CHECK(json::parse(p.out)["kept"] == "grasp");
+  const auto s = messaging::modelSections(f);
+  CHECK(s.push);
+  CHECK(s.grasp);
+  // a file of another object is replaced whole
+  const auto o = run("grasp --class SSL --engine ode --trials 1 --quiet --json --out " + f);
+  REQUIRE(o.code == 0);
+  CHECK(json::parse(o.out)["kept"] == "");
+  CHECK_FALSE(messaging::modelSections(f).push);
+  CHECK(messaging::loadGraspModel(f).dims().z == Approx(0.10));
+}
+
 TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
   for (const std::string args : {"push --class XYZ --trials 1", "push --trials 1", "push --class SSL --engine havok",
                                  "push --class SSL --shard 2/2", "info /nonexistent.pgmodel", "frobnicate",

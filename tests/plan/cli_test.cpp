@@ -1,4 +1,5 @@
 // Runs the pushgrasp-plan binary the way a user does and checks what it prints and returns.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -43,7 +44,7 @@ const std::string kBuiltIn = " --ubiquitous --kinematic-model ";
 
 TEST_CASE("plan solve --json prints the plan with the documented keys", "[plan][cli]") {
   const auto r = run("solve" + kBuiltIn +
-                     "--start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 4 --json");
+                     "--start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 4 --mode push --rule paper --json");
   INFO(r.err);
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -64,7 +65,7 @@ TEST_CASE("plan solve --json prints the plan with the documented keys", "[plan][
   CHECK(j["final"] == j["actions"].back()["expected"]);
   // same seed, same output (apart from the time)
   const auto again = run("solve" + kBuiltIn +
-                         "--start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 4 --json");
+                         "--start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 4 --mode push --rule paper --json");
   auto a = nlohmann::json::parse(again.out), b = j;
   a.erase("time_ms"), b.erase("time_ms");
   CHECK(a == b);
@@ -81,12 +82,41 @@ TEST_CASE("plan solve: mixed mode reports both alternatives", "[plan][cli]") {
   CHECK(j.contains("grasp_path_cost"));
 }
 
-TEST_CASE("plan solve: invalid goal exits 1 with status invalid_goal", "[plan][cli]") {
+TEST_CASE("plan solve: invalid goal or start exits 2 (bad input) with status invalid_goal/start", "[plan][cli]") {
   const auto r = run("solve" + kBuiltIn + "--start 0.1,0.1,0 --goal 0.5,0.1,0 --json");
-  CHECK(r.code == 1);
+  CHECK(r.code == 2);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["status"] == "invalid_goal");
   CHECK(j["reason"].get<std::string>().find("goal") != std::string::npos);
+  CHECK(r.err.rfind("error: --goal 0.5,0.1,0: ", 0) == 0);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  const auto s = run("solve" + kBuiltIn + "--start 0.1,-0.2,0 --goal 0.1,0.1,0");
+  CHECK(s.code == 2);
+  CHECK(s.err.rfind("error: --start 0.1,-0.2,0: ", 0) == 0);
+}
+
+TEST_CASE("plan solve: the default is mixed mode with our rule, --rule as the executor reads a task's rule",
+          "[plan][cli]") {
+  const std::string task = "--start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 2 --json";
+  const auto strip = [](const std::string& out) {
+    auto j = nlohmann::json::parse(out);
+    j.erase("time_ms");
+    return j;
+  };
+  const auto d = run("solve" + kBuiltIn + task);
+  INFO(d.err);
+  REQUIRE(d.code == 0);
+  const auto e = run("solve" + kBuiltIn + task + " --mode mixed --rule ours");
+  CHECK(strip(d.out) == strip(e.out));
+  CHECK(strip(d.out).contains("push_only_cost"));  // a mixed plan
+  // ours = planner.yaml's rule unless it is the paper's (then progress), with goal_once on
+  const auto o = run("solve" + kBuiltIn + task + " --mode mixed --rule progress --set goal_once=true");
+  CHECK(strip(d.out) == strip(o.out));
+  const auto p = run("solve" + kBuiltIn + task + " --rule paper");
+  CHECK(strip(d.out) != strip(p.out));
+  const auto bad = run("solve" + kBuiltIn + task + " --rule best");
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("best") != std::string::npos);
 }
 
 TEST_CASE("plan solve: a missing map or model is an error that names the command", "[plan][cli]") {

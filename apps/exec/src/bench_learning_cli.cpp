@@ -94,11 +94,11 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
 
   const core::ObjectSpec object = cfg.object(core::ObjectClass::SSL);
   const fs::path map_file = a.map.empty() ? cfg.map_file : fs::path(a.map);
-  if (!fs::exists(map_file)) throw std::invalid_argument("no map at " + map_file.string() + " (make it with: pushgrasp-reach build)");
+  if (!fs::exists(map_file)) throw std::invalid_argument(core::missingMapMessage(map_file));
   const reachability::ReachMap map = messaging::loadReachMap(map_file);
-  const fs::path prior_file = a.prior.empty() ? cfg.model_dir / (core::className(object.cls) + ".pgmodel") : fs::path(a.prior);
+  const fs::path prior_file = a.prior.empty() ? core::modelFile(cfg, object.cls) : fs::path(a.prior);
   if (!fs::exists(prior_file))
-    throw std::invalid_argument("no prior model at " + prior_file.string() + " (make it with: pushgrasp-learn all --class SSL)");
+    throw std::invalid_argument("prior: " + core::missingModelMessage(prior_file, object.cls));
   const learning::PushModel prior = messaging::loadPushModel(prior_file);
   learning::checkModelObject(prior, object.dims, "--prior " + prior_file.string());
   std::optional<learning::GraspModel> prior_grasp;

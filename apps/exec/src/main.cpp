@@ -111,13 +111,12 @@ LocalModels loadLocal(const core::Config& cfg, const std::string& map_file, cons
                       core::ObjectClass cls) {
   LocalModels m;
   const fs::path mp = map_file.empty() ? cfg.map_file : fs::path(map_file);
-  if (!fs::exists(mp)) throw std::invalid_argument("no map at " + mp.string() + " (make it with: pushgrasp-reach build)");
+  if (!fs::exists(mp)) throw std::invalid_argument(core::missingMapMessage(mp));
   m.map = messaging::loadReachMap(mp);
   if (const std::string bad = reachability::gridMismatch(m.map, cfg.table); !bad.empty())
     throw std::invalid_argument(mp.string() + ": " + bad);
-  const fs::path mf = model_file.empty() ? cfg.model_dir / (core::className(cls) + ".pgmodel") : fs::path(model_file);
-  if (!fs::exists(mf))
-    throw std::invalid_argument("no model at " + mf.string() + " (make it with: pushgrasp-learn all)");
+  const fs::path mf = model_file.empty() ? core::modelFile(cfg, cls) : fs::path(model_file);
+  if (!fs::exists(mf)) throw std::invalid_argument(core::missingModelMessage(mf, cls));
   m.push.emplace(cls, messaging::loadPushModel(mf));
   try {
     m.grasp.emplace(cls, messaging::loadGraspModel(mf));
@@ -131,7 +130,7 @@ LocalModels loadLocal(const core::Config& cfg, const std::string& map_file, cons
 LocalModels loadAllLocal(const core::Config& cfg) {
   LocalModels m;
   for (const core::ObjectSpec& o : cfg.objects) {
-    if (!fs::exists(cfg.model_dir / (core::className(o.cls) + ".pgmodel"))) continue;
+    if (!fs::exists(core::modelFile(cfg, o.cls))) continue;
     LocalModels one = loadLocal(cfg, cfg.map_file.string(), "", o.cls);
     if (m.push.empty()) m.map = std::move(one.map);
     m.push.insert(one.push.begin(), one.push.end());

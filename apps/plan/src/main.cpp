@@ -66,13 +66,18 @@ int main(int argc, char** argv) {
     // solve
     auto* solve = cli.add_subcommand("solve", "plan one task and print the plan");
     app::Sources ss;
-    std::string sdims, start, goal, mode = "push", out;
+    std::string sdims, start, goal, mode = "mixed", rule = "ours", out;
     std::uint64_t seed = 0;
     bool json = false;
     addSources(solve, ss, sdims);
     solve->add_option("--start", start, "start pose X,Y,ORI")->required();
     solve->add_option("--goal", goal, "goal pose X,Y,ORI")->required();
-    solve->add_option("--mode", mode, "push | grasp | mixed")->default_str("push");
+    solve->add_option("--mode", mode, "push | grasp | mixed (--mode push --rule paper: the paper's planner)")
+        ->default_str("mixed");
+    solve->add_option("--rule", rule, "action rule, as a task names it for the executor: ours (the rule of "
+                                      "planner.yaml when it is not the paper's, else progress, with goal_once), "
+                                      "paper, progress or probability")
+        ->default_str("ours");
     solve->add_option("--seed", seed, "random seed (same seed, same plan)")->check(core::seedProblem)->default_str("0");
     solve->add_option("--out", out, "write the plan as an LCM log file (.pgplan)");
     solve->add_flag("--json", json, "print the plan as JSON");
@@ -141,7 +146,8 @@ int main(int argc, char** argv) {
 
     if (solve->parsed()) {
       finishSources(ss, sdims);
-      const auto res = app::loadResources(ss);
+      auto res = app::loadResources(ss);
+      res.params = planning::withRuleName(res.params, rule);  // --rule means what a task's rule means
       planning::PlanRequest req;
       req.start = core::parsePose(start);
       req.goal = core::parsePose(goal);
@@ -151,6 +157,12 @@ int main(int argc, char** argv) {
       if (!out.empty()) app::savePlanFile(out, plan);
       if (json) std::cout << app::planJson(plan).dump(2) << "\n";
       else std::cout << app::planText(plan);
+      if (plan.status == planning::PlanStatus::InvalidStart || plan.status == planning::PlanStatus::InvalidGoal) {
+        std::cout.flush();
+        std::cerr << "error: --" << (plan.status == planning::PlanStatus::InvalidStart ? "start" : "goal") << " "
+                  << (plan.status == planning::PlanStatus::InvalidStart ? start : goal) << ": " << plan.reason << "\n";
+        return 2;  // bad input, as every pushgrasp command
+      }
       return plan.status == planning::PlanStatus::Solved ? 0 : 1;
     }
     if (policy->cmd->parsed()) return policy->run();
@@ -162,7 +174,7 @@ int main(int argc, char** argv) {
       std::vector<std::filesystem::path> models(serve_models.begin(), serve_models.end());
       if (models.empty())
         for (const auto& obj : cfg.objects) {
-          const auto f = cfg.model_dir / (core::className(obj.cls) + ".pgmodel");
+          const auto f = core::modelFile(cfg, obj.cls);
           if (std::filesystem::exists(f)) models.push_back(f);
         }
       return plan::servePlans(cfg, params, obstacles, serve_map.empty() ? cfg.map_file : std::filesystem::path(serve_map),

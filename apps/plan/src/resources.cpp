@@ -23,8 +23,7 @@ namespace {
 
 reachability::ReachMap loadMapFile(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file))
-    throw std::invalid_argument("no map at " + file.string() +
-                                " (make it with: pushgrasp-reach build)");
+    throw std::invalid_argument(core::missingMapMessage(file));
 #ifdef PUSHGRASP_HAVE_MESSAGING
   return messaging::loadReachMap(file);
 #else
@@ -34,8 +33,7 @@ reachability::ReachMap loadMapFile(const std::filesystem::path& file) {
 
 learning::PushModel loadPushModelFile(const std::filesystem::path& file, const std::string& cls) {
   if (!std::filesystem::exists(file))
-    throw std::invalid_argument("no model at " + file.string() +
-                                " (make it with: pushgrasp-learn push --class " + cls + ")");
+    throw std::invalid_argument(core::missingModelMessage(file, core::classFromName(cls)));
 #ifdef PUSHGRASP_HAVE_MESSAGING
   return messaging::loadPushModel(file);
 #else
@@ -120,7 +118,7 @@ Resources loadResources(const Sources& s) {
     r.model_name = "kinematic";
   } else {
     const std::filesystem::path file =
-        s.model.empty() ? r.config.model_dir / (cls + ".pgmodel") : std::filesystem::path(s.model);
+        s.model.empty() ? core::modelFile(r.config, core::classFromName(cls)) : std::filesystem::path(s.model);
     r.push = std::make_shared<learning::PushModel>(loadPushModelFile(file, cls));
     // no grasp section: no grasp model (grasp and mixed modes say so), as the service has none
     if (auto g = loadGraspModelFile(file)) r.grasp = std::make_shared<learning::GraspModel>(std::move(*g));

@@ -69,7 +69,7 @@ int servePlans(const core::Config& config, const planning::PlannerParams& params
   // files first (LCM has no latched topics), updates over LCM later replace them
   if (!map_file.empty()) {
     if (!fs::exists(map_file))
-      throw std::invalid_argument("no map at " + map_file.string() + " (make it with: pushgrasp-reach build)");
+      throw std::invalid_argument(core::missingMapMessage(map_file));
     reachability::ReachMap map = messaging::loadReachMap(map_file);
     try {
       service.setMap(std::move(map));

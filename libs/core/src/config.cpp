@@ -472,4 +472,22 @@ Config loadConfig(const std::filesystem::path& file) {
   return c;
 }
 
+std::filesystem::path modelFile(const Config& cfg, ObjectClass cls) {
+  return cfg.model_dir / (className(cls) + ".pgmodel");
+}
+
+std::string missingModelMessage(const std::filesystem::path& file, ObjectClass cls) {
+  const std::string c = className(cls);
+  if (file.filename() == c + ".pgmodel") {
+    const std::string dir = file.parent_path().empty() ? "." : file.parent_path().string();
+    return "no model at " + file.string() + " (make it with: pushgrasp-learn all --class " + c + " --out-dir " + dir + ")";
+  }
+  return "no model at " + file.string() + " (make it with: pushgrasp-learn push --class " + c + " --out " +
+         file.string() + " && pushgrasp-learn grasp --class " + c + " --out " + file.string() + ")";
+}
+
+std::string missingMapMessage(const std::filesystem::path& file) {
+  return "no map at " + file.string() + " (make it with: pushgrasp-reach build --out " + file.string() + ")";
+}
+
 }  // namespace pushgrasp::core

@@ -131,4 +131,12 @@ TableConfig loadTableConfig(const ConfigReader& r);
 /// one object per class. Throws std::invalid_argument.
 std::vector<ObjectSpec> loadObjects(const ConfigReader& r, double D);
 
+/// The one rule for model files: <model_dir>/<CLASS>.pgmodel holds the push and the grasp model
+/// of one object class (what pushgrasp-plan, -exec and -learn serve load by default).
+std::filesystem::path modelFile(const Config& cfg, ObjectClass cls);
+/// "no model at FILE (make it with: ...)", the command writing exactly FILE with both sections.
+std::string missingModelMessage(const std::filesystem::path& file, ObjectClass cls);
+/// "no map at FILE (make it with: pushgrasp-reach build --out FILE)".
+std::string missingMapMessage(const std::filesystem::path& file);
+
 }  // namespace pushgrasp::core
