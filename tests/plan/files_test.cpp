@@ -28,7 +28,7 @@ TEST_CASE("plan solve with --map, --model and --out files", "[plan][cli]") {
   const std::string cmd = std::string(PUSHGRASP_BIN_DIR) + "/pushgrasp-plan solve --map " +
                           (dir / "half.pgmap").string() + " --model " +
                           (dir / "SSL.pgmodel").string() +
-                          " --start 0.20,0.10,38 --goal 0.10,0.20,24 --seed 2 --json --out " +
+                          " --start 0.20,0.10,38 --goal 0.10,0.20,24 --mode push --rule paper --seed 2 --json --out " +
                           plan_file + " >" + out;
   const int status = std::system(cmd.c_str());
   REQUIRE(WIFEXITED(status));
