@@ -489,10 +489,11 @@ Policy solvePolicy(const Planner& planner, const core::ObjectPose& goal, PlanMod
 // ---------------------------------------------------------------------------------------------
 // following the policy
 
-std::vector<PlanAction> policyActions(const Planner& planner, const Policy& policy, const core::ObjectPose& at) {
+namespace {
+
+// the action of lattice state `s` executed from `at` (empty when it cannot be taken there)
+std::vector<PlanAction> stateActions(const Planner& planner, const Policy& policy, int s, const core::ObjectPose& at) {
   std::vector<PlanAction> out;
-  const int s = policy.nearest(at);
-  if (s < 0 || planner.distance(at, policy.goal) <= policy.goal_threshold_m) return out;
   const PolicyAction& a = policy.action[static_cast<std::size_t>(s)];
   const Problem& pb = planner.problem();
   const int parts = pb.push_model->parts();
@@ -525,6 +526,31 @@ std::vector<PlanAction> policyActions(const Planner& planner, const Policy& poli
     out.push_back(planner.placeAction(*g, at, place));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<PlanAction> policyActions(const Planner& planner, const Policy& policy, const core::ObjectPose& at) {
+  const int s = policy.nearest(at);
+  if (s < 0 || planner.distance(at, policy.goal) <= policy.goal_threshold_m) return {};
+  // the nearest lattice state first, then the other corners of the lattice square around `at`
+  // (same orientation) by value: an observed pose between lattice points may take a neighbour's
+  // action where the nearest one's cannot be taken or its value is 0
+  std::vector<int> order{s};
+  const int i0 = static_cast<int>(std::floor(at.x / policy.cell_m)), j0 = static_cast<int>(std::floor(at.y / policy.cell_m));
+  for (int j = j0; j <= j0 + 1; ++j)
+    for (int i = i0; i <= i0 + 1; ++i)
+      if (i >= 0 && i < policy.nx && j >= 0 && j < policy.ny && policy.index(i, j, at.ori) != s)
+        order.push_back(policy.index(i, j, at.ori));
+  std::stable_sort(order.begin() + 1, order.end(), [&](int a, int b) {
+    return policy.value[static_cast<std::size_t>(a)] > policy.value[static_cast<std::size_t>(b)];
+  });
+  for (const int c : order) {
+    if (!(policy.value[static_cast<std::size_t>(c)] > 0.0f)) continue;
+    std::vector<PlanAction> out = stateActions(planner, policy, c, at);
+    if (!out.empty()) return out;
+  }
+  return {};
 }
 
 Plan greedyPlan(const Planner& planner, const Policy& policy, const core::ObjectPose& start, int max_actions) {

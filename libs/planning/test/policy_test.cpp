@@ -286,6 +286,32 @@ TEST_CASE("policy: the same for any number of threads", "[planning][policy]") {
   }
 }
 
+TEST_CASE("policy: an observed pose between lattice points takes a neighbour's action", "[planning][policy]") {
+  const auto t = lane();
+  const auto pm = forwardBack(kCube, 8, 2);
+  const auto map = everywhere(t);
+  Planner planner(problem(t, pm, map), {});
+  const ObjectPose goal{0.15, 0.015, 0};
+  const Policy pol = planning::solvePolicy(planner, goal, PlanMode::Push, params(0.015));
+  // y = 7 mm: the nearest lattice lane (y = 0) overhangs the long edge, value 0; the lane above
+  // (y = 1.5 cm) has the gambler's ruin value and its push towards the goal
+  const ObjectPose between{0.045, 0.007, 0};
+  REQUIRE(pol.valueAt(between) == 0.0);
+  const auto acts = planning::policyActions(planner, pol, between);
+  REQUIRE(acts.size() == 1);
+  CHECK(acts[0].kind == planning::ActionKind::Push);
+  CHECK(acts[0].before == between);
+  CHECK(core::objectParts(kCube)[static_cast<std::size_t>(acts[0].part)].facet == core::Axis::XNeg);
+  // on a lattice point the nearest state's own action, as before
+  const auto on = planning::policyActions(planner, pol, {0.045, 0.015, 0});
+  REQUIRE(on.size() == 1);
+  CHECK(on[0].part == pol.action[static_cast<std::size_t>(pol.index(3, 1, 0))].part);
+  // y = 0 lies on the edge lane, whose square still has the lane above as a corner
+  CHECK(planning::policyActions(planner, pol, {0.045, 0.0, 0}).size() == 1);
+  // off the table: no action
+  CHECK(planning::policyActions(planner, pol, {-0.02, 0.015, 0}).empty());
+}
+
 TEST_CASE("policy: bad input is refused", "[planning][policy]") {
   const core::TableConfig t;
   const auto pm = learning::kinematicPushModel(kSsl, 0.03);

@@ -124,8 +124,10 @@ Policy solvePolicy(const Planner& planner, const core::ObjectPose& goal, PlanMod
 
 /// The action the policy takes at an observed pose (its nearest lattice state), as a plan
 /// action executed from `at`: a push (roll: the first the map allows at `at`, else at the lattice
-/// pose; expected: the most likely outcome) or a grasp followed by its place. Empty when the
-/// policy has no action there (value 0, off the table) or the goal region is reached.
+/// pose; expected: the most likely outcome) or a grasp followed by its place. When the nearest
+/// state's action cannot be taken at `at` or its value is 0, the action of another corner of the
+/// lattice square around `at` (same orientation, highest value first). Empty when none of them
+/// has one (value 0, off the table) or the goal region is reached.
 std::vector<PlanAction> policyActions(const Planner& planner, const Policy& policy, const core::ObjectPose& at);
 
 /// The greedy plan from `start`: the policy's actions followed through their most likely
