@@ -160,6 +160,20 @@ TEST_CASE("plan bench --json has one row per case, planner, rule and map", "[pla
     CHECK(row["runs"] == 5);
     CHECK(row["time_ms"].contains("median"));
     CHECK(row["targets"].contains("median"));
+    if (row["planner"] == "pushgrasp") {
+      // the optimal policy's probability beside the plans': no plan is likelier than the optimum
+      // (the kinematic model has no prior mass on unobserved outcomes)
+      REQUIRE(row.contains("optimum"));
+      CHECK(row["optimum"].get<double>() > 0);
+      CHECK(row["optimum"].get<double>() <= 1);
+      REQUIRE(row.contains("probability_over_optimum"));
+      if (!row["probability_over_optimum"].is_null()) {
+        CHECK(row["probability_over_optimum"].get<double>() > 0);
+        CHECK(row["probability_over_optimum"].get<double>() <= 1 + 1e-6);
+      }
+    } else {
+      CHECK_FALSE(row.contains("optimum"));
+    }
   }
   CHECK(rows == 6);  // 2 cases x (paper, ours, OMPL)
 }

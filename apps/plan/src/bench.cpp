@@ -1,6 +1,7 @@
 #include "bench.hpp"
 
 #include "pushgrasp/core/util.hpp"
+#include "pushgrasp/planning/policy.hpp"
 
 #ifdef PUSHGRASP_HAVE_OMPL
 #include "ompl_baseline.hpp"
@@ -94,7 +95,10 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
     planning::PlanningService service = res.service();
     const core::ObjectClass cls = res.push->objectClass();
     for (const auto& cs : cases) {
-      for (const planning::PlanMode mode : o.modes)
+      for (const planning::PlanMode mode : o.modes) {
+        planning::PolicyParams pp = planning::loadPolicyParams(core::ConfigReader::load(res.config.planner_file));
+        pp.unobserved = planning::UnobservedOutcomes::Loss;
+        const double optimum = planning::solvePolicy(service.planner(cls), cs.goal, mode, pp).valueAt(cs.start);
         for (const std::string rule : {"paper", "ours"}) {
           // "paper": algorithm 5 as published, each node may be extended to the goal repeatedly;
           // "ours": the config's rule when it is not the paper's (else progress), goal_once on
@@ -114,7 +118,15 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
             progress.advance();
           }
           results.push_back(summarize(cs.name, "pushgrasp", planning::modeName(mode), rule, map, runs));
+          // the optimum under the same model beside the plans' probability (unobserved outcomes
+          // read as `loss`: posterior means, the way a plan's probability counts its actions)
+          nlohmann::json& row = results.back();
+          row["optimum"] = optimum;
+          const nlohmann::json& med = row["success_probability"]["median"];
+          row["probability_over_optimum"] = optimum > 0 && !med.is_null() ? nlohmann::json(med.get<double>() / optimum)
+                                                                          : nlohmann::json(nullptr);
         }
+      }
 #ifdef PUSHGRASP_HAVE_OMPL
       if (o.ompl && push_mode) {
         const planning::Planner& planner = service.planner(cls);
@@ -197,6 +209,11 @@ std::string benchTable(const nlohmann::json& j) {
       }
     row("plan success prob. median", -1,
         [](const nlohmann::json& r) { return r["success_probability"]["median"]; });
+    row("optimum (policy, loss)", -1,
+        [](const nlohmann::json& r) { return r.contains("optimum") ? r["optimum"] : nlohmann::json(nullptr); });
+    row("plan prob. / optimum", -1, [](const nlohmann::json& r) {
+      return r.contains("probability_over_optimum") ? r["probability_over_optimum"] : nlohmann::json(nullptr);
+    });
     row("time ms median", -1, [](const nlohmann::json& r) { return r["time_ms"]["median"]; });
     row("time ms max", -1, [](const nlohmann::json& r) { return r["time_ms"]["max"]; });
   }

@@ -23,7 +23,11 @@ struct BenchOptions {
 
 /// Runs the benchmark through planning::PlanningService (requests as serve answers them), per
 /// map, case, mode and rule; `icub` uses `icub` resources' map, `ubiquitous` the ubiquitous map
-/// over the same table. Returns {"results": [...]}, one row per case, planner, mode, rule, map.
+/// over the same table. Returns {"results": [...]}, one row per case, planner, mode, rule, map;
+/// our planner's rows also carry `optimum` (the optimal policy's success probability from the
+/// case's start, libs/planning policy.hpp, unobserved outcomes read as `loss`) and
+/// `probability_over_optimum` (the median plan success probability over it; null when the
+/// optimum is 0 or no plan succeeded).
 nlohmann::json runBench(const Resources& icub, const Resources& ubiquitous,
                         const BenchOptions& options);
 /// The table: each row of table IV, with the paper's numbers beside ours.
