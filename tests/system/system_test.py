@@ -208,29 +208,11 @@ def case_learning(s):
     s.exec()
     s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
 
-    def ask(rid):
-        req = pushgrasp.plan_request_t()
-        req.request_id = rid
-        req.seed = 5
-        req.object = task_msg(0, (0, 0, 0), (0, 0, 0)).object
-        req.start.x, req.start.y, req.start.ori = 0.15, 0.15, 0
-        req.goal.x, req.goal.y, req.goal.ori = 0.09, 0.15, 0
-        req.mode, req.rule = "push", "paper"
-        plans = []
-        for _ in range(3):
-            s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
-            plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 5,
-                              until=lambda g: any(p.request_id == rid for p in g))
-            plans = [p for p in plans if p.request_id == rid]
-            if plans:
-                return plans[0]
-        raise AssertionError(f"no plan for request {rid}")
-
-    before = ask(900001).model_trials
+    before = plan_trials(s, 900001)
     end, _ = run_task(s, task_msg(12, (0.20, 0.10, 38), (0.10, 0.20, 60)))
     check(end.actions_done >= 1, "no action executed")
     time.sleep(1.0)
-    after = ask(900002).model_trials
+    after = plan_trials(s, 900002)
     check(after >= before + end.actions_done - 0.5,
           f"planner model trials {before} -> {after} after {end.actions_done} executed actions")
     check(os.path.exists(os.path.join(s.dir, "models", "SSL.pgmodel")), "learner did not save its model")
