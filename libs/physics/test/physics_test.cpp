@@ -59,6 +59,18 @@ TEST_CASE("learner.yaml loads and rejects bad values", "[physics]") {
   CHECK(f.learner.engine_settings.bullet_margin_m < 0.003);
   CHECK_THROWS_AS(physics::parseLearnerConfig("learner:\n  push:\n    speed_m_s: -1\n", "bad.yaml"), std::invalid_argument);
   CHECK_THROWS_AS(physics::parseLearnerConfig("learner:\n  engine: havok\n", "bad.yaml"), std::invalid_argument);
+  // no physical setting is unbounded: a huge speed or settle time would run a trial for ever
+  for (const char* bad : {"learner:\n  push:\n    speed_m_s: 1.0e300\n", "learner:\n  push:\n    settle_max_s: 3.2e7\n",
+                          "learner:\n  grasp:\n    close_s: 1.0e9\n", "learner:\n  engines:\n    table_half_extent_m: 1.0e6\n"}) {
+    try {
+      physics::parseLearnerConfig(bad, "big.yaml");
+      FAIL("accepted: " << bad);
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find("big.yaml") != std::string::npos);
+      CHECK(std::string(e.what()).find("learner.") != std::string::npos);
+    }
+  }
+  CHECK(physics::parseLearnerConfig("learner:\n  push:\n    speed_m_s: 0.5\n", "ok.yaml").push.speed_m_s == 0.5);
   CHECK_THROWS_AS(physics::engineFromName("havok"), std::invalid_argument);
 }
 
