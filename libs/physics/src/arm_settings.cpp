@@ -84,6 +84,7 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     num(k, "noise_position_m", s.noise_position_m, 0, 0.1);
     if (k.has("noise_yaw_deg")) s.noise_yaw_rad = k.number("noise_yaw_deg", 0, 90) * M_PI / 180.0;
   }
+  top.checkAllRead();  // a key no loader read is refused with its path
   return c;
 }
 

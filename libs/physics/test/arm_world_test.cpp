@@ -141,6 +141,11 @@ TEST_CASE("sim.yaml loads, and its bad values are refused naming the key", "[phy
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {min_width_m: 0.2}}", "s.yaml", {}),
                     Catch::Contains("min_width_m"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("other: 1", "s.yaml", {}), Catch::Contains("sim"));
+  // a typo anywhere is refused with its path, as in the other config files
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {drive: {kpp: 0.5}}", "s.yaml", {}),
+                    Catch::Contains("sim.drive.kpp: unknown key"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {state_rate_hz: 100, camra: {rate_hz: 30}}", "s.yaml", {}),
+                    Catch::Contains("sim.camra"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {pads_replace_fingers: maybe}}", "s.yaml", {}),
                     Catch::Contains("sim.gripper.pads_replace_fingers"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {settle_limit_s: -1}", "s.yaml", {}), Catch::Contains("sim.settle_limit_s"));
