@@ -15,10 +15,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <map>
-#include <mutex>
-#include <thread>
 
 namespace pushgrasp::learn {
 namespace fs = std::filesystem;
@@ -30,57 +27,6 @@ struct ClassModel {
   learning::PushModel push;
   std::optional<learning::GraspModel> grasp;
   bool dirty = false;  // learned since it was last saved and published
-};
-
-/// Writes models on its own thread: the latest snapshot of each file wins, the bus loop never
-/// waits for a disk. A failed save is logged; the next snapshot tries again.
-class Saver {
- public:
-  Saver() : thread_([this] { run(); }) {}
-  ~Saver() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_one();
-    thread_.join();  // writes what is pending first
-  }
-  void save(const fs::path& file, const learning::PushModel& push, const std::optional<learning::GraspModel>& grasp) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      pending_[file] = Snapshot{push, grasp};
-    }
-    wake_.notify_one();
-  }
-
- private:
-  struct Snapshot {
-    learning::PushModel push;
-    std::optional<learning::GraspModel> grasp;
-  };
-  void run() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (true) {
-      wake_.wait(lock, [this] { return stop_ || !pending_.empty(); });
-      if (pending_.empty() && stop_) return;
-      std::map<fs::path, Snapshot> todo;
-      todo.swap(pending_);
-      lock.unlock();
-      for (const auto& [file, snap] : todo) {
-        try {
-          messaging::saveModels(file, &snap.push, snap.grasp ? &*snap.grasp : nullptr);
-        } catch (const std::exception& e) {
-          spdlog::warn("cannot save the learned model: {}", e.what());
-        }
-      }
-      lock.lock();
-    }
-  }
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::map<fs::path, Snapshot> pending_;
-  bool stop_ = false;
-  std::thread thread_;
 };
 
 }  // namespace
@@ -124,10 +70,10 @@ int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, co
                  m.kind == 0 ? "push" : "grasp", m.part, m.ori, cm.push.trials(m.ori, m.part));
   });
   // Saving (fsync) takes tens of milliseconds and a simulated robot sends an outcome every few,
-  // among plans and models on the same socket: the loop keeps reading (a socket buffer that fills
-  // drops messages), learns every outcome as it comes, and at most every 0.2 s publishes each
-  // changed model and hands it to the saver thread.
-  Saver saver;
+  // among plans and models on the same socket: every outcome is learned as it comes, and at most
+  // every 0.2 s each changed model is saved and then published (saving after each outcome kept
+  // the socket unread long enough to drop outcomes). A model that cannot be saved is not
+  // published; it stays changed and the next flush tries again.
   auto last_flush = std::chrono::steady_clock::now();
   const auto flush = [&](bool now) {
     const auto t = std::chrono::steady_clock::now();
@@ -136,7 +82,12 @@ int serveModels(const std::vector<fs::path>& models, const fs::path& out_dir, co
     for (auto& [cls, cm] : by_class) {
       if (!cm.dirty) continue;
       cm.push.provenance.created_utime = messaging::nowUtime();
-      saver.save(cm.out, cm.push, cm.grasp);
+      try {
+        messaging::saveModels(cm.out, &cm.push, cm.grasp ? &*cm.grasp : nullptr);
+      } catch (const std::exception& e) {
+        spdlog::warn("cannot save the learned model, not published: {}", e.what());
+        continue;
+      }
       publish(cm);
       cm.dirty = false;
     }

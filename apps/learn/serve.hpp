@@ -18,9 +18,9 @@ void applyOutcome(learning::PushModel& push, learning::GraspModel* grasp, const 
                   const learning::ExperienceSettings& settings = {});
 
 /// `pushgrasp-learn serve`: loads the models, applies every PUSHGRASP_ACTION_OUTCOME as it comes,
-/// and at most every 0.2 s publishes each changed model on PUSHGRASP_MODEL and saves it atomically
-/// (to out_dir/<file name>, or in place) on a thread of its own, so that the bus is read without
-/// pause; on SIGINT/SIGTERM the last state is published and saved before it exits.
+/// and at most every 0.2 s saves each changed model atomically (to out_dir/<file name>, or in place)
+/// and then publishes it on PUSHGRASP_MODEL (a model that cannot be saved is not published); on
+/// SIGINT/SIGTERM the last state is saved and published before it exits.
 int serveModels(const std::vector<std::filesystem::path>& models, const std::filesystem::path& out_dir,
                 const std::string& lcm_url, const learning::ExperienceSettings& settings = {});
 

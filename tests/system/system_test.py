@@ -2,8 +2,8 @@
 """Integration tests of the whole system: real processes over real LCM (udpm, ttl=0, a private
 port per test), driven from Python with the generated types and PyPI's lcm.
 
-  system_test.py CASE          CASE: task, learning, experience, replay, kill, garbage, silent, client,
-                               objects, watch, policy
+  system_test.py CASE          CASE: task, learning, experience, unsaved, replay, kill, garbage, silent,
+                               client, objects, watch, policy
 
 Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
 Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
@@ -289,6 +289,29 @@ def case_experience(s):
     planned_after = plan_trials(s, 900012)
     check(abs(planned_after - planned_before - weight * len(pushes)) < 1e-6,
           f"the planner's model: {planned_before} -> {planned_after} trials after {len(pushes)} pushes of weight {weight}")
+
+
+def case_unsaved(s):
+    """A learned model that cannot be saved is not published: the planner keeps the model it had
+    and the learner says why (its model file is a folder here)."""
+    os.makedirs(os.path.join(s.dir, "models", "SSL.pgmodel"))
+    s.plan()
+    s.learn()
+    s.exec()
+    s.wait_beats("pushgrasp-plan", "pushgrasp-exec", "pushgrasp-learn")
+    before = plan_trials(s, 900021)
+    models = []
+    s.lc.subscribe("PUSHGRASP_MODEL", lambda c, d: models.append(d))
+    t = task_msg(40, (0.15, 0.20, 0), (0.15, 0.09, 0))
+    t.mode, t.rule = "push", "ours"
+    end, _ = run_task(s, t)
+    check(end.actions_done >= 1, "no action executed")
+    deadline = time.time() + 3
+    while time.time() < deadline:
+        s.handle(0.1)
+    check(not models, f"{len(models)} models published that could not be saved")
+    check(plan_trials(s, 900022) == before, "the planner's model changed")
+    check("cannot save the learned model, not published" in s.log("learn"), "the learner did not say why")
 
 
 def plan_trials(s, rid):
