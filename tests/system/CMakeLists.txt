@@ -35,6 +35,12 @@ set_tests_properties(exec_policy PROPERTIES
   FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600
   ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
 
+# pushgrasp-exec run --experience FILE: whole events appended, a cut-short tail cut, bad targets refused
+add_test(NAME exec_experience COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_experience_test.py)
+set_tests_properties(exec_experience PROPERTIES
+  FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
+
 # bench --shard K/N + merge: the merged result equals one run
 add_test(NAME exec_bench_shard COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_bench_shard_test.py)
 set_tests_properties(exec_bench_shard PROPERTIES

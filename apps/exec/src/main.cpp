@@ -16,13 +16,13 @@
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 #include "pushgrasp/messaging/files.hpp"
+#include "pushgrasp/messaging/log_file.hpp"
 #include "pushgrasp/messaging/task_claims.hpp"
 #include "pushgrasp/planning/params.hpp"
 #include "pushgrasp/planning/policy.hpp"
 #include "pushgrasp/task_t.hpp"
 
 #include <CLI/CLI.hpp>
-#include <lcm/eventlog.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -41,35 +41,30 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Append-only experience file: an LCM log of PUSHGRASP_ACTION_OUTCOME events, flushed per
-/// outcome so nothing is lost when a process dies (pushgrasp-learn experience reads it).
+/// Append-only experience file: an LCM log of PUSHGRASP_ACTION_OUTCOME events, one whole event
+/// per outcome (messaging::LogAppender), so nothing is lost or half-written when a process dies
+/// (pushgrasp-learn experience reads it). A write that fails is logged and the run goes on.
 class ExperienceLog {
  public:
   explicit ExperienceLog(const fs::path& file) {
-    if (file.empty()) return;
-    if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
-    log_ = lcm_eventlog_create(file.c_str(), "a");
-    if (!log_) throw std::invalid_argument("cannot append to the experience file " + file.string());
-  }
-  ~ExperienceLog() {
-    if (log_) lcm_eventlog_destroy(log_);
+    if (!file.empty()) log_ = std::make_unique<messaging::LogAppender>(file);
   }
   void write(const pushgrasp::action_outcome_t& m) {
     if (!log_) return;
-    std::string bytes(static_cast<std::size_t>(m.getEncodedSize()), '\0');
-    m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-    lcm_eventlog_event_t ev{};
+    messaging::LogEvent ev;
     ev.timestamp = m.utime;
-    ev.channel = const_cast<char*>(messaging::kChannelActionOutcome);
-    ev.channellen = static_cast<int32_t>(std::strlen(messaging::kChannelActionOutcome));
-    ev.datalen = static_cast<int32_t>(bytes.size());
-    ev.data = bytes.data();
-    lcm_eventlog_write_event(log_, &ev);
-    std::fflush(log_->f);
+    ev.channel = messaging::kChannelActionOutcome;
+    ev.data.assign(static_cast<std::size_t>(m.getEncodedSize()), '\0');
+    m.encode(ev.data.data(), 0, static_cast<int>(ev.data.size()));
+    try {
+      log_->append(std::move(ev));
+    } catch (const std::exception& e) {
+      spdlog::warn("experience not recorded: {}", e.what());
+    }
   }
 
  private:
-  lcm_eventlog_t* log_ = nullptr;
+  std::unique_ptr<messaging::LogAppender> log_;
 };
 
 struct Common {

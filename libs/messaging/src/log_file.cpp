@@ -1,7 +1,14 @@
 // LCM event logs without liblcm: every length checked against the file before it is used.
 #include "pushgrasp/messaging/log_file.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace pushgrasp::messaging {
@@ -119,6 +126,99 @@ LogReader::Next LogReader::next(LogEvent& ev, bool resync) {
     pos_ = to;
   }
   return Next::End;
+}
+
+namespace {
+
+// holds an exclusive flock for its scope
+class FileLock {
+ public:
+  explicit FileLock(int fd) : fd_(fd) {
+    while (::flock(fd_, LOCK_EX) != 0 && errno == EINTR) {
+    }
+  }
+  ~FileLock() { ::flock(fd_, LOCK_UN); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+std::uint64_t sizeOf(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return 0;
+  return static_cast<std::uint64_t>(st.st_size);
+}
+
+}  // namespace
+
+LogAppender::LogAppender(const std::filesystem::path& file) : path_(file) {
+  const auto refuse = [&](const std::string& why) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    throw std::invalid_argument("cannot append to " + file.string() + ": " + why);
+  };
+  if (file.empty()) refuse("no file name");
+  struct stat st {};
+  if (::lstat(file.c_str(), &st) == 0) {
+    if (S_ISLNK(st.st_mode)) refuse("is a symbolic link");
+    if (S_ISDIR(st.st_mode)) refuse("is a folder");
+    if (!S_ISREG(st.st_mode)) refuse("not a regular file (a device, FIFO or socket)");
+  }
+  std::error_code ec;
+  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path(), ec);
+  // O_NONBLOCK: a FIFO planted between the check and the open must not block the process
+  fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK, 0644);
+  if (fd_ < 0) refuse(std::strerror(errno));
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) refuse("not a regular file (a device, FIFO or socket)");
+  ::fcntl(fd_, F_SETFL, O_APPEND);  // blocking writes from here on
+
+  const FileLock lock(fd_);
+  const std::uint64_t size = sizeOf(fd_);
+  if (size == 0) return;
+  LogReader reader(file, UINT64_MAX);
+  LogEvent ev;
+  std::uint64_t whole_end = 0;
+  while (reader.next(ev) == LogReader::Next::Event) whole_end = reader.position();
+  if (reader.events() == 0) refuse("not an LCM log (no whole event in its " + std::to_string(size) + " bytes)");
+  events_at_open_ = reader.events();
+  next_eventnum_ = reader.events();
+  if (reader.truncated() && whole_end < size) {
+    if (::ftruncate(fd_, static_cast<off_t>(whole_end)) != 0) refuse(std::string("cutting its cut-short tail: ") + std::strerror(errno));
+    tail_removed_ = size - whole_end;
+  }
+}
+
+LogAppender::~LogAppender() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void LogAppender::append(LogEvent ev) {
+  ev.eventnum = next_eventnum_;
+  const std::string bytes = encodeLogEvent(ev);
+  const FileLock lock(fd_);
+  const std::uint64_t before = sizeOf(fd_);
+  std::size_t done = 0;
+  int err = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      err = n < 0 ? errno : ENOSPC;
+      break;
+    }
+  }
+  if (err != 0) {
+    // never leave half an event: cut back to the whole events before this one
+    const int cut = ::ftruncate(fd_, static_cast<off_t>(before));
+    throw std::runtime_error("cannot append to " + path_.string() + ": " + std::strerror(err) +
+                             (cut == 0 ? " (the event was not written)" : " (and the partial event could not be cut off)"));
+  }
+  ++next_eventnum_;
 }
 
 }  // namespace pushgrasp::messaging

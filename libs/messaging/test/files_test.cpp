@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace pushgrasp;
@@ -313,4 +314,119 @@ TEST_CASE("a map is not written over a FIFO or device; a failed write keeps the 
     ++files;
   }
   CHECK(files == 2);  // fifo and good: no temporary left
+}
+
+namespace {
+
+messaging::LogEvent outcomeEvent(int i) {
+  messaging::LogEvent ev;
+  ev.timestamp = 1000 + i;
+  ev.channel = messaging::kChannelActionOutcome;
+  ev.data = std::string(40 + i, static_cast<char>('a' + i));
+  return ev;
+}
+
+std::vector<messaging::LogEvent> readAll(const fs::path& file) {
+  messaging::LogReader r(file);
+  std::vector<messaging::LogEvent> out;
+  messaging::LogEvent ev;
+  while (r.next(ev, false) == messaging::LogReader::Next::Event) out.push_back(ev);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the experience appender adds whole events, numbered on across reopenings", "[messaging][files]") {
+  const fs::path dir = tempDir("append");
+  const fs::path file = dir / "sub" / "experience.lcmlog";
+  {
+    messaging::LogAppender a(file);
+    CHECK(a.eventsAtOpen() == 0);
+    for (int i = 0; i < 3; ++i) a.append(outcomeEvent(i));
+  }
+  {
+    messaging::LogAppender a(file);
+    CHECK(a.eventsAtOpen() == 3);
+    for (int i = 3; i < 5; ++i) a.append(outcomeEvent(i));
+  }
+  const auto events = readAll(file);
+  REQUIRE(events.size() == 5);
+  for (int i = 0; i < 5; ++i) {
+    CHECK(events[i].eventnum == i);
+    CHECK(events[i].timestamp == 1000 + i);
+    CHECK(events[i].data == outcomeEvent(i).data);
+  }
+}
+
+TEST_CASE("an event cut short by a writer that died is cut off before the next one is appended", "[messaging][files]") {
+  const fs::path dir = tempDir("append-tail");
+  const fs::path file = dir / "experience.lcmlog";
+  std::string bytes = messaging::encodeLogEvent(outcomeEvent(0)) + messaging::encodeLogEvent(outcomeEvent(1));
+  const std::string third = messaging::encodeLogEvent(outcomeEvent(2));
+  bytes += third.substr(0, third.size() / 2);
+  std::ofstream(file, std::ios::binary) << bytes;
+  {
+    messaging::LogAppender a(file);
+    CHECK(a.eventsAtOpen() == 2);
+    CHECK(a.tailRemoved() == third.size() / 2);
+    a.append(outcomeEvent(3));
+  }
+  messaging::LogReader r(file);
+  messaging::LogEvent ev;
+  int n = 0;
+  while (r.next(ev) == messaging::LogReader::Next::Event) ++n;
+  CHECK(n == 3);
+  CHECK(r.damaged() == 0);
+  CHECK_FALSE(r.truncated());
+  CHECK(ev.data == outcomeEvent(3).data);
+}
+
+TEST_CASE("the experience appender refuses links, folders, FIFOs, devices and files that are not logs", "[messaging][files]") {
+  const fs::path dir = tempDir("append-refuse");
+  const fs::path target = dir / "other.txt";
+  std::ofstream(target) << "precious\n";
+  fs::create_symlink(target, dir / "link.lcmlog");
+  CHECK_THROWS_WITH(messaging::LogAppender(dir / "link.lcmlog"), Catch::Contains("symbolic link"));
+  CHECK_THROWS_WITH(messaging::LogAppender(dir), Catch::Contains("is a folder"));
+  const fs::path fifo = dir / "fifo.lcmlog";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(messaging::LogAppender(fifo), Catch::Contains("not a regular file"));  // never blocks
+  CHECK_THROWS_WITH(messaging::LogAppender("/dev/null"), Catch::Contains("not a regular file"));
+  CHECK_THROWS_WITH(messaging::LogAppender(target), Catch::Contains("not an LCM log"));
+  CHECK(slurp(target) == "precious\n");
+  CHECK(fs::is_fifo(fifo));
+  CHECK(fs::is_character_file("/dev/null"));
+}
+
+TEST_CASE("an append that fails under a file-size limit leaves the whole events before it", "[messaging][files]") {
+  const fs::path dir = tempDir("append-limit");
+  const fs::path file = dir / "experience.lcmlog";
+  {
+    messaging::LogAppender a(file);
+    a.append(outcomeEvent(0));
+    a.append(outcomeEvent(1));
+  }
+  const std::string before = slurp(file);
+  std::cout.flush();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{static_cast<rlim_t>(before.size() + 30), static_cast<rlim_t>(before.size() + 30)};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      messaging::LogAppender a(file);
+      a.append(outcomeEvent(2));  // 28 + 27 + 42 bytes: more than the 30 allowed
+    } catch (const std::runtime_error&) {
+      std::_Exit(0);
+    } catch (...) {
+      std::_Exit(3);
+    }
+    std::_Exit(4);  // it claimed success
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(slurp(file) == before);
+  CHECK(readAll(file).size() == 2);
 }

@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace pushgrasp::physics {
 namespace {
@@ -91,11 +89,9 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
 }  // namespace
 
 ArmWorldSettings loadArmWorldSettings(const std::filesystem::path& file, const EngineSettings& base) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return fromReader(core::ConfigReader::load(file), ss.str(), base);
+  // read once through the checked file layer: the same text is parsed and hashed
+  const std::string text = core::readFile(file, core::kMaxConfigBytes);
+  return fromReader(core::ConfigReader::parse(text, file.string()), text, base);
 }
 
 ArmWorldSettings loadArmWorldSettings(const core::Config& config) {

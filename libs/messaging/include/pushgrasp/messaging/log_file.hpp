@@ -43,6 +43,7 @@ class LogReader {
   int events() const { return events_; }               // whole events returned so far
   int damaged() const { return damaged_; }             // damaged stretches skipped
   std::uint64_t skippedBytes() const { return skipped_bytes_; }
+  std::uint64_t position() const { return pos_; }     // where the next event would start
   bool truncated() const { return truncated_; }        // the last event was cut short
 
  private:
@@ -55,6 +56,37 @@ class LogReader {
   int events_ = 0, damaged_ = 0;
   std::uint64_t skipped_bytes_ = 0;
   bool truncated_ = false;
+};
+
+/// Appends events to an LCM log (an experience file), one write(2) per event under an exclusive
+/// lock, so a process that dies between events leaves whole events only and two appenders do not
+/// interleave. The target is opened with O_APPEND | O_NOFOLLOW and must be a regular file
+/// (created if missing; a symlink, device, FIFO or folder is refused without blocking; so is a
+/// file that is not an LCM log). A tail cut short by an earlier writer that died mid-event is cut
+/// back to the last whole event when the file is opened. A write that fails or is cut short (a
+/// full disk, a file-size limit) is cut back to the last whole event and throws
+/// std::runtime_error ("cannot append to FILE: reason"); the appender stays usable.
+class LogAppender {
+ public:
+  /// Throws std::invalid_argument ("cannot append to FILE: reason").
+  explicit LogAppender(const std::filesystem::path& file);
+  ~LogAppender();
+  LogAppender(const LogAppender&) = delete;
+  LogAppender& operator=(const LogAppender&) = delete;
+  /// Appends `ev` (its eventnum is replaced by the file's running count).
+  void append(LogEvent ev);
+  /// Whole events in the file when it was opened (after a cut-short tail was removed).
+  int eventsAtOpen() const { return events_at_open_; }
+  /// Bytes of a cut-short tail removed when the file was opened.
+  std::uint64_t tailRemoved() const { return tail_removed_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::int64_t next_eventnum_ = 0;
+  int events_at_open_ = 0;
+  std::uint64_t tail_removed_ = 0;
 };
 
 }  // namespace pushgrasp::messaging
