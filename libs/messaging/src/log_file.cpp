@@ -183,9 +183,13 @@ LogAppender::LogAppender(const std::filesystem::path& file) : path_(file) {
   while (reader.next(ev) == LogReader::Next::Event) whole_end = reader.position();
   if (reader.events() == 0) refuse("not an LCM log (no whole event in its " + std::to_string(size) + " bytes)");
   events_at_open_ = reader.events();
+  damaged_at_open_ = reader.damaged();
   next_eventnum_ = reader.events();
-  if (reader.truncated() && whole_end < size) {
-    if (::ftruncate(fd_, static_cast<off_t>(whole_end)) != 0) refuse(std::string("cutting its cut-short tail: ") + std::strerror(errno));
+  // nothing after the last whole event can be read (an event cut short, or damage): cut it off,
+  // so that the next event follows a whole one
+  if (whole_end < size) {
+    if (::ftruncate(fd_, static_cast<off_t>(whole_end)) != 0)
+      refuse(std::string("cutting off its unreadable tail: ") + std::strerror(errno));
     tail_removed_ = size - whole_end;
   }
 }

@@ -379,6 +379,20 @@ TEST_CASE("an event cut short by a writer that died is cut off before the next o
   CHECK(r.damaged() == 0);
   CHECK_FALSE(r.truncated());
   CHECK(ev.data == outcomeEvent(3).data);
+  // bytes after the last whole event that are no event at all are cut off the same way
+  const std::string garbage = "not an event, no sync word";
+  std::ofstream(file, std::ios::binary | std::ios::app) << garbage;
+  {
+    messaging::LogAppender a(file);
+    CHECK(a.eventsAtOpen() == 3);
+    CHECK(a.damagedAtOpen() == 1);
+    CHECK(a.tailRemoved() == garbage.size());
+    a.append(outcomeEvent(4));
+  }
+  const auto events = readAll(file);
+  REQUIRE(events.size() == 4);
+  CHECK(events[3].eventnum == 3);
+  CHECK(events[3].data == outcomeEvent(4).data);
 }
 
 TEST_CASE("the experience appender refuses links, folders, FIFOs, devices and files that are not logs", "[messaging][files]") {

@@ -62,8 +62,8 @@ class LogReader {
 /// lock, so a process that dies between events leaves whole events only and two appenders do not
 /// interleave. The target is opened with O_APPEND | O_NOFOLLOW and must be a regular file
 /// (created if missing; a symlink, device, FIFO or folder is refused without blocking; so is a
-/// file that is not an LCM log). A tail cut short by an earlier writer that died mid-event is cut
-/// back to the last whole event when the file is opened. A write that fails or is cut short (a
+/// file that is not an LCM log). Whatever follows the last whole event (an event cut short by a
+/// writer that died mid-event, or damage) is cut off when the file is opened. A write that fails or is cut short (a
 /// full disk, a file-size limit) is cut back to the last whole event and throws
 /// std::runtime_error ("cannot append to FILE: reason"); the appender stays usable.
 class LogAppender {
@@ -77,7 +77,9 @@ class LogAppender {
   void append(LogEvent ev);
   /// Whole events in the file when it was opened (after a cut-short tail was removed).
   int eventsAtOpen() const { return events_at_open_; }
-  /// Bytes of a cut-short tail removed when the file was opened.
+  /// Damaged stretches between whole events when it was opened (kept: the reader skips them).
+  int damagedAtOpen() const { return damaged_at_open_; }
+  /// Bytes after the last whole event removed when the file was opened.
   std::uint64_t tailRemoved() const { return tail_removed_; }
   const std::filesystem::path& path() const { return path_; }
 
@@ -85,7 +87,7 @@ class LogAppender {
   std::filesystem::path path_;
   int fd_ = -1;
   std::int64_t next_eventnum_ = 0;
-  int events_at_open_ = 0;
+  int events_at_open_ = 0, damaged_at_open_ = 0;
   std::uint64_t tail_removed_ = 0;
 };
 
