@@ -7,6 +7,8 @@
 #include "ompl_baseline.hpp"
 #endif
 
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <sstream>
@@ -33,7 +35,15 @@ struct Run {
   int targets = 0, tree = 0, path = 0;
   double time_ms = 0;
   double success_probability = -1;  // product of the plan's action probabilities (-1: n/a)
+  double cpu_ms = -1;               // CPU time of the planning thread (-1: not measured)
 };
+
+// CPU time of the calling thread: unlike wall-clock time, it does not grow with the machine's load
+double threadCpuMs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 nlohmann::json stats(std::vector<double> v) {
   if (v.empty()) return {{"min", nullptr}, {"median", nullptr}, {"max", nullptr}};
@@ -45,10 +55,11 @@ nlohmann::json stats(std::vector<double> v) {
 
 nlohmann::json summarize(const std::string& cs, const std::string& planner, const std::string& mode,
                          const std::string& rule, const std::string& map, const std::vector<Run>& runs) {
-  std::vector<double> targets, tree, path, failed_tree, times, sp;
+  std::vector<double> targets, tree, path, failed_tree, times, cpu, sp;
   int ok = 0;
   for (const auto& r : runs) {
     times.push_back(r.time_ms);
+    if (r.cpu_ms >= 0) cpu.push_back(r.cpu_ms);
     if (r.solved) {
       ++ok;
       targets.push_back(r.targets);
@@ -60,6 +71,7 @@ nlohmann::json summarize(const std::string& cs, const std::string& planner, cons
     }
   }
   const auto t = stats(times);
+  const auto c = stats(cpu);
   return {{"case", cs},
           {"planner", planner},
           {"mode", mode},
@@ -73,7 +85,8 @@ nlohmann::json summarize(const std::string& cs, const std::string& planner, cons
           {"path_nodes", stats(path)},
           {"failed_tree_nodes", stats(failed_tree)},
           {"success_probability", stats(sp)},
-          {"time_ms", {{"median", t["median"]}, {"max", t["max"]}}}};
+          {"time_ms", {{"median", t["median"]}, {"max", t["max"]}}},
+          {"cpu_ms", {{"median", c["median"]}, {"max", c["max"]}}}};
 }
 
 }  // namespace
@@ -111,10 +124,12 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
             req.mode = mode;
             req.rule = rule;
             req.seed = o.seed * 1000003ull + static_cast<std::uint64_t>(i);
+            const double cpu0 = threadCpuMs();
             const auto plan = service.plan(req);
+            const double cpu_ms = threadCpuMs() - cpu0;
             runs.push_back({plan.status == planning::PlanStatus::Solved, plan.targets,
                             static_cast<int>(plan.tree.size()), static_cast<int>(plan.path_nodes.size()),
-                            plan.time_ms, plan.success_probability});
+                            plan.time_ms, plan.success_probability, cpu_ms});
             progress.advance();
           }
           results.push_back(summarize(cs.name, "pushgrasp", planning::modeName(mode), rule, map, runs));
@@ -132,9 +147,11 @@ nlohmann::json runBench(const Resources& icub, const Resources& ubiq, const Benc
         const planning::Planner& planner = service.planner(cls);
         std::vector<Run> runs;
         for (int i = 0; i < o.runs; ++i) {
+          const double cpu0 = threadCpuMs();
           const auto r = omplSolve(planner, cs.start, cs.goal,
                                    o.seed * 1000003ull + static_cast<std::uint64_t>(i));
-          runs.push_back({r.solved, r.targets, r.tree_nodes, r.path_nodes, r.time_ms});
+          const double cpu_ms = threadCpuMs() - cpu0;
+          runs.push_back({r.solved, r.targets, r.tree_nodes, r.path_nodes, r.time_ms, -1, cpu_ms});
           progress.advance();
         }
         results.push_back(summarize(cs.name, "ompl_rrt", "push", "paper", map, runs));
@@ -216,6 +233,7 @@ std::string benchTable(const nlohmann::json& j) {
     });
     row("time ms median", -1, [](const nlohmann::json& r) { return r["time_ms"]["median"]; });
     row("time ms max", -1, [](const nlohmann::json& r) { return r["time_ms"]["max"]; });
+    row("CPU ms median", -1, [](const nlohmann::json& r) { return r["cpu_ms"]["median"]; });
   }
   return out.str();
 }

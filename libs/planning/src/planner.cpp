@@ -144,6 +144,20 @@ Planner::Planner(Problem problem, PlannerParams params)
       g.facet_side = pm.pushable(ori, p);
     }
   }
+  // the map's layer of cells at each part point's height (-1: off the grid)
+  {
+    const reachability::ReachMap& map = *problem_.map;
+    for (Geom& g : geom_) {
+      const double iz = map.cell_size_m > 0 && std::isfinite(g.offset_W.z())
+                            ? std::floor((g.offset_W.z() - map.origin_W.z()) / map.cell_size_m)
+                            : -1;
+      g.map_iz = iz >= 0 && iz < map.nz ? static_cast<int>(iz) : -1;
+    }
+  }
+  // grippability of every (ori, part, roll): geometry and parameters only, fixed from here on
+  for (int ori = 0; ori < 72; ++ori)
+    for (int p = 0; p < parts_; ++p)
+      for (int r = 0; r < 4; ++r) geom_[ori * parts_ + p].grippable[static_cast<std::size_t>(r)] = computeGrippable(ori, p, r);
   // outcome displacements per yaw step and local cell (core::applyLocalOutcome without its
   // trigonometry: the same arithmetic, once)
   for (int yaw = 0; yaw < 12; ++yaw)
@@ -205,6 +219,7 @@ Planner::Planner(Problem problem, PlannerParams params)
   gy_ = std::max(1, static_cast<int>(std::ceil(problem_.table.size_y_m / gcell_ - 1e-9)));
   head_.assign(static_cast<std::size_t>(72) * gx_ * gy_, -1);
   bucket_count_.assign(72, 0);
+  ori_nodes_.assign(72, {});
   allowed_.assign(parts_, -1);
   nodes_.reserve(4096);
   actions_.reserve(4096 * 3);
@@ -216,7 +231,9 @@ Planner::Planner(Problem problem, PlannerParams params)
 core::ObjectPose Planner::outcomeState(const core::ObjectPose& cur, int cell, int ori) const {
   const int steps = core::yawStep(cur.ori);
   const Eigen::Vector2d& d = outcome_offset_[static_cast<std::size_t>(steps * core::kGridCells + cell)];
-  return {cur.x + d.x(), cur.y + d.y(), core::rotateYaw(ori, steps)};
+  // core::rotateYaw for a valid orientation and a step of 0..11, without its checks
+  const int yaw = ori % core::kYawSteps + steps;
+  return {cur.x + d.x(), cur.y + d.y(), ori - ori % core::kYawSteps + (yaw < core::kYawSteps ? yaw : yaw - core::kYawSteps)};
 }
 
 double Planner::distance(const core::ObjectPose& a, const core::ObjectPose& b) const {
@@ -277,9 +294,16 @@ bool Planner::stateValid(const core::ObjectPose& s) const {
 int Planner::pushRoll(const core::ObjectPose& s, int part) const {
   const Geom& g = geom(s.ori, part);
   if (!g.facet_side) return -1;
-  const Eigen::Vector3d p(s.x + g.offset_W.x(), s.y + g.offset_W.y(), g.offset_W.z());
+  // the map cell of the part point (ReachMap::cellOf's arithmetic; its height, and so its layer
+  // of cells, is fixed per orientation and part), one cell for the four rolls
+  if (g.map_iz < 0 || !std::isfinite(s.x) || !std::isfinite(s.y)) return -1;
+  const reachability::ReachMap& map = *problem_.map;
+  const double ix = std::floor((s.x + g.offset_W.x() - map.origin_W.x()) / map.cell_size_m);
+  const double iy = std::floor((s.y + g.offset_W.y() - map.origin_W.y()) / map.cell_size_m);
+  if (ix < 0 || iy < 0 || ix >= map.nx || iy >= map.ny) return -1;
+  const std::size_t base = map.entry(map.cellIndex(static_cast<int>(ix), static_cast<int>(iy), g.map_iz), 0);
   for (int r = 0; r < 4; ++r)
-    if (problem_.map->pushable(p, g.push_world[r])) return r;
+    if (map.push[base + static_cast<std::size_t>(g.push_world[r])] != 0) return r;
   return -1;
 }
 
@@ -314,6 +338,10 @@ bool Planner::pushClear(const core::ObjectPose& before, int part,
 //    tip direction t, (part centre . t) + extent_t / 2 <= finger length.
 bool Planner::grippable(int ori, int part, int roll) const {
   if (ori < 0 || ori >= 72 || part < 0 || part >= parts_ || roll < 0 || roll > 3) return false;
+  return geom(ori, part).grippable[static_cast<std::size_t>(roll)];
+}
+
+bool Planner::computeGrippable(int ori, int part, int roll) const {
   const Geom& g = geom(ori, part);
   if (!g.facet_side) return false;
   const core::Axis facet = problem_.push_model->facet(part);

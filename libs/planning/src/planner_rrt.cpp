@@ -23,11 +23,13 @@ using detail::uniformInt;
 // ---------------------------------------------------------------------------------------------
 // nearest neighbour (algorithm 3, exact): per orientation a grid of table cells; buckets whose
 // orientation term alone exceeds the best distance are skipped, rings of cells stop as soon as
-// their lower bound exceeds it.
+// their lower bound exceeds it; a bucket of a few nodes is scanned node by node instead.
 
 void Planner::indexClear() {
   for (int h : touched_) head_[h] = -1;
   touched_.clear();
+  for (int o = 0; o < 72; ++o)
+    if (bucket_count_[o] > 0) ori_nodes_[o].clear();
   std::fill(bucket_count_.begin(), bucket_count_.end(), 0);
 }
 
@@ -40,6 +42,7 @@ void Planner::indexAdd(int node) {
   n.next_in_cell = head_[h];
   head_[h] = node;
   ++bucket_count_[n.pose.ori];
+  ori_nodes_[n.pose.ori].push_back(node);
 }
 
 int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
@@ -51,6 +54,15 @@ int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
   auto scanBucket = [&](int o) {
     const double w = angle_[t.ori * 72 + o], w2 = w * w;
     if (w2 >= best2) return;
+    if (bucket_count_[o] <= kLinearBucket) {  // a few nodes: every one, no empty cells visited
+      for (int k : ori_nodes_[o]) {
+        if (skip_goal_tried && nodes_[k].goal_tried) continue;
+        const double dx = nodes_[k].pose.x - t.x, dy = nodes_[k].pose.y - t.y;
+        const double d2 = dx * dx + dy * dy + w2;
+        if (d2 < best2 || (d2 == best2 && k < best)) best2 = d2, best = k;
+      }
+      return;
+    }
     for (int r = 0; r <= rmax; ++r) {
       const double lb = std::max(0, r - 1) * gcell_;
       if (w2 + lb * lb >= best2) break;

@@ -28,14 +28,6 @@ ReachMap ReachMap::ubiquitous(int nx, int ny, int nz, double cell_size_m, const 
   return m;
 }
 
-int ReachMap::cellOf(const Eigen::Vector3d& p_W) const {
-  if (!p_W.allFinite() || cell_size_m <= 0) return -1;
-  const Eigen::Vector3d u = (p_W - origin_W) / cell_size_m;
-  const double ix = std::floor(u.x()), iy = std::floor(u.y()), iz = std::floor(u.z());
-  if (ix < 0 || iy < 0 || iz < 0 || ix >= nx || iy >= ny || iz >= nz) return -1;
-  return cellIndex(static_cast<int>(ix), static_cast<int>(iy), static_cast<int>(iz));
-}
-
 Eigen::Vector3d ReachMap::cellCenter(int cell) const {
   const int ix = cell % nx, iy = (cell / nx) % ny, iz = cell / (nx * ny);
   return origin_W + cell_size_m * Eigen::Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);

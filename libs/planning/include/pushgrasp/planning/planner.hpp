@@ -142,6 +142,8 @@ class Planner {
     Eigen::Vector3d push_dir_W = Eigen::Vector3d::Zero();
     std::array<int, 4> push_g{}, push_world{}, grasp_g{}, grasp_world{};
     bool facet_side = false;  // facet neither on the table nor facing up
+    std::array<bool, 4> grippable{};  // per roll (computeGrippable, once)
+    int map_iz = -1;                  // the reach map's layer at the part point's height
   };
   struct Node {
     core::ObjectPose pose;
@@ -189,6 +191,7 @@ class Planner {
   };
 
   const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
+  bool computeGrippable(int ori, int part, int roll) const;
   // core::applyLocalOutcome(cur, cell, ori, L_) from the precomputed displacements
   core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
   // `stop` is the search's termination with the RRT's own target budget
@@ -253,6 +256,8 @@ class Planner {
   std::vector<int> head_;     // [ori][cell] -> first node
   std::vector<int> touched_;  // heads to reset
   std::vector<int> bucket_count_;  // nodes per orientation
+  std::vector<std::vector<int>> ori_nodes_;  // the nodes of each orientation
+  static constexpr int kLinearBucket = 24;   // up to this many: scanned node by node
   int gx_ = 1, gy_ = 1;
   double gcell_ = 0.03;
   std::vector<int> allowed_;  // per part: roll or -1 (current local planner state)

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,7 +48,14 @@ struct ReachMap {
     return static_cast<std::size_t>(cell) * orientations + ori;
   }
   /// Cell of a world point, or -1 when the point is off the grid (off the table or too high).
-  int cellOf(const Eigen::Vector3d& p_W) const;
+  /// (Inline: the planners ask it for every candidate push.)
+  int cellOf(const Eigen::Vector3d& p_W) const {
+    if (!p_W.allFinite() || cell_size_m <= 0) return -1;
+    const Eigen::Vector3d u = (p_W - origin_W) / cell_size_m;
+    const double ix = std::floor(u.x()), iy = std::floor(u.y()), iz = std::floor(u.z());
+    if (ix < 0 || iy < 0 || iz < 0 || ix >= nx || iy >= ny || iz >= nz) return -1;
+    return cellIndex(static_cast<int>(ix), static_cast<int>(iy), static_cast<int>(iz));
+  }
   /// Centre of a cell in W.
   Eigen::Vector3d cellCenter(int cell) const;
   /// Push / grasp bit at a world point and gripper world orientation; false off the grid.
