@@ -217,12 +217,12 @@ Planner::Planner(Problem problem, PlannerParams params)
   gcell_ = problem_.table.cell_size_m > 0 ? problem_.table.cell_size_m : 0.03;
   gx_ = std::max(1, static_cast<int>(std::ceil(problem_.table.size_x_m / gcell_ - 1e-9)));
   gy_ = std::max(1, static_cast<int>(std::ceil(problem_.table.size_y_m / gcell_ - 1e-9)));
-  head_.assign(static_cast<std::size_t>(72) * gx_ * gy_, -1);
-  bucket_count_.assign(72, 0);
-  ori_nodes_.assign(72, {});
-  allowed_.assign(parts_, -1);
-  nodes_.reserve(4096);
-  actions_.reserve(4096 * 3);
+}
+
+Planner::Scratch::Scratch(int cells, int parts)
+    : head(static_cast<std::size_t>(72) * cells, -1), bucket_count(72, 0), ori_nodes(72), allowed(parts, -1) {
+  nodes.reserve(1024);
+  actions.reserve(1024 * 3);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -439,12 +439,12 @@ PlanAction Planner::pushAction(const core::ObjectPose& before, int part, int rol
 // ---------------------------------------------------------------------------------------------
 
 Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-                    std::uint64_t seed, const Termination& stop) {
+                    std::uint64_t seed, const Termination& stop) const {
   return solve(start, goal, mode, seed, params_, stop);
 }
 
 Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-                    std::uint64_t seed, const PlannerParams& search, const Termination& stop) {
+                    std::uint64_t seed, const PlannerParams& search, const Termination& stop) const {
   const auto t0 = Termination::Clock::now();
   if (&search != &params_) {
     search.validate();
@@ -455,7 +455,8 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   // one termination for the whole call: the time limit from now, and the caller's
   const Termination until = stop || Termination::after(search.time_limit_s);
   std::mt19937_64 rng(seed);
-  const Search s{search, until, rng, seed, actionSelector(search.rule)};
+  Scratch w(gx_ * gy_, parts_);
+  const Search s{search, until, rng, seed, actionSelector(search.rule), w};
   Plan plan;
   plan.start = start;
   plan.goal = goal;

@@ -24,7 +24,7 @@ using detail::uniformInt;
 // grasp (algorithm 6) + carry + place
 
 
-Plan Planner::solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
+Plan Planner::solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const {
   Plan plan;
   plan.mode = PlanMode::Grasp;
   plan.start = start;

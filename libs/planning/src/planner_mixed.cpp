@@ -23,7 +23,7 @@ using detail::uniformInt;
 // ---------------------------------------------------------------------------------------------
 // mixed (section IV-A3)
 
-Plan Planner::solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
+Plan Planner::solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const {
   // every stage shares the search's termination: a stage that starts after the time limit
   // returns at once, and the answer is the best of what was found by then
   std::mt19937_64& rng = s.rng;
@@ -145,7 +145,7 @@ Plan Planner::assembleMixed(const Search& s, const core::ObjectPose& start, cons
   return plan;
 }
 
-Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) {
+Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const {
   // Beyond the paper (rules other than its own): the most probable of the push-only path, the
   // staged paths push -> grasp -> carry -> place -> push and the mixed RRT. Staged holding poses
   // are the start, the push tree's most probable node from which a grasp can be placed at the
@@ -193,7 +193,7 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
       pre.mode = PlanMode::Push;
       pre.start = start;
       pre.goal = tree.nodes[static_cast<std::size_t>(best_node)].pose;
-      appendPath(tree, best_node, pre);
+      appendPath(tree.nodes, tree.actions, best_node, pre);
       finishPlan(pre);
       pre.status = PlanStatus::Solved;
       const core::ObjectPose at = pre.final_pose;
@@ -251,7 +251,7 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
   }
   // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
   // topple, grasp, place that the staged path above cannot express)
-  const Search with_grasps{s.p, s.stop, s.rng, s.seed, withGraspPlace(s.select)};
+  const Search with_grasps{s.p, s.stop, s.rng, s.seed, withGraspPlace(s.select), s.w};
   Plan tree_plan = solvePush(with_grasps, start, goal, s.p.max_targets);
   targets += tree_plan.targets;
   const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;

@@ -25,39 +25,39 @@ using detail::uniformInt;
 // orientation term alone exceeds the best distance are skipped, rings of cells stop as soon as
 // their lower bound exceeds it; a bucket of a few nodes is scanned node by node instead.
 
-void Planner::indexClear() {
-  for (int h : touched_) head_[h] = -1;
-  touched_.clear();
+void Planner::indexClear(Scratch& w) const {
+  for (int h : w.touched) w.head[h] = -1;
+  w.touched.clear();
   for (int o = 0; o < 72; ++o)
-    if (bucket_count_[o] > 0) ori_nodes_[o].clear();
-  std::fill(bucket_count_.begin(), bucket_count_.end(), 0);
+    if (w.bucket_count[o] > 0) w.ori_nodes[o].clear();
+  std::fill(w.bucket_count.begin(), w.bucket_count.end(), 0);
 }
 
-void Planner::indexAdd(int node) {
-  Node& n = nodes_[node];
+void Planner::indexAdd(Scratch& w, int node) const {
+  Node& n = w.nodes[node];
   const int ix = std::clamp(static_cast<int>(n.pose.x / gcell_), 0, gx_ - 1);
   const int iy = std::clamp(static_cast<int>(n.pose.y / gcell_), 0, gy_ - 1);
   const int h = (n.pose.ori * gy_ + iy) * gx_ + ix;
-  if (head_[h] < 0) touched_.push_back(h);
-  n.next_in_cell = head_[h];
-  head_[h] = node;
-  ++bucket_count_[n.pose.ori];
-  ori_nodes_[n.pose.ori].push_back(node);
+  if (w.head[h] < 0) w.touched.push_back(h);
+  n.next_in_cell = w.head[h];
+  w.head[h] = node;
+  ++w.bucket_count[n.pose.ori];
+  w.ori_nodes[n.pose.ori].push_back(node);
 }
 
-int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
+int Planner::nearest(const Scratch& w, const core::ObjectPose& t, bool skip_goal_tried) const {
   int best = -1;
   double best2 = kInf;
   const int tx = std::clamp(static_cast<int>(t.x / gcell_), 0, gx_ - 1);
   const int ty = std::clamp(static_cast<int>(t.y / gcell_), 0, gy_ - 1);
   const int rmax = std::max(gx_, gy_);
   auto scanBucket = [&](int o) {
-    const double w = angle_[t.ori * 72 + o], w2 = w * w;
+    const double wo = angle_[t.ori * 72 + o], w2 = wo * wo;
     if (w2 >= best2) return;
-    if (bucket_count_[o] <= kLinearBucket) {  // a few nodes: every one, no empty cells visited
-      for (int k : ori_nodes_[o]) {
-        if (skip_goal_tried && nodes_[k].goal_tried) continue;
-        const double dx = nodes_[k].pose.x - t.x, dy = nodes_[k].pose.y - t.y;
+    if (w.bucket_count[o] <= kLinearBucket) {  // a few nodes: every one, no empty cells visited
+      for (int k : w.ori_nodes[o]) {
+        if (skip_goal_tried && w.nodes[k].goal_tried) continue;
+        const double dx = w.nodes[k].pose.x - t.x, dy = w.nodes[k].pose.y - t.y;
         const double d2 = dx * dx + dy * dy + w2;
         if (d2 < best2 || (d2 == best2 && k < best)) best2 = d2, best = k;
       }
@@ -71,9 +71,9 @@ int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
         const bool edge_row = (iy == ty - r || iy == ty + r);
         for (int ix = tx - r; ix <= tx + r; ix += (edge_row || r == 0) ? 1 : 2 * r) {
           if (ix < 0 || ix >= gx_) continue;
-          for (int k = head_[(o * gy_ + iy) * gx_ + ix]; k >= 0; k = nodes_[k].next_in_cell) {
-            if (skip_goal_tried && nodes_[k].goal_tried) continue;
-            const double dx = nodes_[k].pose.x - t.x, dy = nodes_[k].pose.y - t.y;
+          for (int k = w.head[(o * gy_ + iy) * gx_ + ix]; k >= 0; k = w.nodes[k].next_in_cell) {
+            if (skip_goal_tried && w.nodes[k].goal_tried) continue;
+            const double dx = w.nodes[k].pose.x - t.x, dy = w.nodes[k].pose.y - t.y;
             const double d2 = dx * dx + dy * dy + w2;
             if (d2 < best2 || (d2 == best2 && k < best)) best2 = d2, best = k;
           }
@@ -81,10 +81,22 @@ int Planner::nearest(const core::ObjectPose& t, bool skip_goal_tried) const {
       }
     }
   };
-  if (bucket_count_[t.ori] > 0) scanBucket(t.ori);
+  if (w.bucket_count[t.ori] > 0) scanBucket(t.ori);
   for (int o = 0; o < 72; ++o)
-    if (o != t.ori && bucket_count_[o] > 0) scanBucket(o);
+    if (o != t.ori && w.bucket_count[o] > 0) scanBucket(o);
   return best;  // -1 only when every node was skipped
+}
+
+int Planner::nearestIn(const std::vector<TreeNode>& tree, const core::ObjectPose& target) const {
+  Scratch w(gx_ * gy_, parts_);
+  for (const TreeNode& n : tree) {
+    Node node;
+    node.pose = n.pose;
+    node.parent = n.parent;
+    w.nodes.push_back(node);
+    indexAdd(w, static_cast<int>(w.nodes.size()) - 1);
+  }
+  return nearest(w, target);
 }
 
 core::ObjectPose Planner::randomState(std::mt19937_64& rng) const {
@@ -118,7 +130,7 @@ void Planner::selectSampled(const Search& s, const core::ObjectPose& cur, const 
   for (int i = 0; i < s.p.pushes_per_step; ++i) {
     if ((i & 1023) == 1023 && s.stop.stop()) break;  // N up to 10^6: a long step
     const int p = cand[uniformInt(s.rng, nc)];
-    if (allowed_[p] < 0) continue;  // not pushable in the map
+    if (s.w.allowed[p] < 0) continue;  // not pushable in the map
     const auto out = model.sample(cur.ori, p, s.rng);
     if (out.probability <= 0) continue;
     const core::ObjectPose s2 = outcomeState(cur, out.cell, out.ori);
@@ -130,7 +142,7 @@ void Planner::selectSampled(const Search& s, const core::ObjectPose& cur, const 
 }
 
 void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
-                           bool unobserved, Step& step) {
+                           bool unobserved, Step& step) const {
   // ours: every observed outcome of every pushable part is a candidate, scored by
   // expected progress p * (bestDist - d) ("progress") or by its probability ("probability").
   // Observed outcomes alone may never reach the goal (a sparse model on a map that allows
@@ -159,20 +171,20 @@ void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const c
   const bool near_edge = cur.x < margin || cur.y < margin || cur.x > problem_.table.size_x_m - margin ||
                          cur.y > problem_.table.size_y_m - margin;
   for (int p : cand) {
-    if (allowed_[p] < 0) continue;
+    if (s.w.allowed[p] < 0) continue;
     const Support& sup = support_[c * parts_ + p];
     double off = 0;
     for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
       if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
     if (off > s.p.max_edge_risk) {
-      allowed_[p] = -1;
+      s.w.allowed[p] = -1;
       continue;
     }
     for (std::size_t k = 0; k < sup.p.size(); ++k) consider(p, sup.cell[k], sup.ori[k], sup.p[k]);
   }
   if (step.part < 0 && unobserved && model.priorAlpha() > 0) {
     for (int p : cand) {
-      if (allowed_[p] < 0) continue;
+      if (s.w.allowed[p] < 0) continue;
       const Support& sup = support_[c * parts_ + p];
       if (sup.p.empty()) continue;  // an unobserved row: nothing is known of this push
       const double q = sup.prior_p;
@@ -205,20 +217,20 @@ void Planner::selectGraspPlace(const Search& s, const core::ObjectPose& cur, con
 }
 
 bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose& target,
-                               const core::ObjectPose& goal, bool unobserved) {
-  core::ObjectPose cur = nodes_[near].pose;
+                               const core::ObjectPose& goal, bool unobserved) const {
+  core::ObjectPose cur = s.w.nodes[near].pose;
   double best = distance(cur, target);
   double new_dist = best;
   int n_iter = 0, n_fail = 0;
-  const int begin = static_cast<int>(actions_.size());
-  double cost = nodes_[near].cost;
+  const int begin = static_cast<int>(s.w.actions.size());
+  double cost = s.w.nodes[near].cost;
   bool reached = false;
   // the search's termination is checked at every step, so that no MaxIter / MaxFail / N makes
   // one extension outlast the request's time limit
   while (new_dist > s.p.eps_m && n_iter < s.p.max_iter && n_fail < s.p.max_fail && !s.stop.stop()) {
     const auto& cand = candidates_[cur.ori];
     if (cand.empty()) break;  // nothing pushable in this orientation
-    for (int p : cand) allowed_[p] = pushRoll(cur, p);
+    for (int p : cand) s.w.allowed[p] = pushRoll(cur, p);
     Step step;
     switch (s.select) {
       case ActionSelector::Sampled: selectSampled(s, cur, target, best, step); break;
@@ -234,10 +246,10 @@ bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose
       continue;
     }
     if (step.grasp) {
-      actions_.push_back(graspAction(*step.grasp, cur));
-      actions_.push_back(placeAction(*step.grasp, cur, step.state));
+      s.w.actions.push_back(graspAction(*step.grasp, cur));
+      s.w.actions.push_back(placeAction(*step.grasp, cur, step.state));
     } else {
-      actions_.push_back(pushAction(cur, step.part, allowed_[step.part], step.state, step.p));
+      s.w.actions.push_back(pushAction(cur, step.part, s.w.allowed[step.part], step.state, step.p));
     }
     cost += 1.0 - step.p;
     cur = step.state;
@@ -248,7 +260,7 @@ bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose
       break;
     }
   }
-  const int end = static_cast<int>(actions_.size());
+  const int end = static_cast<int>(s.w.actions.size());
   if (end == begin) return false;  // no push found: the tree does not grow
   Node n;
   n.pose = cur;
@@ -256,20 +268,20 @@ bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose
   n.action_begin = begin;
   n.action_end = end;
   n.cost = cost;
-  nodes_.push_back(n);
-  indexAdd(static_cast<int>(nodes_.size()) - 1);
+  s.w.nodes.push_back(n);
+  indexAdd(s.w, static_cast<int>(s.w.nodes.size()) - 1);
   return reached;
 }
 
 Planner::RrtResult Planner::rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
-                                const Termination& stop) {
-  nodes_.clear();
-  actions_.clear();
-  indexClear();
+                                const Termination& stop) const {
+  s.w.nodes.clear();
+  s.w.actions.clear();
+  indexClear(s.w);
   Node root;
   root.pose = start;
-  nodes_.push_back(root);
-  indexAdd(0);
+  s.w.nodes.push_back(root);
+  indexAdd(s.w, 0);
   RrtResult res;
   double best_d = distance(start, goal);
   int last_progress = 0;  // target count when the closest node to the goal last improved
@@ -277,7 +289,7 @@ Planner::RrtResult Planner::rrt(const Search& s, const core::ObjectPose& start, 
     res.solved = true;
     return res;
   }
-  const Search sub{s.p, stop, s.rng, s.seed, s.select};  // the local planner stops with this RRT
+  const Search sub{s.p, stop, s.rng, s.seed, s.select, s.w};  // the local planner stops with this RRT
   while (true) {
     res.stop = stop.check();
     if (res.stop != StopReason::None) break;
@@ -285,45 +297,42 @@ Planner::RrtResult Planner::rrt(const Search& s, const core::ObjectPose& start, 
     const bool to_goal = uniform01(s.rng) < s.p.goal_bias;
     const core::ObjectPose target = to_goal ? goal : randomState(s.rng);
     ++res.targets;
-    int near = to_goal && s.p.goal_once ? nearest(target, true) : -1;
-    if (near < 0) near = nearest(target);
-    if (to_goal) nodes_[near].goal_tried = true;
-    const std::size_t before = nodes_.size();
+    int near = to_goal && s.p.goal_once ? nearest(s.w, target, true) : -1;
+    if (near < 0) near = nearest(s.w, target);
+    if (to_goal) s.w.nodes[near].goal_tried = true;
+    const std::size_t before = s.w.nodes.size();
     const bool unobserved =
         to_goal && res.targets - last_progress > s.p.unobserved_after;
     const bool reached = localPushPlanner(sub, near, target, goal, unobserved);
     stop.countTarget();  // after the extension: its last target is extended like the others
-    if (nodes_.size() > before) {
-      const int k = static_cast<int>(nodes_.size()) - 1;
-      const double d = distance(nodes_[k].pose, goal);
+    if (s.w.nodes.size() > before) {
+      const int k = static_cast<int>(s.w.nodes.size()) - 1;
+      const double d = distance(s.w.nodes[k].pose, goal);
       if (d < best_d) best_d = d, res.best = k, last_progress = res.targets;
     }
     if (reached) {
       res.solved = true;
       res.stop = StopReason::None;
-      res.best = static_cast<int>(nodes_.size()) - 1;
+      res.best = static_cast<int>(s.w.nodes.size()) - 1;
       break;
     }
   }
   return res;
 }
 
-void Planner::appendPath(int node, Plan& plan) const {
-  appendPath(PushTree{nodes_, actions_}, node, plan);
-}
-
-void Planner::appendPath(const PushTree& tree, int node, Plan& plan) const {
+void Planner::appendPath(const std::vector<Node>& nodes, const std::vector<PlanAction>& actions, int node,
+                         Plan& plan) const {
   const int offset = static_cast<int>(plan.tree.size());
-  plan.tree.reserve(plan.tree.size() + tree.nodes.size());
-  for (const auto& n : tree.nodes)
+  plan.tree.reserve(plan.tree.size() + nodes.size());
+  for (const auto& n : nodes)
     plan.tree.push_back({n.pose, n.parent < 0 ? -1 : n.parent + offset});
   std::vector<int> chain;
-  for (int k = node; k >= 0; k = tree.nodes[static_cast<std::size_t>(k)].parent) chain.push_back(k);
+  for (int k = node; k >= 0; k = nodes[static_cast<std::size_t>(k)].parent) chain.push_back(k);
   std::reverse(chain.begin(), chain.end());
   for (int k : chain) {
     plan.path_nodes.push_back(k + offset);
-    for (int a = tree.nodes[static_cast<std::size_t>(k)].action_begin; a < tree.nodes[static_cast<std::size_t>(k)].action_end; ++a)
-      plan.actions.push_back(tree.actions[static_cast<std::size_t>(a)]);
+    for (int a = nodes[static_cast<std::size_t>(k)].action_begin; a < nodes[static_cast<std::size_t>(k)].action_end; ++a)
+      plan.actions.push_back(actions[static_cast<std::size_t>(a)]);
   }
 }
 
@@ -350,7 +359,7 @@ std::string Planner::stopText(const Search& s, StopReason why, int targets) cons
 }
 
 Plan Planner::solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
-                        int max_targets, PushTree* tree) {
+                        int max_targets, PushTree* tree) const {
   Plan plan;
   plan.seed = s.seed;
   plan.mode = PlanMode::Push;
@@ -358,9 +367,9 @@ Plan Planner::solvePush(const Search& s, const core::ObjectPose& start, const co
   plan.goal = goal;
   const RrtResult res = rrt(s, start, goal, s.stop || Termination::targets(max_targets));
   plan.targets = res.targets;
-  appendPath(res.best, plan);
+  appendPath(s.w.nodes, s.w.actions, res.best, plan);
   finishPlan(plan);
-  if (tree) tree->nodes = nodes_, tree->actions = actions_;
+  if (tree) tree->nodes = s.w.nodes, tree->actions = s.w.actions;
   if (res.solved) {
     plan.status = PlanStatus::Solved;
   } else {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -327,8 +328,55 @@ TEST_CASE("nearest node by the grid index equals a linear scan", "[planning]") {
     const ObjectPose t{u(rng), u(rng), static_cast<int>(rng() % 72)};
     double best = 1e9;
     for (const auto& n : plan.tree) best = std::min(best, planner.distance(n.pose, t));
-    const int k = planner.nearestInLastTree(t);
+    const int k = planner.nearestIn(plan.tree, t);
     CHECK(planner.distance(plan.tree[k].pose, t) == Approx(best).margin(1e-12));
+  }
+}
+
+TEST_CASE("nearest node equals a linear scan in sparse and crowded orientation buckets", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  const Planner planner(problem(pm, map), planning::PlannerParams{});
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 0.3);
+  // orientation 0 crowded (scanned ring by ring), the others sparse (scanned node by node)
+  std::vector<planning::TreeNode> tree;
+  for (int i = 0; i < 400; ++i) tree.push_back({ObjectPose{u(rng), u(rng), 0}, i - 1});
+  for (int i = 0; i < 60; ++i) tree.push_back({ObjectPose{u(rng), u(rng), static_cast<int>(1 + rng() % 71)}, 0});
+  for (int i = 0; i < 2000; ++i) {
+    const ObjectPose t{u(rng), u(rng), static_cast<int>(rng() % 72)};
+    int best = -1;
+    double best_d = 1e9;
+    for (std::size_t k = 0; k < tree.size(); ++k) {
+      const double d = planner.distance(tree[k].pose, t);
+      if (d < best_d) best_d = d, best = static_cast<int>(k);
+    }
+    const int k = planner.nearestIn(tree, t);
+    CHECK(planner.distance(tree[k].pose, t) == Approx(best_d).margin(1e-12));
+    CHECK(k == best);
+  }
+}
+
+TEST_CASE("one planner plans on several threads at once as it does alone", "[planning]") {
+  const auto pm = learning::kinematicPushModel(ssl(), 0.03);
+  const auto map = ubiquitous();
+  planning::PlannerParams params;
+  params.max_targets = 300;
+  const Planner planner(problem(pm, map), params);  // const: solve() keeps its data per call
+  const ObjectPose start{0.05, 0.05, 0}, goal{0.25, 0.25, 30};
+  std::vector<planning::Plan> alone;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) alone.push_back(planner.solve(start, goal, PlanMode::Push, seed));
+  std::vector<planning::Plan> together(8);
+  std::vector<std::thread> threads;
+  for (std::uint64_t seed = 0; seed < 8; ++seed)
+    threads.emplace_back([&, seed] { together[seed] = planner.solve(start, goal, PlanMode::Push, seed); });
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    CHECK(together[i].targets == alone[i].targets);
+    CHECK(together[i].tree.size() == alone[i].tree.size());
+    CHECK(together[i].actions.size() == alone[i].actions.size());
+    CHECK(together[i].final_pose.x == alone[i].final_pose.x);
+    CHECK(together[i].final_pose.ori == alone[i].final_pose.ori);
   }
 }
 

@@ -91,14 +91,16 @@ class Planner {
   /// same plan). Invalid start / goal give InvalidStart / InvalidGoal; no path gives Failed or
   /// Approximate with a reason. Grasp and mixed need a grasp model (else invalid_argument).
   /// The whole call, every sub-search included, stops at `time_limit_s` or when `stop` says so.
+  /// The planner is immutable: solve() keeps its search data per call, so one planner may serve
+  /// several threads at once.
   Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-             std::uint64_t seed, const Termination& stop = {});
+             std::uint64_t seed, const Termination& stop = {}) const;
   /// The same with other search parameters (rule, budgets, time limit, ...: every parameter
   /// whose table entry is not `model`). Throws std::invalid_argument when `search` is out of
   /// range or differs from the planner's in a model parameter (orientation weight, gripper,
   /// approach): those need a planner of their own.
   Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
-             std::uint64_t seed, const PlannerParams& search, const Termination& stop = {});
+             std::uint64_t seed, const PlannerParams& search, const Termination& stop = {}) const;
 
   /// Pose distance of ARCHITECTURE.md with the configured orientation weight.
   double distance(const core::ObjectPose& a, const core::ObjectPose& b) const;
@@ -126,9 +128,9 @@ class Planner {
   /// The grasp (part, roll) at `s` when it is grippable and graspable in the map (any rule).
   std::optional<GraspChoice> graspAt(const core::ObjectPose& s, int part, int roll) const;
 
-  /// Nearest node (algorithm 3) of the tree of the last RRT to `target`, by the grid index
-  /// (exact; ties to the lowest index). For tests and tools.
-  int nearestInLastTree(const core::ObjectPose& target) const { return nearest(target); }
+  /// Nearest node (algorithm 3) of `tree` (a plan's tree) to `target`, through the search's
+  /// nearest-neighbour index built over it (exact; ties to the lowest index). For tests and tools.
+  int nearestIn(const std::vector<TreeNode>& tree, const core::ObjectPose& target) const;
 
   /// The place action of grasp `g` made at `hold`, putting the object down at `place`.
   PlanAction placeAction(const GraspChoice& g, const core::ObjectPose& hold, const core::ObjectPose& place) const;
@@ -148,7 +150,7 @@ class Planner {
   struct Node {
     core::ObjectPose pose;
     int parent = -1;
-    int action_begin = 0, action_end = 0;  // into actions_
+    int action_begin = 0, action_end = 0;  // into Scratch::actions
     double cost = 0;                       // from the root
     int next_in_cell = -1;                 // nearest-neighbour index chain
     bool goal_tried = false;               // extended towards the goal already (goal_once)
@@ -166,14 +168,27 @@ class Planner {
     int best = 0;  // node closest to the goal
     int targets = 0;
   };
+  // the data of one solve() call (the planner itself is immutable): the current RRT's nodes and
+  // actions, its nearest-neighbour index, the local planner's pushable parts
+  struct Scratch {
+    Scratch(int cells, int parts);
+    std::vector<Node> nodes;
+    std::vector<PlanAction> actions;
+    std::vector<int> head;     // [ori][cell] -> first node
+    std::vector<int> touched;  // heads to reset
+    std::vector<int> bucket_count;  // nodes per orientation
+    std::vector<std::vector<int>> ori_nodes;  // the nodes of each orientation
+    std::vector<int> allowed;  // per part: roll or -1 (current local planner state)
+  };
   // one search: its parameters, its termination (the request's, handed down), its RNG, its
-  // action selector
+  // action selector, its data
   struct Search {
     const PlannerParams& p;
     const Termination& stop;
     std::mt19937_64& rng;
     std::uint64_t seed = 0;
     ActionSelector select = ActionSelector::Sampled;
+    Scratch& w;
   };
   // one step of the local planner as a selector chose it
   struct Step {
@@ -196,12 +211,12 @@ class Planner {
   core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
   // `stop` is the search's termination with the RRT's own target budget
   RrtResult rrt(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,
-                const Termination& stop);
+                const Termination& stop) const;
   // algorithm 4; returns whether the goal was reached on the way. `unobserved`: rules other
   // than the paper's may use never-observed outcomes when no observed one gets closer;
   // each step is the one the search's action selector picks
   bool localPushPlanner(const Search& s, int near, const core::ObjectPose& target, const core::ObjectPose& goal,
-                        bool unobserved);
+                        bool unobserved) const;
   // the action selectors (algorithm 5) of a local planner step from `cur` towards `target`,
   // given the distance `best` still to beat: sampled pushes (the paper), every observed outcome
   // scored (ours; `unobserved`: then the unobserved ones when none gets closer), and a grasp,
@@ -209,24 +224,23 @@ class Planner {
   void selectSampled(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
                      Step& step) const;
   void selectScored(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
-                    bool unobserved, Step& step);
+                    bool unobserved, Step& step) const;
   void selectGraspPlace(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
                         Step& step) const;
   core::ObjectPose randomState(std::mt19937_64& rng) const;
   // nearest-neighbour index: per orientation, a grid of table cells with node chains
-  void indexClear();
-  void indexAdd(int node);
-  int nearest(const core::ObjectPose& target, bool skip_goal_tried = false) const;
+  void indexClear(Scratch& w) const;
+  void indexAdd(Scratch& w, int node) const;
+  int nearest(const Scratch& w, const core::ObjectPose& target, bool skip_goal_tried = false) const;
   // writes the RRT path ending at `node` into plan (tree, path_nodes, actions)
-  void appendPath(int node, Plan& plan) const;
-  void appendPath(const PushTree& tree, int node, Plan& plan) const;
+  void appendPath(const std::vector<Node>& nodes, const std::vector<PlanAction>& actions, int node, Plan& plan) const;
   void finishPlan(Plan& plan) const;
   // the push RRT with a budget of `max_targets`; `tree` receives its nodes when given
   Plan solvePush(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal, int max_targets,
-                 PushTree* tree = nullptr);
-  Plan solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
-  Plan solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
-  Plan solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal);
+                 PushTree* tree = nullptr) const;
+  Plan solveGrasp(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const;
+  Plan solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const;
+  Plan solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const;
   std::string stopText(const Search& s, StopReason why, int targets) const;
   // algorithm 6 under a rule (the paper's takes grasps the trials never saw succeed)
   std::optional<GraspChoice> bestGrasp(const core::ObjectPose& s, ActionRule rule) const;
@@ -250,17 +264,9 @@ class Planner {
   std::vector<std::vector<int>> candidates_;             // per ori: side-facet observed parts
   std::vector<Support> support_;                         // per canonical row * parts
   std::vector<std::array<Eigen::Vector2d, 4>> obstacle_corners_;
-  // search buffers (reused)
-  std::vector<Node> nodes_;
-  std::vector<PlanAction> actions_;
-  std::vector<int> head_;     // [ori][cell] -> first node
-  std::vector<int> touched_;  // heads to reset
-  std::vector<int> bucket_count_;  // nodes per orientation
-  std::vector<std::vector<int>> ori_nodes_;  // the nodes of each orientation
-  static constexpr int kLinearBucket = 24;   // up to this many: scanned node by node
+  static constexpr int kLinearBucket = 24;  // nearest: buckets of up to this many nodes scanned node by node
   int gx_ = 1, gy_ = 1;
   double gcell_ = 0.03;
-  std::vector<int> allowed_;  // per part: roll or -1 (current local planner state)
 };
 
 }  // namespace pushgrasp::planning
