@@ -142,7 +142,7 @@ std::unique_ptr<exec::PolicyPlanSource> makePolicySource(const core::Config& cfg
                                                          const std::vector<std::string>& files,
                                                          std::function<void()> tick = {}) {
   const core::ConfigReader yaml = core::ConfigReader::load(cfg.planner_file);
-  auto source = std::make_unique<exec::PolicyPlanSource>(cfg, m.map, m.push, m.grasp, planning::loadPlannerParams(yaml),
+  auto source = std::make_unique<exec::PolicyPlanSource>(cfg, m.map, m.push, m.grasp, planning::loadPlannerConfig(yaml),
                                                          planning::loadPolicyParams(yaml), std::move(tick));
   for (const std::string& f : files) {
     try {

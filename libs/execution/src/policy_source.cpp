@@ -32,9 +32,9 @@ std::vector<PlannerKind> parsePlannerList(const std::string& list) {
 PolicyPlanSource::PolicyPlanSource(const core::Config& config, const reachability::ReachMap& map,
                                    std::map<core::ObjectClass, learning::PushModel> push,
                                    std::map<core::ObjectClass, learning::GraspModel> grasp,
-                                   planning::PlannerParams params, planning::PolicyParams policy_params,
+                                   planning::PlannerConfig planner, planning::PolicyParams policy_params,
                                    std::function<void()> tick)
-    : config_(config), map_(map), push_(std::move(push)), grasp_(std::move(grasp)), params_(std::move(params)),
+    : config_(config), map_(map), push_(std::move(push)), grasp_(std::move(grasp)), planner_config_(std::move(planner)),
       policy_params_(policy_params), tick_(std::move(tick)) {
   policy_params_.validate();
 }
@@ -50,7 +50,8 @@ planning::Planner& PolicyPlanSource::planner(core::ObjectClass cls) {
   auto gm = grasp_.find(cls);
   problem.grasp_model = gm == grasp_.end() ? nullptr : &gm->second;
   problem.map = &map_;
-  return *planners_.emplace(cls, std::make_unique<planning::Planner>(problem, params_)).first->second;
+  problem.obstacles = planner_config_.obstacles;  // the policy goes round them as the RRT does
+  return *planners_.emplace(cls, std::make_unique<planning::Planner>(problem, planner_config_.params)).first->second;
 }
 
 void PolicyPlanSource::usePolicy(planning::Policy policy) {

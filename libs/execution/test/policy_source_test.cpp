@@ -117,8 +117,8 @@ struct Lane {
     pp.threads = 1;
   }
   core::ObjectClass cls() const { return core::classify(kCube); }
-  execution::PolicyPlanSource source() const {
-    return {cfg, map, {{cls(), pm}}, {}, planning::PlannerParams{}, pp};
+  execution::PolicyPlanSource source(std::vector<planning::Obstacle> obstacles = {}) const {
+    return {cfg, map, {{cls(), pm}}, {}, planning::PlannerConfig{planning::PlannerParams{}, std::move(obstacles)}, pp};
   }
   execution::TaskSpec task(const ObjectPose& start, std::uint64_t seed) const {
     execution::TaskSpec t;
@@ -170,6 +170,18 @@ TEST_CASE("policy source: executed in the model's own world, the success rate is
   const double rate = static_cast<double>(reached) / runs;
   INFO("executed " << rate << ", optimum " << optimum);
   CHECK(std::abs(rate - optimum) < 0.075);
+}
+
+TEST_CASE("policy source: the configured obstacles stand in the policy's way", "[execution][policy]") {
+  Lane lane;
+  const ObjectPose start{0.045, 0.015, 0}, goal{0.15, 0.015, 0};
+  auto open = lane.source();
+  CHECK(open.policyFor(lane.cls(), goal, planning::PlanMode::Push).valueAt(start) > 0.5);
+  planning::Obstacle wall;  // across the lane between the start and the goal
+  wall.center_W = Eigen::Vector2d(0.09, 0.015);
+  wall.half_size = Eigen::Vector2d(0.004, 0.03);
+  auto blocked = lane.source({wall});
+  CHECK(blocked.policyFor(lane.cls(), goal, planning::PlanMode::Push).valueAt(start) == 0);
 }
 
 TEST_CASE("policy source: a given policy is used for its goal, bad ones are refused", "[execution][policy]") {

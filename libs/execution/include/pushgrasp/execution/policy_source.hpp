@@ -9,6 +9,7 @@
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/planning/planner.hpp"
 #include "pushgrasp/planning/policy.hpp"
+#include "pushgrasp/planning/service.hpp"
 
 #include <deque>
 #include <functional>
@@ -38,7 +39,7 @@ class PolicyPlanSource : public PlanSource {
   /// std::invalid_argument for bad policy parameters.
   PolicyPlanSource(const core::Config& config, const reachability::ReachMap& map,
                    std::map<core::ObjectClass, learning::PushModel> push,
-                   std::map<core::ObjectClass, learning::GraspModel> grasp, planning::PlannerParams params,
+                   std::map<core::ObjectClass, learning::GraspModel> grasp, planning::PlannerConfig planner,
                    planning::PolicyParams policy_params, std::function<void()> tick = {});
 
   /// Uses `policy` (loaded from a .pgpolicy file) for requests with its goal, mode and object
@@ -66,7 +67,7 @@ class PolicyPlanSource : public PlanSource {
   const reachability::ReachMap& map_;
   std::map<core::ObjectClass, learning::PushModel> push_;
   std::map<core::ObjectClass, learning::GraspModel> grasp_;
-  planning::PlannerParams params_;
+  planning::PlannerConfig planner_config_;  // parameters and the obstacles standing on the table
   planning::PolicyParams policy_params_;
   std::function<void()> tick_;
   std::map<core::ObjectClass, std::unique_ptr<planning::Planner>> planners_;
