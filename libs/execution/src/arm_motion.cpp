@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace pushgrasp::execution {
 namespace {
@@ -124,6 +125,7 @@ ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings setti
     c.gripper = true;
     robot_.collision.capsules.push_back(c);
   }
+  finger_pad_ = static_cast<int>(robot_.collision.capsules.size()) - 1;
   // self-collision: capsules on links that are not neighbours among the capsule-carrying links
   // (the chest and the upper arm touch at the shoulder, the upper arm and the forearm at the
   // elbow, the forearm and the hand at the wrist)
@@ -136,6 +138,47 @@ ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings setti
   for (std::size_t i = 0; i < links.size(); ++i)
     for (std::size_t j = i + 1; j < links.size(); ++j)
       if (std::abs(rank(links[i]) - rank(links[j])) >= 2) self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+}
+
+void ArmMotionPlanner::padsClosed(bool closed) {
+  // the finger's pad: its inner face at x_G = -open_width_m (open) or at x_G = 0 against the thumb's (closed)
+  kinematics::Capsule& c = robot_.collision.capsules.at(static_cast<std::size_t>(finger_pad_));
+  const Eigen::Isometry3d X_GT = robot_.chain.X_tip_tool.inverse();
+  const double x = -(closed ? 0.0 : settings_.open_width_m) - 0.5 * settings_.pad_thickness_m;
+  Eigen::Vector3d a = X_GT * c.from_L, b = X_GT * c.to_L;
+  a.x() = x;
+  b.x() = x;
+  c.from_L = robot_.chain.X_tip_tool * a;
+  c.to_L = robot_.chain.X_tip_tool * b;
+}
+
+double ArmMotionPlanner::transferHeight(const ObjectObstacle* object, double z) const {
+  double top = -std::numeric_limits<double>::infinity();
+  if (object)
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner((c & 1 ? 1 : -1) * object->half_extents.x(), (c & 2 ? 1 : -1) * object->half_extents.y(),
+                                   (c & 4 ? 1 : -1) * object->half_extents.z());
+      top = std::max(top, (object->X_WO * corner).z());
+    }
+  return std::max({z, settings_.safe_height_m, top + settings_.above_object_m});
+}
+
+bool ArmMotionPlanner::escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle& object, bool closed, bool closed_after,
+                                std::vector<JointPath>& out, Eigen::VectorXd& q_end) {
+  // the tool straight up to the transfer height, the pads as they are (checked against the table
+  // and the arm itself on the way: it starts at the object), clear of the object at the top with
+  // the pads as the next motion has them
+  padsClosed(closed);
+  Eigen::Isometry3d X_up = toolPose(q0);
+  X_up.translation().z() = transferHeight(&object, X_up.translation().z());
+  JointPath up = cartesian(JointPath::Kind::Approach, q0, {X_up}, closed);
+  bool ok = up.feasible;
+  for (std::size_t i = 1; ok && i < up.q.size(); ++i) ok = segmentFree(up.q[i - 1], up.q[i], nullptr);
+  padsClosed(closed_after);
+  if (!ok || !collisionFree(up.q.back(), &object)) return false;
+  q_end = up.q.back();
+  out.push_back(std::move(up));
+  return true;
 }
 
 void ArmMotionPlanner::reset(std::uint64_t seed) {
@@ -256,9 +299,17 @@ JointPath ArmMotionPlanner::cartesian(JointPath::Kind kind, const Eigen::VectorX
       const std::vector<Eigen::VectorXd> seeds{last};
       const kinematics::IkResult r =
           kinematics::solveIk(robot_.chain, data_, robot_.X_W_B.inverse() * X, seeds, options, rng_);
-      if (r.status != kinematics::IkStatus::Solved) p.feasible = false;
+      if (r.status != kinematics::IkStatus::Solved && p.feasible) {
+        p.feasible = false;
+        p.why = "IK missed a waypoint";
+        p.first_missed = static_cast<int>(p.q.size());
+      }
       if (r.q.size() == robot_.chain.dof()) {
-        if ((r.q - last).cwiseAbs().maxCoeff() > settings_.max_joint_step_rad) p.feasible = false;
+        if ((r.q - last).cwiseAbs().maxCoeff() > settings_.max_joint_step_rad && p.feasible) {
+          p.feasible = false;
+          p.why = "a joint jumps between waypoints";
+          p.first_missed = static_cast<int>(p.q.size());
+        }
         last = r.q;
       }
       // the tool's speed, unless a joint would move faster than joint_speed_rad_s
@@ -335,18 +386,23 @@ JointPath ArmMotionPlanner::approach(const Eigen::VectorXd& q_from, const Eigen:
     ++transit_counts_[static_cast<std::size_t>(method)];
     return jointLine(JointPath::Kind::Approach, {q_from, q_to}, false);
   }
-  // 2. retreat-lift-transfer-descend: up to the safe height, across above the target, down
+  // 2. retreat-lift-transfer-descend: up to the safe height, across above the target, down; where
+  // the object stands taller than that, also at above_object_m over its top
   const Eigen::Isometry3d X_from = toolPose(q_from), X_to = toolPose(q_to);
-  const double h = settings_.safe_height_m;
-  Eigen::Isometry3d X_up = X_from, X_over = X_to;
-  X_up.translation().z() = std::max(h, X_from.translation().z());
-  X_over.translation().z() = std::max(h, X_to.translation().z());
-  Eigen::VectorXd q_up, q_over;
-  if (settings_.lift_transfer_descend && solve(X_up, q_from, object, q_up) && solve(X_over, q_to, object, q_over) && segmentFree(q_from, q_up, object) &&
-      segmentFree(q_up, q_over, object) && segmentFree(q_over, q_to, object)) {
-    method = TransitMethod::LiftTransferDescend;
-    ++transit_counts_[static_cast<std::size_t>(method)];
-    return jointLine(JointPath::Kind::Approach, {q_from, q_up, q_over, q_to}, false);
+  std::vector<double> heights{settings_.safe_height_m};
+  if (const double h = transferHeight(object, 0); h > heights.front()) heights.push_back(h);
+  for (const double h : heights) {
+    if (!settings_.lift_transfer_descend) break;
+    Eigen::Isometry3d X_up = X_from, X_over = X_to;
+    X_up.translation().z() = std::max(h, X_from.translation().z());
+    X_over.translation().z() = std::max(h, X_to.translation().z());
+    Eigen::VectorXd q_up, q_over;
+    if (solve(X_up, q_from, object, q_up) && solve(X_over, q_to, object, q_over) && segmentFree(q_from, q_up, object) &&
+        segmentFree(q_up, q_over, object) && segmentFree(q_over, q_to, object)) {
+      method = TransitMethod::LiftTransferDescend;
+      ++transit_counts_[static_cast<std::size_t>(method)];
+      return jointLine(JointPath::Kind::Approach, {q_from, q_up, q_over, q_to}, false);
+    }
   }
   // 3. RRTConnect over the joints
   std::vector<Eigen::VectorXd> path;
@@ -359,6 +415,10 @@ JointPath ArmMotionPlanner::approach(const Eigen::VectorXd& q_from, const Eigen:
   ++transit_counts_[static_cast<std::size_t>(method)];
   JointPath p = jointLine(JointPath::Kind::Approach, {q_from, q_to}, false);
   p.feasible = false;
+  p.why = !collisionFree(q_from, nullptr) ? "the start posture touches the table or the arm itself"
+          : !collisionFree(q_from, object) ? "the start posture touches the object"
+          : !collisionFree(q_to, object)   ? "the pre-contact posture is not collision-free"
+                                           : "no collision-free path (direct, lift-transfer-descend, RRTConnect)";
   return p;
 }
 
@@ -370,18 +430,25 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   obstacle.X_WO.translation() = seen.position_W;
   obstacle.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
   const Eigen::VectorXd q0 = q_now.size() == robot_.chain.dof() ? q_now : home();
+  padsClosed(settings_.push_closed);  // checked as they push
 
   // the tool at the contact point, tip (-Y_G) into the facet
   const Eigen::Isometry3d& X_contact = cmd.X_WG;
   const Eigen::Isometry3d X_pre = translated(X_contact, -settings_.standoff_m * cmd.direction_W);
   std::vector<JointPath> out;
+  Eigen::VectorXd q_start = q0;
+  // touching the object where the last action left the hand: straight up out of it first
+  if (!collisionFree(q0, &obstacle)) escapeUp(q0, obstacle, settings_.push_closed, settings_.push_closed, out, q_start);
   Eigen::VectorXd q_pre;
-  const bool reached = solve(X_pre, q0, &obstacle, q_pre);
-  if (!reached && !solve(X_pre, q0, nullptr, q_pre)) q_pre = q0;
+  const bool reached = solve(X_pre, q_start, &obstacle, q_pre);
+  if (!reached && !solve(X_pre, q_start, nullptr, q_pre)) q_pre = q_start;
   TransitMethod method = TransitMethod::None;
-  out.push_back(approach(q0, q_pre, &obstacle, method));
+  out.push_back(approach(q_start, q_pre, &obstacle, method));
   out.back().gripper_closed = settings_.push_closed;
-  if (!reached) out.back().feasible = false;
+  if (!reached) {
+    out.back().feasible = false;
+    out.back().why = "no collision-free IK at the pre-contact pose";
+  }
   // contact: the standoff and the push length along the push direction
   const Eigen::Isometry3d X_end = translated(X_contact, cmd.length_m * cmd.direction_W);
   out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_end}, settings_.push_closed));
@@ -389,6 +456,14 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   const Eigen::Isometry3d X_back =
       translated(X_end, -settings_.retreat_m * cmd.direction_W + Eigen::Vector3d(0, 0, settings_.retreat_m));
   out.push_back(cartesian(JointPath::Kind::Retreat, out.back().q.back(), {X_back}, settings_.push_closed));
+  // the retreat only leaves the object: where IK misses its pose it ends at the last waypoint solved
+  JointPath& back = out.back();
+  if (!back.feasible && back.first_missed > 1) {
+    back.q.resize(static_cast<std::size_t>(back.first_missed));
+    back.time_s.resize(static_cast<std::size_t>(back.first_missed));
+    back.feasible = true;
+    back.why.clear();
+  }
   return out;
 }
 
@@ -408,12 +483,20 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   const Eigen::Isometry3d X_in = translated(X_grasp, settings_.grasp_clearance_m * x_W);
   const Eigen::Isometry3d X_pre = translated(X_in, settings_.standoff_m * y_W);
   std::vector<JointPath> out;
+  padsClosed(false);  // the pads open for the approach
+  Eigen::VectorXd q_start = q0;
+  // touching the object where the last action left the hand, or the pads (closed from a push)
+  // would open into it: straight up with them as they are, open where they are clear
+  if (!collisionFree(q0, &obstacle)) escapeUp(q0, obstacle, settings_.push_closed, false, out, q_start);
   Eigen::VectorXd q_pre;
-  const bool reached = solve(X_pre, q0, &obstacle, q_pre);
-  if (!reached && !solve(X_pre, q0, nullptr, q_pre)) q_pre = q0;
+  const bool reached = solve(X_pre, q_start, &obstacle, q_pre);
+  if (!reached && !solve(X_pre, q_start, nullptr, q_pre)) q_pre = q_start;
   TransitMethod method = TransitMethod::None;
-  out.push_back(approach(q0, q_pre, &obstacle, method));
-  if (!reached) out.back().feasible = false;
+  out.push_back(approach(q_start, q_pre, &obstacle, method));
+  if (!reached) {
+    out.back().feasible = false;
+    out.back().why = "no collision-free IK at the pre-grasp pose";
+  }
   out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_in}, false));
   // closed from here: lift, carry (the tool keeps its pose on the object), place
   const Eigen::Vector3d up(0, 0, settings_.lift_m);

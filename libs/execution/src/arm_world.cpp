@@ -147,7 +147,7 @@ ActionReport ArmDriverWorld::graspAndPlace(const Observation& seen, const GraspC
   };
   if (execute(cmd.arm, r, task_id_, action_++, stop) && !r.grasped) {
     // the object slipped: open and leave it where it lies
-    const JointPath open{JointPath::Kind::Release, {0.0}, {driver_->armState().q}, false, true};
+    const JointPath open{JointPath::Kind::Release, {0.0}, {driver_->armState().q}, false, true, {}, -1};
     ActionReport o;
     if (!execute({open}, o, task_id_, action_ - 1)) {
       r.status = o.status;

@@ -62,6 +62,24 @@ Eigen::Isometry3d toolAtPart(const core::ObjectSpec& object, const Observation& 
   return X_WO * core::gripperInObject(parts.at(static_cast<std::size_t>(part)), g);
 }
 
+core::Part partOf(const core::ObjectSpec& object, int part) {
+  return core::objectParts(object.dims).at(static_cast<std::size_t>(part));
+}
+
+bool armFeasible(const std::vector<JointPath>& paths) {
+  for (const JointPath& p : paths)
+    if (!p.feasible) return false;
+  return true;
+}
+
+/// Which of the motions were found infeasible ("approach, lift").
+std::string infeasibleWhy(const std::vector<JointPath>& paths) {
+  std::string s;
+  for (const JointPath& p : paths)
+    if (!p.feasible) s += (s.empty() ? "" : ", ") + jointPathKindName(p.kind) + (p.why.empty() ? "" : " (" + p.why + ")");
+  return s.empty() ? "none" : s;
+}
+
 }  // namespace
 
 void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int part, Eigen::Vector3d& contact_W,
@@ -196,14 +214,20 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
 
   // plan (or replan) from what the robot sees now
   planning::Plan plan;
+  // the mode asked of the planner: the task's, or push after a grasp the arm could not make here
+  // (until the next action was executed)
+  std::string mode_now = task.mode;
+  std::string replan_why = "the object drifted: replanning";
   const auto requestPlan = [&](const std::string& state) -> std::optional<std::string> {
     report(state,
            planner.perState()    ? "asking the policy for the observed state's action"
            : state == "planning" ? "asking the planner"
-                                 : "the object drifted: replanning",
+                                 : replan_why,
            0, seen.pose);
     std::string why;
-    std::optional<planning::Plan> p = planner.plan(makeRequest(task, seen.pose, result.replans, settings.plan_max_targets), why);
+    pushgrasp::plan_request_t request = makeRequest(task, seen.pose, result.replans, settings.plan_max_targets);
+    request.mode = mode_now;
+    std::optional<planning::Plan> p = planner.plan(request, why);
     if (!p) return why.empty() ? std::string("no plan") : why;
     // whatever a plan says, every motion derived from it stays at the table (bounded work)
     if (const std::string bad = planning::planOutsideTable(*p, settings.table); !bad.empty())
@@ -274,6 +298,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
            static_cast<int>(plan.actions.size()), seen.pose);
     core::ObjectPose expected = a.expected;
     ActionReport done;
+    std::string refused;  // the arm's motions for the action were found infeasible: not executed
     if (a.kind == planning::ActionKind::Push) {
       PushCommand cmd;
       cmd.part = a.part;
@@ -281,8 +306,23 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       cmd.gripper_world_ori = a.gripper_world_ori;
       pushGeometry(task.object, before, a.part, cmd.contact_W, cmd.direction_W);
       cmd.X_WG = toolAtPart(task.object, before, a.part, a.gripper_ori);
-      if (world.needsArmMotions()) cmd.arm = motions->push(world.armPosture(), before, task.object, cmd);
-      done = world.push(before, cmd);
+      if (world.needsArmMotions()) {
+        // the plan's roll first, then the facet's other table III rows (a push's outcome in the
+        // model does not depend on the roll): the first whose motions are all feasible
+        cmd.arm = motions->push(world.armPosture(), before, task.object, cmd);
+        const auto rows = core::admissibleGripperOrientations(core::ActionType::Push, partOf(task.object, a.part).facet);
+        for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
+          if (r == a.gripper_roll) continue;
+          PushCommand other = cmd;
+          other.X_WG = toolAtPart(task.object, before, a.part, rows[static_cast<std::size_t>(r)]);
+          other.gripper_world_ori = core::gripperInWorld(before.pose, task.object.dims, partOf(task.object, a.part),
+                                                         rows[static_cast<std::size_t>(r)]).world_ori;
+          other.arm = motions->push(world.armPosture(), before, task.object, other);
+          if (armFeasible(other.arm)) cmd = std::move(other);
+        }
+        if (!armFeasible(cmd.arm)) refused = "push part " + std::to_string(a.part) + ": " + infeasibleWhy(cmd.arm);
+      }
+      if (refused.empty()) done = world.push(before, cmd);
       if (arm && events.trajectory && done.status == WorldStatus::Done) {
         pushgrasp::joint_trajectory_t t = arm->solve(
             {done.tool_start_W - 0.03 * cmd.direction_W, done.tool_start_W, done.tool_end_W}, a.gripper_world_ori, 0.1);
@@ -307,8 +347,26 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       cmd.gripper_world_ori = a.gripper_world_ori;
       cmd.X_WG = toolAtPart(task.object, before, a.part, a.gripper_ori);
       cmd.contact_W = cmd.X_WG.translation();
-      if (world.needsArmMotions()) cmd.arm = motions->graspAndPlace(world.armPosture(), before, task.object, cmd);
-      done = world.graspAndPlace(before, cmd);
+      if (world.needsArmMotions()) {
+        // the plan's roll first, then the part's other grasp rolls: the first whose motions are
+        // all feasible
+        cmd.arm = motions->graspAndPlace(world.armPosture(), before, task.object, cmd);
+        const auto rows = core::admissibleGripperOrientations(core::ActionType::Grasp, partOf(task.object, a.part).facet);
+        for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
+          if (r == a.gripper_roll) continue;
+          GraspCommand other = cmd;
+          other.roll = r;
+          other.X_WG = toolAtPart(task.object, before, a.part, rows[static_cast<std::size_t>(r)]);
+          other.contact_W = other.X_WG.translation();
+          other.gripper_world_ori = core::gripperInWorld(before.pose, task.object.dims, partOf(task.object, a.part),
+                                                         rows[static_cast<std::size_t>(r)]).world_ori;
+          other.arm = motions->graspAndPlace(world.armPosture(), before, task.object, other);
+          if (armFeasible(other.arm)) cmd = std::move(other);
+        }
+        if (!armFeasible(cmd.arm)) refused = "grasp part " + std::to_string(a.part) + ": " + infeasibleWhy(cmd.arm);
+        out.gripper_roll = static_cast<int8_t>(cmd.roll);
+      }
+      if (refused.empty()) done = world.graspAndPlace(before, cmd);
       out.success = done.grasped;
       if (arm && events.trajectory && done.status == WorldStatus::Done) {
         const Eigen::Vector3d lift(0, 0, 0.03);
@@ -321,6 +379,23 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
         events.trajectory(t);
       }
     }
+    if (!refused.empty()) {
+      // never run a motion the checks found infeasible: nothing moved; plan again from here
+      // without it (a refused grasp: pushes only until the next action was executed)
+      ++result.refused_actions;
+      const std::string why = "action " + std::to_string(result.actions + 1) + " refused: no feasible arm motion for " + refused;
+      if (planner.perState() || !task.replanning || result.replans >= settings.max_replans) return finish(false, why);
+      // in mixed mode the next plan is made of the other kind of action (until one was executed)
+      if (task.mode == "mixed") mode_now = a.kind == planning::ActionKind::Push ? "grasp" : "push";
+      replan_why = why + ": replanning" + (mode_now != task.mode ? " with " + mode_now + " actions only" : "");
+      ++result.replans;
+      std::optional<std::string> err = planWithRetries("replanning");
+      replan_why = "the object drifted: replanning";
+      if (err) return finish(false, why + "; " + *err);
+      next = 0;
+      continue;
+    }
+    mode_now = task.mode;
     if (done.status != WorldStatus::Done) return worldFailed(done.reason);
     result.arm_contact = result.arm_contact || done.arm_contact;
     result.table_contact = result.table_contact || done.table_contact;

@@ -1,6 +1,7 @@
 // libs/execution: the executor loop over the World interface, and the point world.
 #include "pushgrasp/execution/executor.hpp"
 #include "pushgrasp/execution/point_world.hpp"
+#include "pushgrasp/execution/motion.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
@@ -10,6 +11,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <string>
 
 using namespace pushgrasp;
@@ -142,4 +144,103 @@ TEST_CASE("world names", "[execution]") {
   CHECK(execution::worldFromName("arm") == execution::WorldKind::Arm);
   CHECK(execution::worldName(execution::worldFromName("lcm")) == "lcm");
   CHECK_THROWS_AS(execution::worldFromName("gazebo"), std::invalid_argument);
+}
+
+namespace {
+
+/// A point world that asks for arm motions and records the pushes it executes.
+class ArmLikeWorld : public execution::PointWorld {
+ public:
+  explicit ArmLikeWorld(const Fixture& f) : PointWorld(f.cfg.table, f.learner, f.settings.noise) {}
+  bool needsArmMotions() const override { return true; }
+  execution::ActionReport push(const execution::Observation& seen, const execution::PushCommand& cmd) override {
+    executed.push_back(cmd);
+    return PointWorld::push(seen, cmd);
+  }
+  std::vector<execution::PushCommand> executed;
+};
+
+/// Motions whose approach is infeasible for the first `infeasible` pushes asked, feasible after.
+class RefusingMotions : public execution::MotionPlanner {
+ public:
+  explicit RefusingMotions(int infeasible) : infeasible_(infeasible) {}
+  std::vector<execution::JointPath> push(const Eigen::VectorXd&, const execution::Observation&, const core::ObjectSpec&,
+                                         const execution::PushCommand& cmd) override {
+    asked.push_back(cmd.X_WG);
+    execution::JointPath approach;
+    approach.q = {Eigen::VectorXd::Zero(1)};
+    approach.time_s = {0.0};
+    approach.feasible = static_cast<int>(asked.size()) > infeasible_;
+    if (!approach.feasible) approach.why = "no collision-free path";
+    return {approach};
+  }
+  std::vector<execution::JointPath> graspAndPlace(const Eigen::VectorXd&, const execution::Observation&,
+                                                  const core::ObjectSpec&, const execution::GraspCommand&) override {
+    return {};
+  }
+  std::vector<Eigen::Isometry3d> asked;
+
+ private:
+  int infeasible_;
+};
+
+/// ScriptedPlans that records the mode of every request.
+class ModeRecordingPlans : public ScriptedPlans {
+ public:
+  ModeRecordingPlans() : ScriptedPlans(0, 1) {}
+  std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) override {
+    modes.push_back(request.mode);
+    return ScriptedPlans::plan(request, why);
+  }
+  std::vector<std::string> modes;
+};
+
+}  // namespace
+
+TEST_CASE("an arm motion found infeasible is never executed: another roll of the part, else refused and replanned",
+          "[execution][refuse]") {
+  Fixture f;
+  ArmLikeWorld w(f);
+  SECTION("the plan's roll infeasible, the next one feasible: that one is executed") {
+    RefusingMotions motions(1);
+    ScriptedPlans plans(0, 1);
+    const execution::TaskResult r = execution::runTask(f.task(), f.settings, w, plans, {}, nullptr, &motions);
+    REQUIRE(motions.asked.size() == 2);
+    REQUIRE(w.executed.size() == 1);
+    CHECK(r.refused_actions == 0);
+    CHECK(w.executed[0].X_WG.isApprox(motions.asked[1]));
+    CHECK_FALSE(w.executed[0].X_WG.linear().isApprox(motions.asked[0].linear()));  // another gripper orientation
+    CHECK(w.executed[0].X_WG.translation().isApprox(motions.asked[0].translation()));  // at the same part
+  }
+  SECTION("every roll infeasible, no replanning: nothing moves, the task fails with the reason") {
+    RefusingMotions motions(1000);
+    ScriptedPlans plans(0, 1);
+    const execution::TaskResult r = execution::runTask(f.task(), f.settings, w, plans, {}, nullptr, &motions);
+    CHECK(motions.asked.size() == 4);  // the facet's four table III rows
+    CHECK(w.executed.empty());
+    CHECK_FALSE(r.reached);
+    CHECK(r.actions == 0);
+    CHECK(r.refused_actions == 1);
+    CHECK(r.message == "action 1 refused: no feasible arm motion for push part 0: approach (no collision-free path)");
+  }
+  SECTION("every roll infeasible, replanning in mixed mode: the next plan is asked with grasps only") {
+    RefusingMotions motions(1000);
+    ModeRecordingPlans plans;
+    execution::TaskSpec t = f.task();
+    t.replanning = true;
+    execution::ExecSettings s = f.settings;
+    s.max_replans = 2;
+    std::vector<std::string> messages;
+    execution::ExecEvents ev;
+    ev.status = [&](const pushgrasp::exec_status_t& st) { messages.push_back(st.message); };
+    const execution::TaskResult r = execution::runTask(t, s, w, plans, ev, nullptr, &motions);
+    CHECK(w.executed.empty());
+    CHECK(r.refused_actions == 3);  // the first plan and two replans
+    REQUIRE(plans.modes.size() == 3);
+    CHECK(plans.modes[0] == "mixed");
+    CHECK(plans.modes[1] == "grasp");
+    CHECK(std::find_if(messages.begin(), messages.end(), [](const std::string& m) {
+            return m.find("refused") != std::string::npos && m.find("grasp actions only") != std::string::npos;
+          }) != messages.end());
+  }
 }

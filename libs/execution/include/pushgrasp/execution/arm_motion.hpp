@@ -29,6 +29,7 @@ namespace pushgrasp::execution {
 struct MotionSettings {
   double standoff_m = 0.02;        // pre-contact: the tool this far from the contact point
   double safe_height_m = 0.10;     // retreat-lift-transfer-descend: transfer at this tool height over the table
+  double above_object_m = 0.05;    // ... or, where the object's top is higher, this far above its top
   double retreat_m = 0.03;         // back off after a contact, and up as much
   double lift_m = 0.03;            // grasp lift (the map's lift height)
   double tool_speed_m_s = 0.05;    // Cartesian segments
@@ -99,8 +100,19 @@ class ArmMotionPlanner : public MotionPlanner {
   bool rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object,
            std::vector<Eigen::VectorXd>& path);
 
+  /// From posture q0 touching the object: the tool straight up to the transfer height with the
+  /// pads `closed` or open, then clear of the object with them as `closed_after`. Appends the
+  /// path to `out` and sets q_end when it is free; false (nothing appended) when not.
+  bool escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle& object, bool closed, bool closed_after,
+                std::vector<JointPath>& out, Eigen::VectorXd& q_end);
+  /// The finger's pad capsule open (the approach of a grasp) or closed (a push with the pads closed).
+  void padsClosed(bool closed);
+  /// The tool height for a transfer from height z: at least z, safe_height_m and above_object_m over the object's top.
+  double transferHeight(const ObjectObstacle* object, double z) const;
+
   kinematics::Robot robot_;
   MotionSettings settings_;
+  int finger_pad_ = -1;  // index of the finger's pad in robot_.collision.capsules
   kinematics::ChainData data_;
   std::mt19937_64 rng_;
   std::uint64_t seed_;

@@ -65,6 +65,9 @@ struct TaskResult {
   int tracked_actions = 0;        // actions that reported a tracking error
   double sim_time_s = 0;          // simulated time of all actions
   double wall_time_s = 0;         // wall-clock time the world took for them
+  // actions not executed because the arm's motions for them (every roll of the part) were found
+  // infeasible: IK missed a pose or no collision-free approach was found (the task replanned)
+  int refused_actions = 0;
 };
 
 /// Where plans come from: the planner service over LCM, or an in-process planner.

@@ -56,6 +56,8 @@ struct JointPath {
   std::vector<Eigen::VectorXd> q;
   bool gripper_closed = false;  // pads closed on the object during this segment
   bool feasible = true;         // false: some point missed its pose or the path is not collision-free
+  std::string why;              // when not feasible: why ("no collision-free IK at the pre-contact pose", ...)
+  int first_missed = -1;        // a Cartesian segment: the index of its first waypoint that missed (-1: none)
 };
 std::string jointPathKindName(JointPath::Kind k);
 
