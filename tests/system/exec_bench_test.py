@@ -39,7 +39,7 @@ check(len(timing) == len(rows) and all(t["sim_time_s"] >= 0 and t["wall_time_s"]
                                        1e-9 * max(1, t["real_time_factor"]) for t in timing), f"timing {timing}")
 keys = {"world", "engine", "tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "success_rate",
         "mean_actions", "mean_replans", "mean_planned_probability", "arm_contacts", "table_contacts",
-        "mean_tracking_error_m"}
+        "mean_tracking_error_m", "refused_actions"}
 seen = set()
 for row in rows:
     check(set(row) == keys, f"keys {sorted(row)}")
@@ -49,7 +49,8 @@ for row in rows:
     check(row["runs"] == (2 if row["tasks"] == "table4" else 50), f"runs {row}")
     # the point world has no arm: nothing but the pusher touches the object, no tracking
     check(row["world"] == "point" and row["engine"] == "bullet" and row["arm_contacts"] == 0 and
-          row["table_contacts"] == 0 and row["mean_tracking_error_m"] == 0, f"point world row {row}")
+          row["table_contacts"] == 0 and row["mean_tracking_error_m"] == 0 and row["refused_actions"] == 0,
+          f"point world row {row}")
     check(0 <= row["reached"] <= row["runs"], f"reached {row}")
     check(abs(row["success_rate"] - row["reached"] / row["runs"]) < 1e-12, f"rate {row}")
     check(0 <= row["mean_planned_probability"] <= 1, f"planned probability {row}")

@@ -22,7 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kShardFormat = 2;
+constexpr int kShardFormat = 3;
 
 json paramsJson(const BenchParams& p) {
   json j = {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"worlds", p.worlds}, {"modes", p.modes},
@@ -196,7 +196,8 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
                    static_cast<long long>(t.task_id), t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y,
                    t.goal.ori, r.message.c_str());
     records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact,
-                       r.table_contact, r.tracking_error_sum_m, r.tracked_actions, r.sim_time_s, r.wall_time_s});
+                       r.table_contact, r.tracking_error_sum_m, r.tracked_actions, r.sim_time_s, r.wall_time_s,
+                       r.refused_actions});
     bar.advance();
   }
   bar.finish();
@@ -223,7 +224,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
              x.replanning == y.replanning;
     };
     while (e < tasks.size() && same(tasks[e], tasks[b])) ++e;
-    int total = 0, reached = 0, arm_contacts = 0, table_contacts = 0, tracked = 0;
+    int total = 0, reached = 0, arm_contacts = 0, table_contacts = 0, tracked = 0, refused = 0;
     double actions = 0, replans = 0, planned = 0, tracking = 0, sim_s = 0, wall_s = 0;
     for (std::size_t i = b; i < e; ++i) {
       const BenchRecord& r = *by_index[i];
@@ -234,6 +235,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
       planned += r.planned_probability;
       arm_contacts += r.arm_contact;
       table_contacts += r.table_contact;
+      refused += r.refused_actions;
       tracking += r.tracking_error_sum_m;
       tracked += r.tracked_actions;
       sim_s += r.sim_time_s;
@@ -246,7 +248,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
                        {"reached", reached}, {"success_rate", rate}, {"mean_actions", actions / total},
                        {"mean_replans", replans / total}, {"mean_planned_probability", planned / total},
                        {"arm_contacts", arm_contacts}, {"table_contacts", table_contacts},
-                       {"mean_tracking_error_m", tracked ? tracking / tracked : 0.0}});
+                       {"mean_tracking_error_m", tracked ? tracking / tracked : 0.0}, {"refused_actions", refused}});
     timing.push_back({{"world", t.world}, {"tasks", t.set}, {"planner", t.planner}, {"mode", t.mode}, {"rule", t.rule},
                       {"replanning", t.replanning}, {"sim_time_s", sim_s}, {"wall_time_s", wall_s},
                       {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}});
@@ -287,7 +289,7 @@ json benchShardJson(const BenchParams& params, const core::Shard& shard, const s
   json times = json::array();
   for (const BenchRecord& r : records) {
     recs.push_back({r.index, r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact, r.table_contact,
-                    r.tracking_error_sum_m, r.tracked_actions});
+                    r.tracking_error_sum_m, r.tracked_actions, r.refused_actions});
     times.push_back({r.index, r.sim_time_s, r.wall_time_s});
   }
   return {{"pushgrasp_bench_shard", kShardFormat}, {"shard", shardText(shard)}, {"params", paramsJson(params)},
@@ -325,11 +327,12 @@ json mergeBenchShards(const std::vector<fs::path>& files) {
                                     std::to_string(times.is_array() ? times.size() : 0) + " timing entries");
       std::size_t ri = 0;
       for (const json& r : j.at("records")) {
-        if (!r.is_array() || r.size() != 9)
+        if (!r.is_array() || r.size() != 10)
           throw std::invalid_argument("a record is not [index, reached, actions, replans, p, arm_contact, table_contact, "
-                                      "tracking_error_sum_m, tracked_actions]");
+                                      "tracking_error_sum_m, tracked_actions, refused_actions]");
         BenchRecord b{r[0].get<std::int64_t>(), r[1].get<bool>(), r[2].get<int>(), r[3].get<int>(), r[4].get<double>(),
                       r[5].get<bool>(), r[6].get<bool>(), r[7].get<double>(), r[8].get<int>()};
+        b.refused_actions = r[9].get<int>();
         const json& tm = times[ri++];
         if (!tm.is_array() || tm.size() != 3 || tm[0].get<std::int64_t>() != b.index)
           throw std::invalid_argument("timing entry of task " + std::to_string(b.index) + " is not [index, sim_time_s, wall_time_s]");

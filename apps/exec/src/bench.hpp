@@ -65,6 +65,7 @@ struct BenchRecord {
   int tracked_actions = 0;
   double sim_time_s = 0;   // the timing part: simulated ...
   double wall_time_s = 0;  // ... and wall-clock time of the world's actions
+  int refused_actions = 0; // actions refused: their arm motions were found infeasible
 };
 
 /// A world of the bench: where the tasks run, and the arm's motion planner if it has an arm.
@@ -99,7 +100,7 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
 
 /// The result document of a complete run: {"results": [one row per world, set, planner, mode,
 /// rule, replanning: runs, reached, rates, world, engine, arm_contacts, table_contacts,
-/// mean_tracking_error_m], "provenance": params, "timing": [per row: sim_time_s, wall_time_s,
+/// mean_tracking_error_m, refused_actions], "provenance": params, "timing": [per row: sim_time_s, wall_time_s,
 /// real_time_factor]}. `records` must cover every task exactly once.
 nlohmann::json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
                            const std::vector<BenchRecord>& records);
