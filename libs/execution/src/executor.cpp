@@ -390,6 +390,13 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       replan_why = why + ": replanning" + (mode_now != task.mode ? " with " + mode_now + " actions only" : "");
       ++result.replans;
       std::optional<std::string> err = planWithRetries("replanning");
+      if (err && mode_now != task.mode && result.replans < settings.max_replans) {
+        // no plan of the other kind from here: the task's own mode again (a new seed)
+        mode_now = task.mode;
+        replan_why = why + ": replanning";
+        ++result.replans;
+        err = planWithRetries("replanning");
+      }
       replan_why = "the object drifted: replanning";
       if (err) return finish(false, why + "; " + *err);
       next = 0;

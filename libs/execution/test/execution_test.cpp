@@ -190,9 +190,14 @@ class ModeRecordingPlans : public ScriptedPlans {
   ModeRecordingPlans() : ScriptedPlans(0, 1) {}
   std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) override {
     modes.push_back(request.mode);
+    if (request.mode == no_plan_in) {
+      why = "no plan in " + no_plan_in + " mode";
+      return std::nullopt;
+    }
     return ScriptedPlans::plan(request, why);
   }
   std::vector<std::string> modes;
+  std::string no_plan_in;  // requests of this mode get no plan
 };
 
 }  // namespace
@@ -242,5 +247,22 @@ TEST_CASE("an arm motion found infeasible is never executed: another roll of the
     CHECK(std::find_if(messages.begin(), messages.end(), [](const std::string& m) {
             return m.find("refused") != std::string::npos && m.find("grasp actions only") != std::string::npos;
           }) != messages.end());
+  }
+  SECTION("every roll infeasible, no plan of grasps from there: the task's own mode again") {
+    RefusingMotions motions(1000);
+    ModeRecordingPlans plans;
+    plans.no_plan_in = "grasp";
+    execution::TaskSpec t = f.task();
+    t.replanning = true;
+    execution::ExecSettings s = f.settings;
+    s.max_replans = 2;
+    const execution::TaskResult r = execution::runTask(t, s, w, plans, {}, nullptr, &motions);
+    CHECK(w.executed.empty());
+    REQUIRE(plans.modes.size() == 3);
+    CHECK(plans.modes[1] == "grasp");
+    CHECK(plans.modes[2] == "mixed");
+    CHECK(r.refused_actions == 2);
+    CHECK(r.replans == 2);
+    CHECK_FALSE(r.reached);
   }
 }
