@@ -46,7 +46,9 @@ struct MotionSettings {
   // pushes with the pads closed (physics::GripperSpec::pads_replace_fingers: the pads are the
   // hand's fingers, closed they are its pushing surface centred on the tool origin)
   bool push_closed = false;
-  double grasp_clearance_m = 0.005;  // a grasp's thumb stops this far outside the facet before closing
+  // a grasp's thumb stops this far outside the facet before closing: beyond the object margin and
+  // the 2.5 mm by which the pad's capsule (radius pad_depth_m / 2) overhangs its inner face
+  double grasp_clearance_m = 0.01;
   double max_joint_step_rad = 0.2; // Cartesian segment: larger jumps between waypoints mark it infeasible
 };
 
