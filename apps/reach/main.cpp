@@ -111,11 +111,12 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  pushgrasp-reach build                      # default map -> <data_dir>/icub.pgmap, all cores\n"
         "  pushgrasp-reach build --shard 0/2 --out m.pgmap   # half the cells -> m.shard0of2.pgmap\n"
+        "  pushgrasp-reach build --shard 1/2 --out m.pgmap   # the other half -> m.shard1of2.pgmap\n"
         "  pushgrasp-reach merge --out m.pgmap m.shard0of2.pgmap m.shard1of2.pgmap\n"
         "  pushgrasp-reach build --ubiquitous --out all.pgmap   # the all-true map of fig. 10(b)\n"
         "  pushgrasp-reach info build/data/icub.pgmap\n"
         "  pushgrasp-reach fk --joints 0,0,0,-0.5,0.5,0,1,0,0,0 --json\n"
-        "  pushgrasp-reach ik --position -0.25,0.15,0.0 --rpy 0,1.57,0 --json\n"
+        "  pushgrasp-reach ik --position -0.35,0.21,0.05 --rpy 1.34,-1.28,-1.56 --json   # the fk example's tool pose\n"
         "  pushgrasp-reach bench-ik --samples 10000 ; pushgrasp-reach bench-build --json\n"
         "Exit codes: 0 done, 1 task failed (IK not solved, verify below 99.5 %), 2 bad input.");
     Common common;
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
     ik->add_flag("--world", in_world, "the pose is in the table frame W instead of the chain base");
     ik->add_option("--free-deg", free_deg, "free rotation about the tool's push axis, +- degrees (default 0)");
     ik->add_option("--initial", seed_text, "initial joints q1,...,qn (rad; default: mid limits)");
-    ik->footer("Example: pushgrasp-reach ik --world --position 0.1,0.15,0.05 --rpy 90,0,0 --deg --json\n"
+    ik->footer("Example: pushgrasp-reach ik --world --position 0.1,0.15,0.05 --rpy 90,0,90 --deg --json\n"
                "Output: {\"status\", \"joints\", \"position_error_m\", \"orientation_error_rad\", ...}; exit 1 when not solved.");
 
     // bench-ik

@@ -33,6 +33,12 @@ try:
     import lcm
     import pushgrasp
 except ImportError as e:  # pragma: no cover - a set-up problem, reported plainly
+    # run as printed (tools/python/pushgrasp_client.py ...) by a python3 without lcm: the
+    # checkout's .venv (tools/bootstrap) has it, so the client runs again under it, once
+    venv_python = os.path.join(ROOT, ".venv", "bin", "python")
+    if os.path.exists(venv_python) and not os.environ.get("PUSHGRASP_CLIENT_REEXEC"):
+        os.environ["PUSHGRASP_CLIENT_REEXEC"] = "1"
+        os.execv(venv_python, [venv_python, os.path.abspath(__file__)] + sys.argv[1:])
     sys.stderr.write(f"error: {e} (run tools/bootstrap, then use .venv/bin/python)\n")
     sys.exit(2)
 

@@ -1,0 +1,10 @@
+# Every command shown in README.md's ```sh blocks and in any --help (apps, subcommands, tools/
+# scripts, the Python client), read from the files and the programs at run time and run on the
+# demo's data (tools/demo --no-build into a private folder); benchmarks and the learning of every
+# class at the small sizes README.md shows for them. `documented_commands_test.py --list` prints
+# what it would run.
+add_test(NAME documented_commands
+  COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/documented_commands_test.py)
+set_tests_properties(documented_commands PROPERTIES
+  LABELS integration TIMEOUT 900 RUN_SERIAL TRUE
+  ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")

@@ -1,0 +1,442 @@
+#!/usr/bin/env python3
+"""Every command the README shows (its ```sh blocks) and every example in any --help (each
+app and subcommand, the tools/ scripts, the Python client) is run on the demo's data, as printed,
+and must succeed.
+
+  documented_commands_test.py [--list] [REGEX]
+
+The commands are read from the files and from the programs' own --help at run time; none is
+copied here. They run from a folder laid out like the checkout after `tools/demo` (tools/,
+config/, build/bin and the demo's build/data, made by running tools/demo --no-build into it),
+with build/bin first on PATH and a private LCM port. A few kinds need more than a shell:
+  serve             started, must send its heartbeat, then SIGTERM: must exit 0
+  watch             (the client's, pushgrasp-report's) started beside the client's tasks that
+                    follow, against the demo's services: must end by itself, exit 0
+  tools/demo        is the fixture itself (run with --no-build: the suite must not rebuild)
+  tools/test        the suite itself: not run from inside it
+  tools/lcm-spy     needs a display: must refuse in one error line, exit 2
+  tools/cluster/submit   run with --dry-run --run-dir (a real submission: ctest cluster_slurm)
+  tools/cluster/local-slurm   starts a cluster (ctest cluster_slurm): not run here
+Long commands (benchmarks, the builds of every class) run at the small sizes README.md shows for
+them: its ```sh block after the line "At small sizes" holds one command per app and subcommand,
+and a documented command of that app and subcommand runs with each option of that line set to
+its value there (added when absent, every other occurrence replaced).
+--list prints the commands and what is done with each; REGEX runs only the matching ones.
+"""
+import os
+import re
+import resource
+import select
+import shlex
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.environ["PUSHGRASP_SOURCE_DIR"]
+BIN = os.environ["PUSHGRASP_BIN_DIR"]
+BUILD = os.path.dirname(BIN)
+sys.path.insert(0, os.environ["PUSHGRASP_PYTHON_TYPES"])
+import lcm  # noqa: E402
+import pushgrasp  # noqa: E402
+
+PORT = 7300 + (os.getpid() * 11) % 400
+URL = f"udpm://239.255.76.67:{PORT}?ttl=0"
+CLIENT = "tools/python/pushgrasp_client.py"
+START = time.time()
+
+
+def placeholder(words):
+    """A synopsis line (tools/demo [--engine=bullet|ode]), not a command to run."""
+    return any(re.search(r"[\[\]|<]|\.\.\.", w) for w in words if w != ">")
+
+
+def split_commands(line):
+    """Commands in one line of text: up to a `#` comment, split on ' ; '."""
+    line = re.split(r"\s+#\s", line, maxsplit=1)[0]
+    line = re.sub(r"\s+\([^()]*\)\s*$", "", line).strip()  # "cmd  (paper: 18,420 s)": a remark
+    return [c.strip() for c in line.split(" ; ") if c.strip()]
+
+
+SMALL_MARK = "At small sizes"
+
+
+def readme_commands(small=False):
+    """The commands of README.md's ```sh blocks; `small`: only those of the block whose
+    preceding paragraph starts with SMALL_MARK."""
+    out, block, paragraph, in_small, fresh = [], None, "", False, True
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        for n, line in enumerate(f, 1):
+            if line.startswith("```"):
+                if block is None:
+                    block, in_small = line[3:].strip(), paragraph.startswith(SMALL_MARK)
+                else:
+                    block, in_small = None, False
+                continue
+            if block is None:  # the last paragraph before a block
+                if line.strip():
+                    paragraph = line.strip() if fresh else paragraph + " " + line.strip()
+                fresh = not line.strip()
+                continue
+            if block == "sh" and line.strip() and not line.lstrip().startswith("#") and in_small >= small:
+                out += [(f"README.md:{n}", c) for c in split_commands(line)]
+    return out
+
+
+def app_and_sub(words, subs):
+    """(app, its subcommand) of a command: the first word that is one of the app's subcommands."""
+    app = os.path.basename(words[0])
+    return app, next((w for w in words[1:] if w in subs.get(app, ())), None)
+
+
+def options_of(words):
+    """[(option, value or None)] of a command line: a value is the next word when it is no option."""
+    out, i = [], 0
+    while i < len(words):
+        w = words[i]
+        if w.startswith("--") and i + 1 < len(words) and not words[i + 1].startswith("-"):
+            out.append((w, words[i + 1]))
+            i += 2
+            continue
+        if w.startswith("--"):
+            out.append((w, None))
+        i += 1
+    return out
+
+
+def small_sizes(subs):
+    """{(app, subcommand): [(option, value)]} from README.md's small-size block."""
+    out = {}
+    for where, cmd in readme_commands(small=True):
+        words = shlex.split(cmd)
+        key = app_and_sub(words, subs)
+        if key[1] is None or key in out:
+            raise SystemExit(f"FAIL {where}: '{cmd}': a small size needs one line per app and subcommand")
+        out[key] = [o for o in options_of(words[words.index(key[1]) + 1:]) if o[0] != "--out"]
+    if not out:
+        raise SystemExit(f"FAIL README.md: no ```sh block after a paragraph starting '{SMALL_MARK}'")
+    return out
+
+
+def at_small_size(cmd, subs, small):
+    """`cmd` with the options of its app and subcommand's small size set (README.md)."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError:
+        return cmd
+    if not words or "|" in words or ">" in words and words.index(">") < 2:
+        return cmd
+    key = app_and_sub(words, subs)
+    if key not in small:
+        return cmd
+    tail = words[:]
+    redirect = []
+    if ">" in tail:
+        redirect = tail[tail.index(">"):]
+        tail = tail[:tail.index(">")]
+    for opt, val in small[key]:
+        kept, i = [], 0
+        while i < len(tail):
+            if tail[i] == opt:
+                i += 1 if val is None else 2
+                continue
+            kept.append(tail[i])
+            i += 1
+        tail = kept + ([opt] if val is None else [opt, val])
+    return " ".join(shlex.quote(w) for w in tail) + ("" if not redirect else " " + " ".join(redirect))
+
+
+def help_text(argv):
+    r = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, timeout=60)
+    if r.returncode != 0:
+        raise SystemExit(f"FAIL {' '.join(argv)}: exit {r.returncode}: {r.stderr.strip()}")
+    return r.stdout
+
+
+def subcommands(text):
+    """CLI11's SUBCOMMANDS: section, or argparse's {a,b} / COMMAND list."""
+    subs, inside = [], False
+    for line in text.splitlines():
+        if line.strip().upper() == "SUBCOMMANDS:":
+            inside = True
+            continue
+        if inside:
+            m = re.match(r"^  ([a-z][a-z0-9-]*)\s", line)
+            if m:
+                subs.append(m.group(1))
+            elif line.strip() and not line.startswith(" "):
+                inside = False
+    return subs
+
+
+def examples(where, text, prefixes):
+    out = []
+    for line in text.splitlines():
+        s = re.sub(r"^\s*(Examples?:)?\s*", "", line)
+        first = s.split(" ", 1)[0]
+        if any(first.startswith(p) for p in prefixes) and not first.endswith(":"):
+            out += [(where, c) for c in split_commands(s)]
+    return out
+
+
+def help_commands(subs):
+    """The examples of every --help; fills `subs` with each app's subcommands."""
+    out = []
+    apps = sorted(f for f in os.listdir(BIN) if f.startswith("pushgrasp-"))
+    for app in apps:
+        top = help_text([os.path.join(BIN, app), "--help"])
+        out += examples(f"{app} --help", top, ("pushgrasp-", "tools/"))
+        subs[app] = subcommands(top)
+        for sub in subs[app]:
+            out += examples(f"{app} {sub} --help", help_text([os.path.join(BIN, app), sub, "--help"]),
+                            ("pushgrasp-", "tools/"))
+    scripts = ["tools/demo", "tools/test", "tools/bootstrap", "tools/fuzz", "tools/lcm-spy",
+               "tools/cluster/submit", "tools/cluster/local-slurm"]
+    for s in scripts:
+        if os.path.exists(os.path.join(ROOT, s)):
+            out += examples(f"{s} --help", help_text([os.path.join(ROOT, s), "--help"]), ("tools/", "pushgrasp-"))
+    py = os.path.join(ROOT, ".venv", "bin", "python")
+    top = help_text([py, os.path.join(ROOT, CLIENT), "--help"])
+    out += [(w, CLIENT + c[len("pushgrasp_client.py"):]) for w, c in
+            examples(f"{CLIENT} --help", top, ("pushgrasp_client.py",))]
+    return out
+
+
+class Tree:
+    """A folder laid out like the checkout after tools/demo: the sources and binaries linked,
+    build/data the demo's own."""
+
+    def __init__(self, reuse=None):
+        """`reuse`: a tree made before (while changing this test: $PUSHGRASP_COMMANDS_TREE)."""
+        self.dir = reuse or tempfile.mkdtemp(prefix="pushgrasp-commands-")
+        self.data = os.path.join(self.dir, "build", "data")
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "PUSHGRASP_CONFIG")}
+        env.update(PATH=os.path.join(self.dir, "build", "bin") + os.pathsep + env.get("PATH", ""),
+                   PUSHGRASP_DATA_DIR=self.data, PUSHGRASP_LCM_URL=URL, PUSHGRASP_BUILD_DIR="build")
+        self.env = env
+        if reuse:
+            return
+        for name in ("tools", "config", ".venv", "lcmtypes", "README.md"):
+            os.symlink(os.path.join(ROOT, name), os.path.join(self.dir, name))
+        os.makedirs(os.path.join(self.dir, "build", "data"))
+        for name in ("bin", "python", "share"):
+            os.symlink(os.path.join(BUILD, name), os.path.join(self.dir, "build", name))
+
+    def demo(self):
+        t0 = time.time()
+        r = subprocess.run(["tools/demo", "--no-build"], cwd=self.dir, env=self.env, capture_output=True,
+                           text=True, timeout=900)
+        if r.returncode != 0 or "outcome: REACHED" not in r.stdout:
+            raise SystemExit(f"FAIL fixture tools/demo --no-build: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
+        print(f"fixture: tools/demo --no-build: {time.time() - t0:.0f} s, the goal reached", flush=True)
+
+
+def heartbeat_of(proc, name, seconds, url=URL):
+    """True when `name`'s heartbeat arrives on `url` while `proc` runs."""
+    lc = lcm.LCM(url)
+    seen = []
+
+    def on_beat(_c, data):
+        try:
+            if pushgrasp.heartbeat_t.decode(data).process == name:
+                seen.append(1)
+        except Exception:
+            pass
+
+    lc.subscribe("PUSHGRASP_HEARTBEAT", on_beat)
+    deadline = time.time() + seconds
+    while time.time() < deadline and not seen and proc.poll() is None:
+        if select.select([lc.fileno()], [], [], 0.2)[0]:
+            lc.handle()
+    return bool(seen)
+
+
+def kind(cmd):
+    try:
+        words = shlex.split(cmd)
+    except ValueError:
+        return "unparsable"
+    if placeholder(words):
+        return "synopsis"
+    if words[0] == "tools/demo":
+        return "fixture"
+    if words[0] == "tools/test":
+        return "suite"
+    if words[0] == "tools/lcm-spy":
+        return "display"
+    if words[0] == "tools/cluster/local-slurm":
+        return "cluster"
+    if words[0] == "tools/cluster/submit":
+        return "submit"
+    if words[0].startswith("pushgrasp-") and ("serve" in words or len(words) == 1):  # pushgrasp-sim alone serves
+        return "serve"
+    if (words[0] == CLIENT or words[0] == "pushgrasp-report") and "watch" in words:
+        return "watch"
+    if words[0] == CLIENT and "task" in words:
+        return "task"
+    return "run"
+
+
+class Services:
+    """The demo's services (planner, executor, learner) for the client's commands; a client
+    `watch` runs beside the tasks that follow it."""
+
+    def __init__(self, tree):
+        self.tree = tree
+        self.procs = []
+        self.watches = []
+
+    def start(self):
+        if self.procs:
+            return
+        d = self.tree.data
+        logs = open(os.path.join(self.tree.dir, "services.log"), "a")
+        for argv in (["pushgrasp-plan", "serve", "--map", f"{d}/icub.pgmap", "--model", f"{d}/models/SSL.pgmodel"],
+                     ["pushgrasp-learn", "serve", "--model", f"{d}/models/SSL.pgmodel", "--out-dir", f"{d}/models/live"],
+                     ["pushgrasp-exec", "serve", "--experience", f"{d}/runs/experience-commands.lcmlog"]):
+            self.procs.append(subprocess.Popen(argv, cwd=self.tree.dir, env=self.tree.env, stdout=logs, stderr=logs))
+        for p, name in zip(self.procs, ("pushgrasp-plan", "pushgrasp-learn", "pushgrasp-exec")):
+            if not heartbeat_of(p, name, 60):
+                raise SystemExit(f"FAIL services: no heartbeat from {name} (see {self.tree.dir}/services.log)")
+
+    def watch(self, cmd):
+        self.start()
+        p = subprocess.Popen(["bash", "-c", cmd], cwd=self.tree.dir, env=self.tree.env, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        self.watches.append((cmd, p, time.time()))
+        time.sleep(0.5)  # subscribed before the next task is sent
+
+    def finish_watches(self):
+        """Each watch must end by itself, exit 0, having printed a status line."""
+        results = []
+        for cmd, p, t0 in self.watches:
+            try:
+                out, err = p.communicate(timeout=400)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                out, err = p.communicate()
+                results.append((cmd, False, f"did not end\n{out}{err}"))
+                continue
+            ok = p.returncode == 0 and ("[" in out or not cmd.startswith(CLIENT))
+            results.append((cmd, ok, f"exit {p.returncode}, {len(out.splitlines())} lines, "
+                                     f"{time.time() - t0:.1f} s" + ("" if ok else f"\n{out}{err}")))
+        self.watches = []
+        return results
+
+    def stop(self):
+        for p in self.procs:
+            p.send_signal(signal.SIGTERM)
+        for p in self.procs:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        self.procs = []
+
+
+def run(tree, services, where, cmd, n):
+    k = kind(cmd)
+    t0 = time.time()
+    env = tree.env
+    if k == "unparsable":
+        return False, "not a shell command (unbalanced quotes)"
+    if k in ("synopsis", "suite", "cluster"):
+        return True, {"synopsis": "a synopsis, not a command", "suite": "the suite itself",
+                      "cluster": "starts a Slurm cluster: ctest cluster_slurm"}[k]
+    if k == "fixture":
+        return True, "run as the fixture (--no-build)"
+    if k == "submit":
+        words = shlex.split(cmd)
+        words[2:2] = ["--dry-run", "--run-dir", os.path.join(tree.dir, f"slurm-{n}")]
+        cmd = shlex.join(words)
+    if k == "serve":
+        words = shlex.split(cmd)
+        p = subprocess.Popen(words, cwd=tree.dir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        url = next((words[i + 1] for i, w in enumerate(words[:-1]) if w == "--lcm-url"), URL)
+        ok = heartbeat_of(p, words[0], 60, url)
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+        try:
+            out, _ = p.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out, _ = p.communicate()
+            return False, f"did not stop on SIGTERM\n{out}"
+        if not ok or p.returncode != 0:
+            return False, f"heartbeat {'seen' if ok else 'never seen'}, exit {p.returncode}\n{out}"
+        return True, f"served (heartbeat), stopped cleanly, {time.time() - t0:.1f} s"
+    if k == "watch":
+        services.watch(cmd)
+        return True, "started beside the tasks that follow (result below)"
+    if k == "task" or (words0(cmd) == CLIENT and "wait" in cmd.split()):
+        services.start()
+    cpu0 = cpu_seconds()
+    r = subprocess.run(["bash", "-c", cmd], cwd=tree.dir, env=env, capture_output=True, text=True, timeout=900)
+    if k == "display":
+        lines = r.stderr.strip().splitlines()
+        ok = r.returncode == 2 and len(lines) == 1 and lines[0].startswith("error:")
+        return ok, f"no display: exit {r.returncode}, {lines[:1]}"
+    if r.returncode != 0:
+        return False, f"exit {r.returncode}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    return True, f"{time.time() - t0:.1f} s wall, {cpu_seconds() - cpu0:.1f} s CPU"
+
+
+def cpu_seconds():
+    """CPU time of the children waited for so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def words0(cmd):
+    return cmd.split(" ", 1)[0]
+
+
+def main():
+    args = sys.argv[1:]
+    listing = "--list" in args
+    args = [a for a in args if a != "--list"]
+    pattern = re.compile(args[0]) if args else None
+    # a subcommand's --help repeats its app's examples: each command runs once, where first shown
+    subs = {}
+    documented = readme_commands() + help_commands(subs)
+    small = small_sizes(subs)
+    seen, commands = set(), []
+    for where, cmd in documented:
+        cmd = at_small_size(cmd, subs, small)
+        if cmd not in seen:
+            seen.add(cmd)
+            commands.append((where, cmd))
+    if pattern:
+        commands = [c for c in commands if pattern.search(c[1])]
+    if listing:
+        for where, cmd in commands:
+            print(f"{kind(cmd):<9} {where:<32} {cmd}")
+        return 0
+    if not commands:
+        raise SystemExit("FAIL: no command found (the extraction is broken)")
+    tree = Tree(os.environ.get("PUSHGRASP_COMMANDS_TREE"))
+    if not os.environ.get("PUSHGRASP_COMMANDS_TREE"):
+        tree.demo()
+    services = Services(tree)
+    failed = 0
+    try:
+        for n, (where, cmd) in enumerate(commands):
+            ok, note = run(tree, services, where, cmd, n)
+            failed += not ok
+            print(f"{'ok  ' if ok else 'FAIL'} [{where}] {cmd}: {note}", flush=True)
+        for cmd, ok, note in services.finish_watches():
+            failed += not ok
+            print(f"{'ok  ' if ok else 'FAIL'} [watch] {cmd}: {note}", flush=True)
+    finally:
+        services.stop()
+    print(f"{len(commands) - failed} passed, {failed} failed; {time.time() - START:.0f} s wall, "
+          f"{cpu_seconds():.0f} s CPU of the commands waited for")
+    if failed == 0 and not os.environ.get("PUSHGRASP_COMMANDS_TREE"):
+        shutil.rmtree(tree.dir, ignore_errors=True)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
