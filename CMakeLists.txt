@@ -70,7 +70,7 @@ foreach(lib IN ITEMS core kinematics reachability physics learning planning rend
 endforeach()
 
 # processes
-foreach(app IN ITEMS reach learn plan exec report sim)
+foreach(app IN ITEMS common reach learn plan exec report sim)
   if(EXISTS ${CMAKE_SOURCE_DIR}/apps/${app}/CMakeLists.txt)
     add_subdirectory(apps/${app})
   endif()

@@ -5,6 +5,7 @@
 #include "pushgrasp/learning/compare.hpp"
 #include "model_store.hpp"
 #include "serve.hpp"
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 
 #include "pushgrasp/core/config.hpp"
@@ -43,17 +44,9 @@ struct LearnArgs {
   int trials = 0, threads = 1;
 };
 
-void addCommon(CLI::App* c, Common& common, bool seed) {
-  c->add_option("--config", common.config, "top-level config file (default: $PUSHGRASP_CONFIG or config/pushgrasp.yaml)");
-  if (seed) c->add_option("--seed", common.seed, "random seed: same seed -> same model, bit for bit")->check(pg::core::seedProblem);
-  c->add_flag("--json", common.json, "print the result as JSON on stdout");
-  c->add_flag("--quiet", common.quiet, "no progress bar");
-}
-
 void addLearn(CLI::App* c, LearnArgs& a) {
   c->add_option("--class", a.cls, "object class SSS..LLL (the example object of config/objects.yaml)");
   c->add_option("--dims", a.dims, "object box sides in metres, e.g. 0.03,0.03,0.10 (mass, friction: its class' object)");
-  c->add_option("--engine", a.engine, "physics engine: bullet | ode (default: learner.engine)");
   c->add_option("--trials", a.trials, "trials per row (default: from config/learner.yaml)")->check(CLI::PositiveNumber);
   c->add_option("--threads", a.threads, "worker threads (the result does not depend on it)")->check(pg::core::threadsProblem);
   c->add_option("--shard", a.shard, "K/N: run only trials i with i mod N == K (join the parts with merge)");
@@ -469,6 +462,8 @@ int main(int argc, char** argv) {
   return pg::core::guardedMain([&]() -> int {
     CLI::App app{"pushgrasp-learn: learn push and grasp transition models of the object classes from Bullet or ODE "
                  "simulations (paper sections III-A2, III-A3, V-A)"};
+    pg::app::GlobalOptions g;
+    pg::app::addGlobalOptions(app, g, "physics engine: bullet | ode (default: learner.engine)");
     app.require_subcommand(1);
     app.footer(
         "Examples:\n"
@@ -481,24 +476,21 @@ int main(int argc, char** argv) {
         "  pushgrasp-learn merge --out ssl.pgmodel a.pgmodel b.pgmodel\n"
         "  pushgrasp-learn info ssl.pgmodel --row 36,0                    # the row of the paper's fig. 6\n"
         "  pushgrasp-learn compare build/data/models/SSL.pgmodel ssl-ode.pgmodel --json   # Bullet vs ODE\n"
-        "  pushgrasp-learn bench --json");
+        "  pushgrasp-learn bench --json\n"
+        "--seed: same seed, same model, bit for bit (default 1).");
     Common common;
     LearnArgs la;
 
     auto* push = app.add_subcommand("push", "learn the push model of one class (six canonical orientations x pushable parts)");
-    addCommon(push, common, true);
     addLearn(push, la);
     push->footer("Example: pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel");
 
     auto* grasp = app.add_subcommand("grasp", "learn the grasp model of one class (orientations x parts x 4 rolls)");
-    addCommon(grasp, common, true);
     addLearn(grasp, la);
     grasp->footer("Example: pushgrasp-learn grasp --class SSL --engine bullet --trials 20 --out ssl-grasp-20.pgmodel");
 
     std::string out_dir;
     auto* all = app.add_subcommand("all", "learn push and grasp models of all ten classes of config/objects.yaml");
-    addCommon(all, common, true);
-    all->add_option("--engine", la.engine, "physics engine: bullet | ode");
     all->add_option("--trials", la.trials, "trials per row")->check(CLI::PositiveNumber);
     all->add_option("--threads", la.threads, "worker threads")->check(pg::core::threadsProblem);
     all->add_option("--shard", la.shard, "K/N: this machine's part of every class");
@@ -510,7 +502,6 @@ int main(int argc, char** argv) {
     std::string info_file, info_row;
     int top = 20;
     auto* info = app.add_subcommand("info", "describe a model file; --row ORI,PART prints one push row as a table");
-    addCommon(info, common, false);
     info->add_option("file", info_file, "model file")->required();
     info->add_option("--row", info_row, "ORI,PART: push row (ORI 0..71 or alpha:beta:gamma in degrees)");
     info->add_option("--top", top, "rows of the table to print")->check(CLI::PositiveNumber);
@@ -518,7 +509,6 @@ int main(int argc, char** argv) {
 
     std::string ca, cb;
     auto* compare = app.add_subcommand("compare", "Bullet vs ODE: per-row total variation and modal agreement");
-    addCommon(compare, common, false);
     compare->add_option("a", ca, "first model file")->required();
     compare->add_option("b", cb, "second model file")->required();
     compare->footer("Example: pushgrasp-learn compare build/data/models/SSL.pgmodel models/SSL.pgmodel --json   # all's example: ODE\n"
@@ -528,7 +518,6 @@ int main(int argc, char** argv) {
     std::vector<std::string> merge_in;
     auto* merge = app.add_subcommand("merge", "join shard files (counts add up to the one-machine model); shards must be "
                                               "all N of one run (engine, config, seed), whole models may be pooled");
-    addCommon(merge, common, false);
     merge->add_option("--out", merge_out, "merged model file")->required();
     merge->add_option("inputs", merge_in, "shard model files")->required();
     merge->footer("Example: pushgrasp-learn merge --out ssl.pgmodel a.pgmodel b.pgmodel   # push --shard K/2 --out a|b.pgmodel");
@@ -536,7 +525,6 @@ int main(int argc, char** argv) {
     int bench_threads = 2, bench_trials = 0;
     bool bench_no_all = false;
     auto* bench = app.add_subcommand("bench", "speed of both engines: trials/s, SSL push model time, all classes, agreement");
-    addCommon(bench, common, true);
     bench->add_option("--threads", bench_threads, "threads (default 2)")->check(pg::core::threadsProblem);
     bench->add_option("--trials", bench_trials, "trials per row (default: config)")->check(CLI::PositiveNumber);
     bench->add_flag("--no-all", bench_no_all, "skip timing all ten classes");
@@ -545,32 +533,29 @@ int main(int argc, char** argv) {
                   "\"modal_agreement\", \"mean_tv\"}\nTargets: SSL push model <= 5 s per engine on 2 cores; >= 500 push trials/s");
 
     std::vector<std::string> serve_models;
-    std::string serve_out_dir, serve_url = pg::messaging::defaultLcmUrl();
+    std::string serve_out_dir;
     auto* serve = app.add_subcommand("serve", "learn from experience: PUSHGRASP_ACTION_OUTCOME updates the models, "
                                               "each update is saved and published on PUSHGRASP_MODEL");
-    addCommon(serve, common, false);
     serve->add_option("--model", serve_models, "model files to serve (default: every <model_dir>/<CLASS>.pgmodel)");
     serve->add_option("--out-dir", serve_out_dir, "save updated models here (default: in place)");
-    serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
     serve->footer("Example: pushgrasp-learn serve --model build/data/models/SSL.pgmodel --out-dir build/data/live\n"
                   "An executed outcome weighs learner.experience.push_weight / grasp_weight trials (config/learner.yaml).");
 
     std::string exp_file, exp_model, exp_out;
     auto* experience = app.add_subcommand("experience", "rebuild a model from a base model and an executor's experience file");
-    addCommon(experience, common, false);
     experience->add_option("file", exp_file, "experience file (LCM log of PUSHGRASP_ACTION_OUTCOME)")->required();
     experience->add_option("--model", exp_model, "base model file")->required();
     experience->add_option("--out", exp_out, "output model file")->required();
     experience->footer("Example: pushgrasp-learn experience build/data/runs/experience.lcmlog --model build/data/models/SSL.pgmodel "
                        "--out SSL-exp.pgmodel   # tools/demo's last run");
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::Success& e) {
-      return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument(e.what());
-    }
+    if (const auto code = pg::app::parseCommandLine(app, argc, argv)) return *code;
+    common.config = g.config;
+    common.seed = g.seedOr(1);
+    common.json = g.json;
+    common.quiet = g.quiet;
+    la.engine = g.engine;
+    const std::string serve_url = g.lcmUrl();
     if (*push) return cmdLearn(common, la, true);
     if (*grasp) return cmdLearn(common, la, false);
     if (*all) return cmdAll(common, la, out_dir, all_only);

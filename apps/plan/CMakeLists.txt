@@ -1,6 +1,6 @@
 # pushgrasp-plan: `solve`, `bench` (section IV, table IV) and `serve` (LCM).
 set(plan_sources src/main.cpp src/resources.cpp src/solve.cpp src/bench.cpp src/serve.cpp src/policy_cmd.cpp)
-set(plan_libs pushgrasp::planning pushgrasp::messaging CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+set(plan_libs pushgrasp::app_common pushgrasp::planning pushgrasp::messaging CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 if(ompl_FOUND OR OMPL_FOUND)
   list(APPEND plan_sources src/ompl_baseline.cpp)
 endif()

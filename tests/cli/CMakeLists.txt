@@ -8,3 +8,10 @@ add_test(NAME documented_commands
 set_tests_properties(documented_commands PROPERTIES
   LABELS integration TIMEOUT 900 RUN_SERIAL TRUE
   ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+
+# The one command-line convention of apps/common (global options on either side of the
+# subcommand, unknown subcommands named, strict numbers, errors named by flag or file).
+add_test(NAME cli_convention
+  COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/convention_test.py)
+set_tests_properties(cli_convention PROPERTIES LABELS integration TIMEOUT 300
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin")

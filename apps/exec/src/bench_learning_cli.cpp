@@ -24,7 +24,6 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->add_option("--world", a.world, "the world the tasks run in: point (the learning scene's free pusher)")
       ->capture_default_str()
       ->check(CLI::IsMember({"point"}));
-  b->add_option("--engine", a.engine, "physics engine of the world: bullet or ode")->capture_default_str();
   b->add_option("--prior", a.prior, "the model the robot starts with (default: <model_dir>/SSL.pgmodel)");
   b->add_option("--map", a.map, "reach map (default: config's map_file)");
   b->add_option("--world-model", a.world_model,
@@ -38,7 +37,6 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
                 "push trials and --seed)");
   b->add_option("--tasks", a.tasks, "tasks in the sequence")->capture_default_str()->check(CLI::Range(1, 100000));
   b->add_option("--window", a.window, "tasks per reported window")->capture_default_str()->check(CLI::Range(1, 100000));
-  b->add_option("--seed", a.seed, "seed of the task sequence, planning, sensing and the world's model")->capture_default_str();
   b->add_option("--mode", a.mode, "planner mode: push, grasp or mixed")->capture_default_str();
   b->add_option("--rule", a.rule, "planner action rule: paper or ours")->capture_default_str();
   b->add_option("--push-weight", a.push_weight, "trials one executed push adds (default: learner.experience.push_weight)")
@@ -47,8 +45,10 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       ->check(CLI::Range(0.0, 1e6));
   b->add_option("--threads", a.threads, "threads for learning the world's model")->capture_default_str()->check(CLI::Range(1, 256));
   b->add_flag("--no-control", a.no_control, "do not run the sequence without learning");
-  b->add_flag("--json", a.json, "print JSON: windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], control, final");
   b->footer(
+      "Global options (before or after the subcommand): --engine: the world's physics engine, bullet or ode "
+      "(default ode); --seed: the task sequence, planning, sensing and the world's model (default 1); --json: "
+      "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], control, final.\n"
       "Examples:\n"
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"

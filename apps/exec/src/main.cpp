@@ -10,6 +10,7 @@
 #include "pushgrasp/execution/policy_source.hpp"
 #include "pushgrasp/execution/worlds.hpp"
 
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/bus.hpp"
@@ -350,14 +351,14 @@ int run(const Common& c, const RunArgs& a) {
   t.task_id = 1;
   t.seed = a.seed;
   t.object = objectFor(cfg, a.object, a.dims);
-  t.start = core::parsePose(a.start);
-  t.goal = core::parsePose(a.goal);
+  t.start = app::fromFlag("--start", a.start, core::parsePose);
+  t.goal = app::fromFlag("--goal", a.goal, core::parsePose);
   checkOnTable(cfg.table, t.start, "start");
   checkOnTable(cfg.table, t.goal, "goal");
   t.mode = a.mode;
-  planning::parseMode(t.mode);
+  app::fromFlag("--mode", t.mode, planning::parseMode);
   t.rule = a.rule;
-  planning::withRuleName({}, t.rule);  // validates
+  app::fromFlag("--rule", t.rule, [](const std::string& r) { return planning::withRuleName({}, r); });
   t.replanning = !a.no_replan;
   t.engine = physics::engineFromName(c.engine);
 
@@ -531,15 +532,14 @@ int main(int argc, char** argv) {
         "index 0..71 or alpha:beta:gamma in degrees (paper table II). --mode push --rule paper is the\n"
         "paper's own experiment (push-only, its action rule); on the iCub map it seldom reaches a goal.");
     Common c;
-    app.add_option("--config", c.config, "top-level config file")->capture_default_str();
-    app.add_option("--lcm-url", c.lcm_url, "LCM URL (ttl=0 only)")->capture_default_str();
-    app.add_option("--engine", c.engine, "physics engine of the simulated robot: bullet or ode")->capture_default_str();
+    app::GlobalOptions g;
+    app::addGlobalOptions(app, g, "physics engine of the simulated world: bullet or ode (default bullet; "
+                                  "bench-learning: ode)");
     app.add_option("--world", c.world,
                    "where actions run: point (the learning scene's free pusher), arm (the arm from the URDF in Bullet, in this process) "
                    "or lcm (pushgrasp-sim over LCM); bench takes a comma-separated list of point and arm (the same tasks in each)")
         ->capture_default_str();
     app.require_subcommand(1);
-    app.fallthrough();  // --config, --engine also after the subcommand
 
     auto* s = app.add_subcommand("serve", "execute tasks from PUSHGRASP_TASK until SIGINT/SIGTERM");
     ServeArgs sa;
@@ -561,13 +561,11 @@ int main(int argc, char** argv) {
     r->add_option("--mode", ra.mode, "push, grasp or mixed (--mode push --rule paper: the paper's experiment)")
         ->capture_default_str();
     r->add_option("--rule", ra.rule, "planner action rule: ours (expected progress) or paper")->capture_default_str();
-    r->add_option("--seed", ra.seed, "seed of planning, sensing and simulation")->check(core::seedProblem)->capture_default_str();
     r->add_flag("--no-replan", ra.no_replan, "execute the first plan open-loop");
     r->add_flag("--local", ra.local, "plan in this process (map and model files) instead of over LCM");
     r->add_option("--map", ra.map, "reach map for --local (default: config's map_file)");
     r->add_option("--model", ra.model, "model file for --local (default: <model_dir>/<CLASS>.pgmodel)");
     r->add_option("--experience", ra.experience, "append outcomes to this LCM log");
-    r->add_flag("--json", ra.json, "print the result as JSON");
     r->add_option("--planner", ra.planner,
                   "rrt (plan, execute, replan on drift; --local or over LCM) or policy (the optimal policy, solved "
                   "in this process from --map/--model: every observed state takes its action, --rule is not read)")
@@ -581,8 +579,6 @@ int main(int argc, char** argv) {
     b->add_option("--random", ba.random, "random lying-box tasks")->capture_default_str()->check(CLI::Range(0, 100000));
     b->add_option("--map", ba.map, "reach map (default: config's map_file)");
     b->add_option("--model", ba.model, "SSL model (default: <model_dir>/SSL.pgmodel)");
-    b->add_option("--seed", ba.seed, "seed")->check(core::seedProblem)->capture_default_str();
-    b->add_flag("--json", ba.json, "print JSON");
     b->add_option("--mode", ba.modes, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
     b->add_option("--planner", ba.planners, "planners to compare, comma-separated: rrt (both rules, replanning on and "
                                             "off) and/or policy (the optimal policy, per state)")
@@ -611,21 +607,20 @@ int main(int argc, char** argv) {
     bool merge_json = false;
     m->add_option("shards", merge_in, "shard files of bench --shard K/N --out FILE")->required();
     m->add_option("--out", merge_out, "also write the result JSON to this file");
-    m->add_flag("--json", merge_json, "print JSON (as bench --json)");
-    m->footer("Example: pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json");
+    m->footer("Example: pushgrasp-exec merge --out bench.json bench.shard0of2.json bench.shard1of2.json\n"
+              "--json (before or after the subcommand): print JSON, as bench --json.");
 
     exec_app::BenchLearningArgs bla;
     auto* bl = exec_app::addBenchLearning(app, bla);
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-      return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument(e.what());
-    }
+    if (const auto code = app::parseCommandLine(app, argc, argv)) return *code;
+    c.config = g.configPath().string();
+    c.lcm_url = g.lcmUrl();
+    if (!g.engine.empty()) c.engine = bla.engine = g.engine;
+    ra.seed = g.seedOr(ra.seed);
+    ba.seed = g.seedOr(ba.seed);
+    bla.seed = g.seedOr(bla.seed);
+    ra.json = ba.json = bla.json = merge_json = g.json;
     physics::engineFromName(c.engine);
     if (!b->parsed()) exec::worldFromName(c.world);  // bench reads a list (exec_app::parseBenchWorlds)
     if (s->parsed()) return serve(c, sa);

@@ -4,6 +4,7 @@
 #include "resources.hpp"
 #include "solve.hpp"
 #include "serve.hpp"
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 
 #include "pushgrasp/core/util.hpp"
@@ -20,8 +21,6 @@ using namespace pushgrasp;
 namespace {
 
 void addSources(CLI::App* cmd, app::Sources& s, std::string& dims) {
-  cmd->add_option("--config", s.config_file, "top-level config file")
-      ->default_str(core::defaultConfigPath().string());
   cmd->add_option("--map", s.map, "reach map file (.pgmap); default: the config's map_file");
   cmd->add_flag("--ubiquitous", s.ubiquitous,
                 "use the ubiquitous map (every push and grasp reachable, paper fig. 10(b))");
@@ -39,8 +38,10 @@ void addSources(CLI::App* cmd, app::Sources& s, std::string& dims) {
                                   "mixed.samples=24");
 }
 
+app::GlobalOptions globals;
+
 void finishSources(app::Sources& s, const std::string& dims) {
-  if (s.config_file.empty()) s.config_file = core::defaultConfigPath();
+  s.config_file = globals.configPath();
   if (!dims.empty()) s.dims = core::parseNumbers(dims, "--dims");
 }
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   return core::guardedMain([&]() -> int {
     CLI::App cli{"pushgrasp-plan: plans pushes, grasps and mixed push-grasp actions that take a "
                  "box from one pose on the table to another (RRT of the paper's algorithms 1-6)."};
+    app::addGlobalOptions(cli, globals);
     cli.require_subcommand(1);
     cli.footer(
         "Poses are X,Y,ORI: metres in the table frame (a table corner, z up) and an orientation "
@@ -61,14 +63,13 @@ int main(int argc, char** argv) {
         "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.2,0.1,38 --goal 0.1,0.2,24\n"
         "  pushgrasp-plan bench --runs 200 --json\n"
         "  pushgrasp-plan policy --goal 0.10,0.20,0:-90:0 --start 0.20,0.10,180:0:60   # the optimum\n"
-        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json   # fig. 10(b)'s setting");
+        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json   # fig. 10(b)'s setting\n"
+        "  pushgrasp-plan --json solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 3   # globals on either side");
 
     // solve
     auto* solve = cli.add_subcommand("solve", "plan one task and print the plan");
     app::Sources ss;
     std::string sdims, start, goal, mode = "mixed", rule = "ours", out;
-    std::uint64_t seed = 0;
-    bool json = false;
     addSources(solve, ss, sdims);
     solve->add_option("--start", start, "start pose X,Y,ORI")->required();
     solve->add_option("--goal", goal, "goal pose X,Y,ORI")->required();
@@ -78,9 +79,7 @@ int main(int argc, char** argv) {
                                       "planner.yaml when it is not the paper's, else progress, with goal_once), "
                                       "paper, progress or probability")
         ->default_str("ours");
-    solve->add_option("--seed", seed, "random seed (same seed, same plan)")->check(core::seedProblem)->default_str("0");
     solve->add_option("--out", out, "write the plan as an LCM log file (.pgplan)");
-    solve->add_flag("--json", json, "print the plan as JSON");
     solve->footer(
         "JSON: {status, actions: [{type, part, gripper_roll, gripper_world_ori, expected: {x, y, "
         "ori}, probability, ...}], final, distance, targets, tree_nodes, path_nodes, cost, "
@@ -91,7 +90,8 @@ int main(int argc, char** argv) {
         "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.05,0.05,0 "
         "--goal 0.25,0.25,0 --mode mixed --json\n"
         "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --mode mixed "
-        "--set rule=progress --set goal_once=true --set time_limit_s=0.2\n\n" +
+        "--set rule=progress --set goal_once=true --set time_limit_s=0.2\n" + app::globalOptionsHelp(false) +
+        " --seed: the plan's random seed (default 0).\n\n" +
         planning::plannerParametersHelp());
 
     // bench
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
     app::Sources bs;
     std::string bdims, maps = "icub,ubiquitous", bmodes = "push";
     app::BenchOptions bo;
-    bool bjson = false, no_ompl = false;
+    bool no_ompl = false;
     addSources(bench, bs, bdims);
     bench->add_option("--runs", bo.runs, "runs per case, planner, rule and map")
         ->default_str("200")->check(CLI::Range(1, 1000000));
@@ -108,9 +108,7 @@ int main(int argc, char** argv) {
         ->default_str("icub,ubiquitous");
     bench->add_option("--mode", bmodes, "comma-separated planner modes: push and/or mixed (rows carry a mode key)")
         ->default_str("push");
-    bench->add_option("--seed", bo.seed, "base seed (run i uses seed*1000003+i)")->check(core::seedProblem)->default_str("0");
     bench->add_flag("--no-ompl", no_ompl, "skip the OMPL control::RRT baseline");
-    bench->add_flag("--json", bjson, "print {\"results\": [...]} as JSON");
     bench->footer(
         "Rows: successes, failures, targets / RRT nodes / path nodes when successful (max, min, "
         "median), RRT nodes when failed, planning time; beside the paper's numbers.\n"
@@ -119,40 +117,35 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  pushgrasp-plan bench\n"
         "  pushgrasp-plan bench --mode push,mixed --maps icub --no-ompl --runs 200\n"
-        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json\n\n" +
+        "  pushgrasp-plan bench --maps ubiquitous --kinematic-model --runs 200 --json\n" + app::globalOptionsHelp(false) +
+        " --seed: the base seed, run i uses seed*1000003+i (default 0); --json: {\"results\": [...]}.\n\n" +
         planning::plannerParametersHelp());
 
-    std::string serve_config, serve_map, serve_url = messaging::defaultLcmUrl();
+    std::string serve_map;
     std::vector<std::string> serve_models;
     auto* serve = cli.add_subcommand("serve", "answer PUSHGRASP_PLAN_REQUEST with PUSHGRASP_PLAN over LCM; maps "
                                               "and models arriving on LCM replace the loaded ones");
-    serve->add_option("--config", serve_config, "top-level config file");
     serve->add_option("--map", serve_map, "reach map (default: the config's map_file)");
     serve->add_option("--model", serve_models, "model files, one per class (default: every <model_dir>/<CLASS>.pgmodel)");
-    serve->add_option("--lcm-url", serve_url, "LCM URL (ttl=0 only)")->capture_default_str();
-    serve->footer("Example: pushgrasp-plan serve --map build/data/icub.pgmap --model build/data/models/SSL.pgmodel");
+    serve->footer("Example: pushgrasp-plan serve --map build/data/icub.pgmap --model build/data/models/SSL.pgmodel\n" +
+                  app::globalOptionsHelp(false));
 
-    const auto policy = app::addPolicyCommand(cli, addSources, finishSources);
+    const auto policy = app::addPolicyCommand(cli, globals, addSources, finishSources);
 
-    try {
-      cli.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return cli.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-      return cli.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument(e.what());  // one `error:` line, exit 2
-    }
+    if (const auto code = app::parseCommandLine(cli, argc, argv)) return *code;
+    const bool json = globals.json;
 
     if (solve->parsed()) {
       finishSources(ss, sdims);
       auto res = app::loadResources(ss);
-      res.params = planning::withRuleName(res.params, rule);  // --rule means what a task's rule means
+      res.params = app::fromFlag("--rule", rule, [&](const std::string& r) {  // what a task's rule means
+        return planning::withRuleName(res.params, r);
+      });
       planning::PlanRequest req;
-      req.start = core::parsePose(start);
-      req.goal = core::parsePose(goal);
-      req.mode = planning::parseMode(mode);
-      req.seed = seed;
+      req.start = app::fromFlag("--start", start, core::parsePose);
+      req.goal = app::fromFlag("--goal", goal, core::parsePose);
+      req.mode = app::fromFlag("--mode", mode, planning::parseMode);
+      req.seed = globals.seedOr(0);
       const auto plan = app::solveRequest(res, req);
       if (!out.empty()) app::savePlanFile(out, plan);
       if (json) std::cout << app::planJson(plan).dump(2) << "\n";
@@ -167,7 +160,7 @@ int main(int argc, char** argv) {
     }
     if (policy->cmd->parsed()) return policy->run();
     if (serve->parsed()) {
-      const core::Config cfg = core::loadConfig(serve_config.empty() ? core::defaultConfigPath() : std::filesystem::path(serve_config));
+      const core::Config cfg = core::loadConfig(globals.configPath());
       const planning::PlannerConfig planner_config = planning::loadPlannerConfig(cfg.planner_file);
       const planning::PlannerParams& params = planner_config.params;
       const auto& obstacles = planner_config.obstacles;
@@ -178,7 +171,7 @@ int main(int argc, char** argv) {
           if (std::filesystem::exists(f)) models.push_back(f);
         }
       return plan::servePlans(cfg, params, obstacles, serve_map.empty() ? cfg.map_file : std::filesystem::path(serve_map),
-                              models, serve_url);
+                              models, globals.lcmUrl());
     }
     if (bench->parsed()) {
       finishSources(bs, bdims);
@@ -197,7 +190,8 @@ int main(int argc, char** argv) {
         bo.modes.push_back(planning::parseMode(m));
       }
       bo.ompl = !no_ompl;
-      bo.progress = !bjson;
+      bo.seed = globals.seedOr(0);
+      bo.progress = !json && !globals.quiet;
       app::Sources us = bs;
       us.ubiquitous = true;
       const auto ubiq = app::loadResources(us);
@@ -205,7 +199,7 @@ int main(int argc, char** argv) {
           std::find(bo.maps.begin(), bo.maps.end(), "icub") != bo.maps.end();
       const auto icub = need_icub ? app::loadResources(bs) : ubiq;
       const auto results = app::runBench(icub, ubiq, bo);
-      std::cout << (bjson ? results.dump(2) + "\n" : app::benchTable(results));
+      std::cout << (json ? results.dump(2) + "\n" : app::benchTable(results));
       return 0;
     }
     return 2;

@@ -26,9 +26,11 @@ nlohmann::json poseJson(const core::ObjectPose& p) { return {{"x", p.x}, {"y", p
 
 }  // namespace
 
-std::unique_ptr<PolicyCommand> addPolicyCommand(CLI::App& cli, const AddSources& add, FinishSources finish) {
+std::unique_ptr<PolicyCommand> addPolicyCommand(CLI::App& cli, const GlobalOptions& globals, const AddSources& add,
+                                                FinishSources finish) {
   auto c = std::make_unique<PolicyCommand>();
   c->finish = std::move(finish);
+  c->globals = &globals;
   c->cmd = cli.add_subcommand("policy", "the optimal policy for one goal: the table as a Markov decision process "
                                         "solved by value iteration, the yardstick of every plan");
   CLI::App* p = c->cmd;
@@ -38,13 +40,13 @@ std::unique_ptr<PolicyCommand> addPolicyCommand(CLI::App& cli, const AddSources&
   p->add_option("--mode", c->mode, "push | grasp | mixed")->capture_default_str();
   p->add_option("--cell", c->cell_m, "lattice step in metres (default: policy.cell_m of planner.yaml, 0.01)");
   p->add_option("--tolerance", c->tolerance, "stop when a sweep changes no value by more (default: policy.tolerance)");
-  p->add_option("--threads", c->threads, "worker threads, 0 = every core (default: policy.threads)");
+  p->add_option("--threads", c->threads, "worker threads, 0 = every core (default: policy.threads)")
+      ->check(CLI::Range(0, 1024));
   p->add_option("--unobserved", c->unobserved,
                 "renormalise (observed outcomes at their frequencies) | loss (posterior means, the "
                 "unobserved prior mass lost); default: policy.unobserved");
   p->add_option("--show", c->show, "greedy plan actions to print")->capture_default_str()->check(CLI::Range(0, 1000));
   p->add_option("--out", c->out, "write the policy as an LCM log file (.pgpolicy)");
-  p->add_flag("--json", c->json, "print the result as JSON");
   p->footer(
       "States: the lattice of cell_m over the table x 72 orientations, plus off the table; actions: the pushes "
       "the map allows (the model's observed outcomes spread over the lattice points around each outcome pose) "
@@ -135,7 +137,7 @@ int PolicyCommand::run() {
   pol.model_name = res.model_name;
   if (!out.empty()) messaging::savePolicy(out, pol);
   const nlohmann::json j = policyJson(planner, pol, s ? &*s : nullptr, show);
-  if (json) {
+  if (globals->json) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("goal (%.3f, %.3f) m, ori %d, mode %s, cell %.3f m, unobserved outcomes: %s\n", g.x, g.y, g.ori,

@@ -4,6 +4,8 @@
 
 #include "resources.hpp"
 
+#include "pushgrasp/app/cli.hpp"
+
 #include "pushgrasp/planning/policy.hpp"
 
 #include <CLI/CLI.hpp>
@@ -15,7 +17,7 @@
 
 namespace pushgrasp::app {
 
-/// The source options (--config, --map, --model, ...) as the other subcommands declare them.
+/// The source options (--map, --model, ...) as the other subcommands declare them.
 using AddSources = std::function<void(CLI::App*, Sources&, std::string&)>;
 using FinishSources = std::function<void(Sources&, const std::string&)>;
 
@@ -25,14 +27,15 @@ struct PolicyCommand {
   std::string dims, goal, start, mode = "mixed", out, unobserved;
   double cell_m = 0, tolerance = 0;
   int threads = -1, show = 10;
-  bool json = false;
+  const GlobalOptions* globals = nullptr;  ///< --config, --json
   FinishSources finish;
   /// Runs the parsed command: 0 done, 1 the optimum from --start is 0.
   int run();
 };
 
 /// Declares the subcommand on `cli`; the returned object must outlive the parse.
-std::unique_ptr<PolicyCommand> addPolicyCommand(CLI::App& cli, const AddSources& add, FinishSources finish);
+std::unique_ptr<PolicyCommand> addPolicyCommand(CLI::App& cli, const GlobalOptions& globals, const AddSources& add,
+                                                FinishSources finish);
 
 /// The summary of a solved policy as JSON (success_probability at `start` when given, time_ms,
 /// iterations, states, actions, ...); `greedy` the greedy plan's first actions.

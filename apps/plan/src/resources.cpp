@@ -1,5 +1,7 @@
 #include "resources.hpp"
 
+#include "pushgrasp/app/cli.hpp"
+
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/learning/kinematic.hpp"
 
@@ -86,7 +88,11 @@ Resources loadResources(const Sources& s) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos)
       throw std::invalid_argument("--set: expected name=value, got '" + kv + "'");
-    r.params.set(kv.substr(0, eq), kv.substr(eq + 1));
+    try {
+      r.params.set(kv.substr(0, eq), kv.substr(eq + 1));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(flagError("--set", kv, e.what()));
+    }
   }
   // the object
   std::string cls = s.object;

@@ -3,6 +3,7 @@
 #include "bench.hpp"
 #include "serve.hpp"
 
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 #include "pushgrasp/physics/scene.hpp"
@@ -24,12 +25,15 @@ struct Common {
 };
 
 void addCommon(CLI::App* cmd, Common& c) {
-  cmd->add_option("--config", c.config, "top-level config file (sim.yaml beside it holds the arm world's settings)")
-      ->default_str(core::defaultConfigPath().string());
-  cmd->add_option("--engine", c.engine, "physics engine: bullet (the arm world exists in Bullet only)")->default_str("bullet");
   cmd->add_option("--object", c.object, "object class of table I (SSS ... LLL) on the table until a reset names another")
       ->default_str("SSL");
-  cmd->add_option("--seed", c.seed, "camera noise stream until a reset names its own (same seed, same run)")->default_str("1");
+}
+
+/// The global options as pushgrasp-sim reads them.
+std::string globalsHelp() {
+  return app::globalOptionsHelp(true) + " --config: sim.yaml beside it holds the arm world's settings; "
+         "--engine: bullet (the arm world exists in Bullet only); --seed: the camera noise stream until a "
+         "reset names its own (default 1).\n";
 }
 
 struct Loaded {
@@ -58,6 +62,8 @@ int main(int argc, char** argv) {
                  "(from its URDF: link inertias, joint limits, position-controlled joints bounded by the URDF's "
                  "effort and velocity limits) with a two-pad gripper on the tool frame, in Bullet. It speaks what "
                  "a robot's driver speaks over LCM."};
+    app::GlobalOptions g;
+    app::addGlobalOptions(cli, g, "physics engine: bullet (the arm world exists in Bullet only)");
     cli.require_subcommand(0, 1);
     cli.footer(
         "Without a subcommand: serve.\n"
@@ -71,43 +77,39 @@ int main(int argc, char** argv) {
         "  pushgrasp-sim bench --json");
 
     Common sc;
-    std::string url = messaging::defaultLcmUrl(), rate = "max";
+    std::string rate = "max";
     auto* serve = cli.add_subcommand("serve", "serve the world on LCM until SIGINT/SIGTERM (the default)");
     addCommon(serve, sc);
-    serve->add_option("--lcm-url", url, "LCM URL (ttl=0 only)")->capture_default_str();
     serve->add_option("--rate", rate,
                       "max: the clock advances only while something moves, as fast as the CPU allows (same "
                       "commands, same run); a number r: r x real time, always (1: like a robot)")
         ->default_str("max");
     serve->footer(
-        "Examples:\n"
+        globalsHelp() + "Examples:\n"
         "  pushgrasp-sim serve\n"
         "  pushgrasp-sim serve --rate 1 --object MMM\n"
         "  pushgrasp-sim serve --config config/pushgrasp.yaml --lcm-url 'udpm://239.255.76.67:7701?ttl=0'");
 
     Common bc;
     sim::BenchOptions bo;
-    bool json = false;
     auto* bench = cli.add_subcommand("bench", "real-time factor of the arm world on one core (CPU time of this thread)");
     addCommon(bench, bc);
     bench->add_option("--seconds", bo.seconds, "simulated seconds per scenario")->default_str("20")->check(CLI::Range(0.1, 100000.0));
-    bench->add_flag("--json", json, "print the results as JSON");
     bench->footer(
-        "Scenarios: hold (the arm holds its posture), track (random joint trajectories at <= 1 rad/s, contacts "
+        globalsHelp() + "Scenarios: hold (the arm holds its posture), track (random joint trajectories at <= 1 rad/s, contacts "
         "included), gripper (the pads close and open); and the cost of building and resetting the world.\n\n"
         "Examples:\n"
         "  pushgrasp-sim bench\n"
         "  pushgrasp-sim bench --seconds 60 --json");
 
-    try {
-      cli.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return cli.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-      return cli.exit(e);
-    } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument(e.what());  // one `error:` line, exit 2
+    if (const auto code = app::parseCommandLine(cli, argc, argv)) return *code;
+    for (Common* c : {&sc, &bc}) {
+      c->config = g.config;
+      if (!g.engine.empty()) c->engine = g.engine;
+      c->seed = g.seedOr(1);
     }
+    const bool json = g.json;
+    const std::string url = g.lcmUrl();
     if (bench->parsed()) {
       const Loaded l = load(bc);
       bo.seed = bc.seed;
