@@ -19,8 +19,9 @@ std::string GlobalOptions::lcmUrl() const { return lcm_url.empty() ? messaging::
 void addGlobalOptions(CLI::App& app, GlobalOptions& g, const std::string& engine_help) {
   app.fallthrough();  // inherited by the subcommands added after this: they hand these up
   auto* group = app.add_option_group("Global options (before or after the subcommand)");
-  group->add_option("--config", g.config, "top-level config file (default: $PUSHGRASP_CONFIG or "
-                                          "config/pushgrasp.yaml)");
+  group->add_option("--config", g.config, "top-level config file ($PUSHGRASP_CONFIG, else the installed or "
+                                          "checkout's config/pushgrasp.yaml)")
+      ->default_str(core::defaultConfigPath().string());
   group->add_flag("--json", g.json, "print the result as JSON on stdout");
   group->add_flag("--quiet,--no-progress", g.quiet, "no progress bar (--no-progress: the same)");
   group->add_option("--lcm-url", g.lcm_url, "LCM URL, ttl=0 only (default: $PUSHGRASP_LCM_URL or "
@@ -48,9 +49,9 @@ std::string flagError(const std::string& flag, const std::string& value, const s
 }
 
 std::string globalOptionsHelp(bool engine) {
-  return std::string("Global options, before or after the subcommand: --config FILE, --json, --quiet "
-                     "(--no-progress), --lcm-url URL, ") +
-         (engine ? "--engine bullet|ode, " : "") + "--seed N (see the app's --help).";
+  return "Global options, before or after the subcommand: --config FILE (default " + core::defaultConfigPath().string() +
+         "), --json, --quiet (--no-progress), --lcm-url URL, " + (engine ? "--engine bullet|ode, " : "") +
+         "--seed N (see the app's --help).";
 }
 
 namespace {

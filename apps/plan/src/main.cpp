@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
         "success_probability, time_ms}.\nStatus: solved | approximate | failed | invalid_start | invalid_goal.\n\n"
         "Examples:\n"
         "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --seed 3\n"
-        "  pushgrasp-plan solve --start 0.1,0.1,0 --goal 0.2,0.2,6 --mode grasp   # grasps and places only\n"
+        "  pushgrasp-plan solve --start 0.1,0.1,0 --goal 0.2,0.2,4 --mode grasp   # grasps and places only\n"
         "  pushgrasp-plan solve --ubiquitous --kinematic-model --start 0.05,0.05,0 "
         "--goal 0.25,0.25,0 --mode mixed --json\n"
         "  pushgrasp-plan solve --start 0.20,0.10,180:0:60 --goal 0.10,0.20,0:-90:0 --mode mixed "
