@@ -39,6 +39,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)             # no version file: never ask for a version
 find_package(NLopt REQUIRED)
+find_package(assimp REQUIRED)             # URDF collision meshes (libassimp-dev)
 find_package(Bullet REQUIRED)              # CMake's FindBullet, not Bullet's own config
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -48,6 +49,7 @@ find_package(Catch2 REQUIRED)
 find_package(orocos_kdl QUIET)
 find_package(ompl QUIET)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # SRDF (libtinyxml-dev, urdfdom's parser)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)    # needs libglib2.0-dev
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

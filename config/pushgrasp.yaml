@@ -2,7 +2,7 @@
 # default core::defaultConfigPath(): $PUSHGRASP_CONFIG, else <source>/config/pushgrasp.yaml).
 #
 # Relative paths are relative to the folder of this file, except map_file and model_dir, which
-# are relative to data_dir. Every key is required; a wrong type, a missing key or a file that
+# are relative to data_dir. Every key but map_file is required; a wrong type, a missing key or a file that
 # does not exist is an `error:` naming this file, the key and the value.
 
 # the files of the other sections (each read by the library that owns it)
@@ -16,5 +16,6 @@ objects: objects.yaml    # one example object per class of table I
 
 # generated data: reach maps, models, logs, reports (git-ignored; created on first write)
 data_dir: ../build/data
-map_file: icub.pgmap     # = <data_dir>/icub.pgmap, the default pushability/graspability map
+# map_file: the default pushability/graspability map, relative to data_dir; when absent (as here)
+# <data_dir>/<robot.name of robot.yaml>.pgmap (iCubLisboa01.pgmap), so each robot has its own
 model_dir: models        # = <data_dir>/models, push/grasp models as <class>.pgmodel

@@ -81,28 +81,23 @@ robot:
     lift_height_m: 0.03            # grasp check: lift 3 cm straight up (W z)
     seed: 1                        # base of the per-cell random streams (same seed -> same map)
 
-  # Arm-vs-table collision: capsules in their link frames (the URDF has meshes only). Sizes from
-  # the bounding boxes of the iCub's simple collision meshes (share/iCub/meshes/upmc/collision/
-  # icub_simple_collision_{chest,r_arm,r_forearm,r_hand}.dae placed by the URDF's collision origins):
-  #  - r_forearm: y 0 .. -0.14, a 6.6 x 8 cm section near the elbow tapering to 3.8 x 4.5 cm at
-  #    the wrist (z -0.043 .. 0.002): two capsules, r 3.3 cm proximal and r 2.4 cm distal.
-  #  - the palm (r_hand mesh, in T): x -0.0625 .. 0.0065, y -0.012 .. 0.053, z -0.028 .. -0.004:
-  #    two r 1.2 cm capsules along its thumb-side and little-finger-side edges.
-  #  - the fingers are not in the iCub meshes: extended fingers, 5.75 cm past the knuckles
-  #    (tips at x_T = 0.064), 2 cm thick, over the palm's width: two r 1.0 cm capsules.
-  # gripper: true capsules (palm, fingers) may press into the table top by contact_tolerance_m,
-  # the compliance of the fingertip skin pads (a few mm; not a capsule radius: a tolerance as
-  # large as the radius would let the finger's axis reach the table top); the others must keep
-  # clearance_m.
+  # Collision geometry (libs/kinematics/README.md, "Collision"): every <collision> element of the
+  # chain's links and of the links fixed below them is read from the URDF (the iCub's simple
+  # collision meshes share/iCub/meshes/upmc/collision/icub_simple_collision_*.dae, package://iCub/
+  # found above the URDF); each shape is enclosed by fit_pieces capsules (the broad phase) and
+  # tested exactly (its convex hull) when they touch. Gripper links (default: the links after the
+  # last moving joint, r_hand and r_hand_dh_frame) may press into the table top by
+  # contact_tolerance_m, the compliance of the fingertip skin pads (a few mm); the others must keep
+  # clearance_m. Non-adjacent links must not touch each other (self_collision; the pairs touching
+  # in some but not all of self_samples random postures are checked, as MoveIt's setup assistant
+  # chooses them; `pushgrasp-reach robot` lists them).
   collision:
     contact_tolerance_m: 0.003
     clearance_m: 0.0
-    capsules:
-      - {link: chest, radius_m: 0.085, from: [-0.02, 0.06, 0], to: [-0.02, 0.15, 0]}
-      - {link: r_upper_arm, radius_m: 0.035, from: [-0.02, 0, -0.05], to: [-0.02, 0, 0.075]}
-      - {link: r_forearm, radius_m: 0.033, from: [0, -0.01, -0.025], to: [0, -0.085, -0.025]}
-      - {link: r_forearm, radius_m: 0.024, from: [0, -0.095, -0.02], to: [0, -0.118, -0.02]}
-      - {link: r_hand_dh_frame, radius_m: 0.012, from: [-0.0505, 0.0, -0.016], to: [-0.0055, 0.0, -0.016], gripper: true}
-      - {link: r_hand_dh_frame, radius_m: 0.012, from: [-0.0505, 0.041, -0.016], to: [-0.0055, 0.041, -0.016], gripper: true}
-      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.0, -0.014], to: [0.054, 0.0, -0.014], gripper: true}
-      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.041, -0.014], to: [0.054, 0.041, -0.014], gripper: true}
+    # extra capsules for what the URDF lacks: the iCub's r_hand mesh is the palm only (x_T
+    # -0.0625 .. 0.0065, y_T -0.012 .. 0.053, z_T -0.028 .. -0.004); the extended fingers, 5.75 cm
+    # past the knuckles (tips at x_T = 0.064), 2 cm thick, over the palm's width: two r 1.0 cm
+    # capsules (gripper, as their link).
+    extra:
+      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.0, -0.014], to: [0.054, 0.0, -0.014]}
+      - {link: r_hand_dh_frame, radius_m: 0.010, from: [0.0065, 0.041, -0.014], to: [0.054, 0.041, -0.014]}

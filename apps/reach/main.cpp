@@ -2,6 +2,7 @@
 // (paper section II-A, III-A1, V-B), and checks its kinematics by hand (fk, ik, benchmarks).
 #include "bench.hpp"
 #include "map_io.hpp"
+#include "robot_info.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
@@ -31,6 +32,8 @@ using namespace pushgrasp;
 using nlohmann::json;
 
 namespace {
+
+int map_cells(const nlohmann::json& row) { return row["cells"].get<int>(); }
 
 constexpr double kPaperSeconds = 5 * 3600 + 7 * 60;  // section V-B: 5 h 7 min with MoveIt!
 constexpr double kDeg = M_PI / 180.0;
@@ -109,12 +112,13 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.footer(
         "Examples:\n"
-        "  pushgrasp-reach build                      # default map -> <data_dir>/icub.pgmap, all cores\n"
+        "  pushgrasp-reach build                      # default map -> <data_dir>/iCubLisboa01.pgmap (<robot name>.pgmap), all cores\n"
         "  pushgrasp-reach build --shard 0/2 --out m.pgmap   # half the cells -> m.shard0of2.pgmap\n"
         "  pushgrasp-reach build --shard 1/2 --out m.pgmap   # the other half -> m.shard1of2.pgmap\n"
         "  pushgrasp-reach merge --out m.pgmap m.shard0of2.pgmap m.shard1of2.pgmap\n"
         "  pushgrasp-reach build --ubiquitous --out all.pgmap   # the all-true map of fig. 10(b)\n"
-        "  pushgrasp-reach info build/data/icub.pgmap\n"
+        "  pushgrasp-reach info build/data/iCubLisboa01.pgmap\n"
+        "  pushgrasp-reach robot                      # chain, collision shapes and their source, self-collision pairs\n"
         "  pushgrasp-reach fk --joints 0,0,0,-0.5,0.5,0,1,0,0,0 --json\n"
         "  pushgrasp-reach ik --position -0.35,0.21,0.05 --rpy 1.34,-1.28,-1.56 --json   # the fk example's tool pose\n"
         "  pushgrasp-reach bench-ik --samples 10000 ; pushgrasp-reach bench-build --json\n"
@@ -140,7 +144,7 @@ int main(int argc, char** argv) {
     build->add_option("--lcm-url", lcm_url, "LCM URL for --publish (default: $PUSHGRASP_LCM_URL or udpm ttl=0)");
     build->add_flag("--ubiquitous", ubiquitous, "write the all-true map of an ubiquitous manipulator (fig. 10(b))");
     build->add_flag("--no-progress", no_progress, "no progress bar");
-    build->footer("Example: pushgrasp-reach build --threads 2 --out build/data/icub.pgmap");
+    build->footer("Example: pushgrasp-reach build --threads 2 --out build/data/iCubLisboa01.pgmap");
 
     // merge
     auto* merge = app.add_subcommand("merge", "join shard files into one map (identical to a one-machine build)");
@@ -155,7 +159,7 @@ int main(int argc, char** argv) {
     std::string map_file;
     addCommon(info);
     info->add_option("file", map_file, "a .pgmap")->required();
-    info->footer("Example: pushgrasp-reach info build/data/icub.pgmap --json");
+    info->footer("Example: pushgrasp-reach info build/data/iCubLisboa01.pgmap --json");
 
     // fk
     auto* fk = app.add_subcommand("fk", "forward kinematics of the chain in its base frame (root_link)");
@@ -199,7 +203,11 @@ int main(int argc, char** argv) {
     auto* bbuild = app.add_subcommand("bench-build", "time the default 600-cell x 72 push+grasp build");
     addCommon(bbuild);
     bbuild->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
-    bbuild->footer("Example: pushgrasp-reach bench-build --json   (paper: 18,420 s; target <= 5 s on 2 cores)");
+    std::string reference;
+    bbuild->add_option("--reference", reference, "also build this robot section (a robot.yaml) beside the configured one");
+    bbuild->footer("Example: pushgrasp-reach bench-build --reference config/robots/icub_hand_capsules.yaml --json\n"
+                   "Rows: the configured robot; the same without self-collision (its push/grasp minus the first\n"
+                   "row's = entries rejected by self-collision); the reference. Paper: 18,420 s; target <= 5 s on 2 cores.");
 
     // verify
     auto* verify = app.add_subcommand("verify", "re-solve a random sample of entries thoroughly, print agreement");
@@ -211,7 +219,15 @@ int main(int argc, char** argv) {
     verify->add_option("--restarts", restarts, "IK restarts of the thorough solver")->capture_default_str();
     verify->add_option("--path-retries", path_retries, "further IK solutions tried when a path fails")->capture_default_str();
     verify->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
-    verify->footer("Example: pushgrasp-reach verify build/data/icub.pgmap --samples 2000 --json (target >= 99.5 %)");
+    verify->footer("Example: pushgrasp-reach verify build/data/iCubLisboa01.pgmap --samples 2000 --json (target >= 99.5 %)");
+
+    // robot
+    auto* robot_cmd = app.add_subcommand("robot", "print the chain, collision shapes per link, self-collision pairs, tool frame");
+    addCommon(robot_cmd);
+    robot_cmd->footer("Example: pushgrasp-reach robot --json | python3 -m json.tool\n"
+                      "Shows where each shape came from (urdf_primitive, urdf_mesh with its file, extra) and the\n"
+                      "capsules fitted around it; the self-collision pairs with their reason (adjacent, never,\n"
+                      "always, srdf: not checked; checked).");
 
     try {
       app.parse(argc, argv);
@@ -319,6 +335,13 @@ int main(int argc, char** argv) {
       std::printf("graspable cells per orientation (0..71):\n   ");
       for (int o = 0; o < map.orientations; ++o) std::printf("%4d%s", go[o], o % 12 == 11 ? "\n   " : "");
       std::printf("\n");
+      return 0;
+    }
+
+    if (*robot_cmd) {
+      const Loaded l = loadAll(common);
+      if (common.json) std::cout << reach_app::robotJson(l.robot).dump() << "\n";
+      else std::cout << reach_app::robotText(l.robot);
       return 0;
     }
 
@@ -430,22 +453,58 @@ int main(int argc, char** argv) {
       reachability::BuildOptions opt;
       opt.threads = threads;
       opt.progress = false;
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::clock_t c0 = std::clock();
-      const reachability::ReachMap map = reachability::buildReachMap(l.robot, l.config.table, opt);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // CPU time of all threads: on a shared machine it shows what an idle one would take
-      const double cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       const int used = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      // one row per robot model, built one after the other in this run
+      struct Row {
+        std::string name;
+        kinematics::Robot robot;
+      };
+      std::vector<Row> rows;
+      rows.push_back({"configured", l.robot});
+      if (l.robot.collision.self_collision) {
+        kinematics::Robot no_self = l.robot;
+        no_self.collision.self_collision = false;
+        rows.push_back({"no_self_collision", no_self});
+      }
+      if (!reference.empty()) {
+        kinematics::Robot ref = kinematics::loadRobot(reference, l.config.table);
+        if (common.seed) ref.reach.seed = *common.seed;
+        rows.push_back({"reference", ref});
+      }
+      json out = json::array();
+      for (const Row& row : rows) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        const reachability::ReachMap map = reachability::buildReachMap(row.robot, l.config.table, opt);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // CPU time of all threads: on a shared machine it shows what an idle one would take
+        const double cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        out.push_back({{"model", row.name}, {"cells", map.cells()}, {"orientations", map.orientations},
+                       {"seconds", seconds}, {"cpu_seconds", cpu_seconds}, {"paper_seconds", kPaperSeconds},
+                       {"speedup", kPaperSeconds / seconds}, {"threads", used}, {"push", countOnes(map.push)},
+                       {"grasp", countOnes(map.grasp)}, {"shapes", row.robot.collision.shapes.size()},
+                       {"capsules", row.robot.collision.capsules.size()},
+                       {"self_collision", row.robot.collision.self_collision}});
+      }
+      json first = out[0];
+      if (rows.size() > 1 && rows[1].name == "no_self_collision") {
+        first["self_collision_rejected_push"] = out[1]["push"].get<long>() - out[0]["push"].get<long>();
+        first["self_collision_rejected_grasp"] = out[1]["grasp"].get<long>() - out[0]["grasp"].get<long>();
+      }
       if (common.json) {
-        std::cout << json{{"cells", map.cells()}, {"orientations", map.orientations}, {"seconds", seconds},
-                          {"paper_seconds", kPaperSeconds}, {"speedup", kPaperSeconds / seconds},
-                          {"threads", used}, {"cpu_seconds", cpu_seconds}, {"push", countOnes(map.push)},
-                          {"grasp", countOnes(map.grasp)}}.dump()
-                  << "\n";
+        first["rows"] = out;
+        std::cout << first.dump() << "\n";
       } else {
-        std::printf("built %d cells x %d orientations (push + grasp) in %.2f s on %d threads (%.2f s CPU); paper: %.0f s -> %.0fx faster\n",
-                    map.cells(), map.orientations, seconds, used, cpu_seconds, kPaperSeconds, kPaperSeconds / seconds);
+        std::printf("built %d cells x %d orientations (push + grasp) on %d threads; paper: %.0f s\n", map_cells(out[0]),
+                    out[0]["orientations"].get<int>(), used, kPaperSeconds);
+        std::printf("  %-18s  %8s  %8s  %6s  %6s  %6s  %8s\n", "model", "wall s", "CPU s", "push", "grasp", "shapes", "capsules");
+        for (const auto& r : out)
+          std::printf("  %-18s  %8.2f  %8.2f  %6ld  %6ld  %6zu  %8zu\n", r["model"].get<std::string>().c_str(),
+                      r["seconds"].get<double>(), r["cpu_seconds"].get<double>(), r["push"].get<long>(),
+                      r["grasp"].get<long>(), r["shapes"].get<std::size_t>(), r["capsules"].get<std::size_t>());
+        if (first.contains("self_collision_rejected_push"))
+          std::printf("  entries rejected by self-collision: %ld push, %ld grasp\n",
+                      first["self_collision_rejected_push"].get<long>(), first["self_collision_rejected_grasp"].get<long>());
       }
       return 0;
     }

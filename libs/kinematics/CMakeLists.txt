@@ -1,11 +1,14 @@
-# Kinematics: URDF chain model, FK, Jacobian, IK (DLS + NLopt), table collision, Cartesian paths.
+# Kinematics: URDF chain model, FK, Jacobian, IK (DLS + NLopt), collision geometry from the URDF
+# (primitives, meshes via assimp), table and self-collision, Cartesian paths.
 pushgrasp_add_library(kinematics
-  SOURCES src/chain.cpp src/ik.cpp src/collision.cpp src/path.cpp src/robot.cpp
+  SOURCES src/chain.cpp src/geometry.cpp src/ik.cpp src/collision.cpp src/path.cpp src/robot.cpp
   PUBLIC_LIBS pushgrasp::core Eigen3::Eigen
-  PRIVATE_LIBS urdfdom::urdfdom_model NLopt::nlopt)
+  PRIVATE_LIBS urdfdom::urdfdom_model NLopt::nlopt assimp::assimp PkgConfig::TINYXML)
 
 if(BUILD_TESTING)
   pushgrasp_add_test(kinematics_test SOURCES test/kinematics_test.cpp
+    LIBS pushgrasp::kinematics)
+  pushgrasp_add_test(geometry_test SOURCES test/geometry_test.cpp
     LIBS pushgrasp::kinematics)
 endif()
 

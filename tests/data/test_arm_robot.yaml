@@ -16,7 +16,7 @@ robot:
   collision:
     contact_tolerance_m: 0.01
     clearance_m: 0.0
-    capsules:
+    extra:
       - {link: upper, radius_m: 0.01, from: [0, 0, 0], to: [0.25, 0, 0]}
       - {link: fore, radius_m: 0.01, from: [0, 0, 0], to: [0.2, 0, 0]}
       - {link: tool, radius_m: 0.01, from: [-0.05, 0, 0], to: [0, 0, 0], gripper: true}

@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                                               "and models arriving on LCM replace the loaded ones");
     serve->add_option("--map", serve_map, "reach map (default: the config's map_file)");
     serve->add_option("--model", serve_models, "model files, one per class (default: every <model_dir>/<CLASS>.pgmodel)");
-    serve->footer("Example: pushgrasp-plan serve --map build/data/icub.pgmap --model build/data/models/SSL.pgmodel\n" +
+    serve->footer("Example: pushgrasp-plan serve --map build/data/iCubLisboa01.pgmap --model build/data/models/SSL.pgmodel\n" +
                   app::globalOptionsHelp(false));
 
     const auto policy = app::addPolicyCommand(cli, globals, addSources, finishSources);

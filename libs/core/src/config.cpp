@@ -6,6 +6,7 @@
 #include "pushgrasp/core/util.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -326,6 +327,18 @@ std::vector<double> ConfigReader::numbers(const std::string& key, std::size_t co
   return out;
 }
 
+std::vector<std::string> ConfigReader::strings(const std::string& key) const {
+  const YAML::Node n = get(key);
+  const std::string what = "expected a list of strings";
+  if (!n.IsSequence()) fail(key, what);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) fail(key, what);
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
 std::filesystem::path ConfigReader::path(const std::string& key) const {
   const std::filesystem::path p(string(key));
   if (p.is_absolute()) return p.lexically_normal();
@@ -457,7 +470,22 @@ Config loadConfig(const std::filesystem::path& file) {
   c.data_dir = r.path("data_dir");
   // $PUSHGRASP_DATA_DIR moves generated data elsewhere (an installed, read-only prefix)
   if (const char* env = std::getenv("PUSHGRASP_DATA_DIR"); env != nullptr && *env != '\0') c.data_dir = env;
-  const std::filesystem::path map_file(r.string("map_file"));
+  // default map: <data_dir>/<robot name>.pgmap, so a second robot never overwrites the first's
+  std::filesystem::path map_file;
+  if (r.has("map_file")) {
+    map_file = r.string("map_file");
+  } else {
+    const ConfigReader robot = ConfigReader::load(c.robot_file);
+    if (!robot.has("robot")) r.fail("map_file", "not given, and " + c.robot_file.string() + " has no robot.name to name it after");
+    const ConfigReader section = robot.child("robot");
+    const std::string name = section.string("name");
+    const bool safe = !name.empty() && name.find("..") == std::string::npos &&
+                      std::all_of(name.begin(), name.end(), [](char ch) {
+                        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+                      });
+    if (!safe) section.fail("name", "expected letters, digits, '_', '-' or '.' (it names the default map file)");
+    map_file = name + ".pgmap";
+  }
   const std::filesystem::path model_dir(r.string("model_dir"));
   c.map_file = (map_file.is_absolute() ? map_file : c.data_dir / map_file).lexically_normal();
   c.model_dir = (model_dir.is_absolute() ? model_dir : c.data_dir / model_dir).lexically_normal();

@@ -218,14 +218,15 @@ TEST_CASE("loadConfig: the top-level file and the files it names", "[config]") {
   // the repo's own pushgrasp.yaml, table.yaml and objects.yaml with stand-in robot/planner/learner
   const fs::path src = fs::path(PUSHGRASP_SOURCE_DIR) / "config";
   for (const char* f : {"pushgrasp.yaml", "table.yaml", "objects.yaml"}) fs::copy_file(src / f, dir.path / f);
-  for (const char* f : {"robot.yaml", "planner.yaml", "learner.yaml"}) dir.write(f, "x: 1\n");
+  for (const char* f : {"planner.yaml", "learner.yaml"}) dir.write(f, "x: 1\n");
+  dir.write("robot.yaml", "robot: {name: standin_arm}\n");
   const Config c = loadConfig(dir.path / "pushgrasp.yaml");
   CHECK(c.file == (dir.path / "pushgrasp.yaml").lexically_normal());
   CHECK(c.robot_file == dir.path / "robot.yaml");
   CHECK(c.planner_file == dir.path / "planner.yaml");
   CHECK(c.learner_file == dir.path / "learner.yaml");
   CHECK(c.data_dir == (dir.path / ".." / "build" / "data").lexically_normal());
-  CHECK(c.map_file == c.data_dir / "icub.pgmap");
+  CHECK(c.map_file == c.data_dir / "standin_arm.pgmap");  // the default: <data_dir>/<robot name>.pgmap
   CHECK(c.model_dir == c.data_dir / "models");
   CHECK(c.table.nx() * c.table.ny() * c.table.nz() == 600);
   CHECK(c.objects.size() == 10);
@@ -269,7 +270,7 @@ TEST_CASE("the repository's config/pushgrasp.yaml loads and is section V", "[con
   CHECK(c.planner_file.filename() == "planner.yaml");
   CHECK(c.learner_file.filename() == "learner.yaml");
   CHECK(c.data_dir == (fs::path(PUSHGRASP_SOURCE_DIR) / "build" / "data").lexically_normal());
-  CHECK(c.map_file == c.data_dir / "icub.pgmap");
+  CHECK(c.map_file == c.data_dir / "iCubLisboa01.pgmap");
   CHECK(c.model_dir == c.data_dir / "models");
   CHECK(c.table.nx() == 10);
   CHECK(c.table.ny() == 10);

@@ -381,7 +381,8 @@ IkResult repairCollision(const ChainModel& model, ChainData& data, const Collisi
     // constraints: every capsule nearer to the table than its reach plus the margin
     rows.clear();
     deltas.clear();
-    bool colliding = false;
+    // the exact shapes decide; the rows come from the capsules enclosing them
+    const bool colliding = inCollision(model, data, cm);
     for (const Capsule& c : cm.capsules) {
       const Eigen::Isometry3d X_W_L = cm.X_W_B * linkPose(model, data, c.link_index);
       const Eigen::Vector3d a = X_W_L * c.from_L, b = X_W_L * c.to_L;
@@ -389,7 +390,6 @@ IkResult repairCollision(const ChainModel& model, ChainData& data, const Collisi
       double t = 0;
       const double dist = segmentBoxDistance(a, b, cm.table, t);
       if (dist >= reach + ro.margin_m) continue;
-      colliding = colliding || dist < reach;
       Eigen::Vector3d p_W = a + t * (b - a), n_W = Eigen::Vector3d::UnitZ();
       double delta = 0;
       if (dist > 1e-9) {
@@ -418,10 +418,10 @@ IkResult repairCollision(const ChainModel& model, ChainData& data, const Collisi
     if (!colliding) {
       verifyResult(P, x, res);
       forwardKinematics(model, data, res.q);
-      if (res.status == IkStatus::Solved && firstCollision(model, data, cm) >= 0) res.status = IkStatus::NoSolution;
+      if (res.status == IkStatus::Solved && inCollision(model, data, cm)) res.status = IkStatus::NoSolution;
       return res;
     }
-    if (round >= ro.max_rounds) break;
+    if (round >= ro.max_rounds || rows.empty()) break;  // no rows: only self-collision, not repaired here
     // give up when a round did not cut the worst penetration by a tenth: the arm is pinned
     const double worst = *std::max_element(deltas.begin(), deltas.end());
     if (round > 0 && worst > 0.9 * last_worst) break;

@@ -38,7 +38,7 @@ PathStatus checkCartesianPath(const ChainModel& model, const CollisionModel& col
     if ((r.q - q).cwiseAbs().maxCoeff() > path.max_joint_step_rad) return PathStatus::JointJump;
     q = r.q;
     forwardKinematics(model, data, q);
-    if (firstCollision(model, data, collision) >= 0) return PathStatus::Collision;
+    if (inCollision(model, data, collision)) return PathStatus::Collision;
   }
   return PathStatus::Ok;
 }
@@ -57,7 +57,7 @@ PathStatus checkCartesianPathFromEnd(const ChainModel& model, const CollisionMod
   const IkResult r = solveIk(model, data, X_end, std::span<const Eigen::VectorXd>(&q_start, 1), end, rng);
   if (r.status != IkStatus::Solved) return PathStatus::IkFailed;
   forwardKinematics(model, data, r.q);
-  if (firstCollision(model, data, collision) >= 0) return PathStatus::Collision;
+  if (inCollision(model, data, collision)) return PathStatus::Collision;
   return checkCartesianPath(model, collision, data, r.q, -dir_B, path, ik, rng);
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -73,6 +74,23 @@ Eigen::Isometry3d readPose(const core::ConfigReader& r, const std::string& key) 
   return X;
 }
 
+namespace {
+// optional settings: the documented default when the key is absent
+double numberOr(const core::ConfigReader& r, const std::string& key, double def, double lo, double hi) {
+  return r.has(key) ? r.number(key, lo, hi) : def;
+}
+int integerOr(const core::ConfigReader& r, const std::string& key, int def, int lo, int hi) {
+  return r.has(key) ? r.integer(key, lo, hi) : def;
+}
+bool booleanOr(const core::ConfigReader& r, const std::string& key, bool def) {
+  return r.has(key) ? r.boolean(key) : def;
+}
+core::ConfigReader childOrEmpty(const core::ConfigReader& r, const std::string& key) {
+  if (r.has(key)) return r.child(key);
+  return core::ConfigReader::parse("{}", r.file().string() + " (" + (r.prefix().empty() ? key : r.prefix() + "." + key) + ")");
+}
+}  // namespace
+
 Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const std::string& urdf_source,
                 const core::TableConfig& table) {
   Robot robot;
@@ -82,10 +100,10 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
 
   // chain, with the torso locked when asked
   std::map<std::string, double> locked;
-  const bool has_torso = r.has("torso");
-  const bool lock_torso = (has_torso || r.has("lock_torso")) && r.boolean("lock_torso");
-  if (has_torso && lock_torso) {
+  if (r.has("torso") && booleanOr(r, "lock_torso", false)) {
     for (const auto& j : r.list("torso")) locked[j.string("joint")] = j.number("locked_deg") * kDeg;
+  } else if (r.has("lock_torso")) {
+    r.boolean("lock_torso");
   }
   robot.chain = parseChain(urdf_text, r.string("base_link"), r.string("tip_link"), locked, urdf_source);
   robot.chain.X_tip_tool = readPose(r, "tool");
@@ -99,57 +117,118 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
   robot.collision.X_W_B = robot.X_W_B;
   robot.collision.table.min_W = Eigen::Vector3d(0, 0, -table.thickness_m);
   robot.collision.table.max_W = Eigen::Vector3d(table.size_x_m, table.size_y_m, 0);
-  const core::ConfigReader col = r.child("collision");
-  robot.collision.contact_tolerance_m = col.number("contact_tolerance_m", 0, 0.1);
-  robot.collision.clearance_m = col.number("clearance_m", 0, 0.1);
-  for (const auto& c : col.list("capsules")) {
-    Capsule cap;
-    cap.link = c.string("link");
-    cap.radius_m = c.number("radius_m", 1e-4, 0.5);
-    cap.from_L = vec3(c, "from");
-    cap.to_L = vec3(c, "to");
-    cap.gripper = c.has("gripper") && c.boolean("gripper");
-    robot.collision.capsules.push_back(cap);
-  }
-  bindCapsules(robot.chain, robot.collision.capsules, r.file().string());
 
-  // IK, path and builder settings
-  const core::ConfigReader ik = r.child("ik");
-  robot.ik.position_tolerance_m = ik.number("position_tolerance_m", 1e-9, 0.01);
-  robot.ik.orientation_tolerance_rad = ik.number("orientation_tolerance_rad", 1e-9, 0.1);
-  robot.ik.orientation_weight_m = ik.number("orientation_weight_m", 1e-3, 10);
-  robot.ik.max_iterations = ik.integer("max_iterations", 1, 100000);
-  robot.ik.restarts = ik.integer("restarts", 0, 100000);
-  robot.ik.nlopt_max_evaluations = ik.integer("nlopt_max_evaluations", 1, 100000);
-  const std::string method = ik.string("method");
+  // collision geometry: the URDF's <collision> elements, then config's extra capsules
+  const core::ConfigReader col = childOrEmpty(r, "collision");
+  robot.collision.contact_tolerance_m = numberOr(col, "contact_tolerance_m", 0.003, 0, 0.1);
+  robot.collision.clearance_m = numberOr(col, "clearance_m", 0.0, 0, 0.1);
+  const bool none = booleanOr(col, "none", false);
+  const bool from_urdf = booleanOr(col, "urdf", true);
+  const int pieces = integerOr(col, "fit_pieces", 2, 1, 8);
+  // gripper links: may press into the table by contact_tolerance_m (default: the links rigidly
+  // attached to the last moving joint, the hand)
+  std::set<int> gripper;
+  if (col.has("gripper_links")) {
+    for (const auto& name : col.strings("gripper_links")) {
+      const int li = robot.chain.linkIndex(name);
+      if (li < 0) col.fail("gripper_links", "'" + name + "' is not a link of the chain " + robot.chain.base_link + " -> " + robot.chain.tip_link);
+      gripper.insert(li);
+    }
+  } else {
+    for (std::size_t i = 0; i < robot.chain.links.size(); ++i)
+      if (robot.chain.links[i].joint == robot.chain.dof() - 1) gripper.insert(static_cast<int>(i));
+  }
+  GeometryOptions geo;
+  geo.urdf_file = urdf_source;
+  if (r.has("package_paths"))
+    for (const auto& d : r.strings("package_paths")) {
+      fs::path p(d);
+      geo.package_paths.push_back(p.is_relative() ? r.file().parent_path() / p : p);
+    }
+  if (from_urdf && !none) {
+    robot.collision.shapes = readCollisionShapes(urdf_text, robot.chain, geo, urdf_source);
+    for (auto& s : robot.collision.shapes) s.gripper = gripper.count(s.link_index) > 0;
+  }
+  if (col.has("extra")) {
+    const auto extra = col.list("extra");
+    for (std::size_t i = 0; i < extra.size(); ++i) {
+      const auto& c = extra[i];
+      LinkShape s;
+      s.kind = ShapeKind::Capsule;
+      s.source = ShapeSource::Extra;
+      s.link = c.string("link");
+      s.link_index = robot.chain.linkIndex(s.link);
+      if (s.link_index < 0)
+        c.fail("link", "'" + s.link + "' is not a link of the chain " + robot.chain.base_link + " -> " + robot.chain.tip_link);
+      s.urdf_link = s.link;
+      const double radius = c.number("radius_m", 1e-4, 0.5);
+      const Eigen::Vector3d a = vec3(c, "from"), b = vec3(c, "to");
+      // the capsule's own frame: origin at the segment's middle, z along it
+      const double length = (b - a).norm();
+      s.size = Eigen::Vector3d(radius, length, 0);
+      s.X_L_S.translation() = 0.5 * (a + b);
+      if (length > 1e-12)
+        s.X_L_S.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), (b - a) / length).toRotationMatrix();
+      s.gripper = c.has("gripper") ? c.boolean("gripper") : gripper.count(s.link_index) > 0;
+      robot.collision.shapes.push_back(s);
+    }
+  }
+  if (robot.collision.shapes.empty() && !none)
+    col.fail("extra", "the chain " + robot.chain.base_link + " -> " + robot.chain.tip_link + " of " + urdf_source +
+                          " has no collision geometry (no <collision> in its links" +
+                          (from_urdf ? std::string() : std::string(", collision.urdf is false")) +
+                          " and no collision.extra): the map would ignore the table; say collision.none: true to build it anyway");
+  buildBroadPhase(robot.collision, pieces);
+
+  // self-collision: non-adjacent link pairs that touch in some but not all postures of a sample
+  robot.collision.self_collision = booleanOr(col, "self_collision", true);
+  const int samples = integerOr(col, "self_samples", 2000, 0, 1000000);
+  std::vector<std::pair<std::string, std::string>> srdf_pairs;
+  if (r.has("srdf")) {
+    robot.srdf_file = r.path("srdf");
+    srdf_pairs = readSrdfDisabledPairs(robot.srdf_file);
+  }
+  computeSelfCollisionPairs(robot.chain, robot.collision, robot.collision.self_collision ? samples : 0, 1, srdf_pairs);
+
+  // IK, path and builder settings (every key optional: the defaults below are documented in
+  // config/robot.yaml and libs/kinematics/README.md)
+  const core::ConfigReader ik = childOrEmpty(r, "ik");
+  robot.ik.position_tolerance_m = numberOr(ik, "position_tolerance_m", 1e-5, 1e-9, 0.01);
+  robot.ik.orientation_tolerance_rad = numberOr(ik, "orientation_tolerance_rad", 1e-5, 1e-9, 0.1);
+  robot.ik.orientation_weight_m = numberOr(ik, "orientation_weight_m", 0.2, 1e-3, 10);
+  robot.ik.max_iterations = integerOr(ik, "max_iterations", 60, 1, 100000);
+  robot.ik.restarts = integerOr(ik, "restarts", 20, 0, 100000);
+  robot.ik.nlopt_max_evaluations = integerOr(ik, "nlopt_max_evaluations", 150, 1, 100000);
+  const std::string method = ik.has("method") ? ik.string("method") : "dls+nlopt";
   if (method == "dls") robot.ik.method = IkMethod::Dls;
   else if (method == "nlopt") robot.ik.method = IkMethod::Nlopt;
   else if (method == "dls+nlopt") robot.ik.method = IkMethod::DlsThenNlopt;
   else ik.fail("method", "expected dls, nlopt or dls+nlopt, got '" + method + "'");
 
-  const core::ConfigReader path = r.child("path");
-  robot.path.step_m = path.number("step_m", 1e-4, 0.1);
-  robot.path.max_joint_step_rad = path.number("max_joint_step_deg", 0.01, 180) * kDeg;
-  robot.path.max_iterations = path.integer("max_iterations", 1, 10000);
-  if (path.has("nlopt_max_evaluations"))
-    robot.path.nlopt_max_evaluations = path.integer("nlopt_max_evaluations", 0, 100000);
+  const core::ConfigReader path = childOrEmpty(r, "path");
+  robot.path.step_m = numberOr(path, "step_m", 0.005, 1e-4, 0.1);
+  robot.path.max_joint_step_rad = numberOr(path, "max_joint_step_deg", 10, 0.01, 180) * kDeg;
+  robot.path.max_iterations = integerOr(path, "max_iterations", 30, 1, 10000);
+  robot.path.nlopt_max_evaluations = integerOr(path, "nlopt_max_evaluations", 40, 0, 100000);
 
-  const core::ConfigReader reach = r.child("reach");
-  robot.reach.free_angle_rad = reach.number("free_angle_deg", 0, 180) * kDeg;
-  robot.reach.free_axis_G = vec3(reach, "free_axis");
-  if (robot.reach.free_axis_G.norm() < 1e-9) reach.fail("free_axis", "must not be zero");
-  robot.reach.free_axis_G.normalize();
-  robot.reach.restarts = reach.integer("restarts", 0, 10000);
-  robot.reach.first_seeds = reach.integer("first_seeds", 1, 1000);
-  robot.reach.probe_restarts = reach.integer("probe_restarts", 0, 10000);
-  robot.reach.path_retries = reach.integer("path_retries", 0, 1000);
-  if (reach.has("repair_rounds")) robot.reach.repair_rounds = reach.integer("repair_rounds", 0, 1000);
-  if (reach.has("center_rounds")) robot.reach.center_rounds = reach.integer("center_rounds", 0, 1000);
-  if (reach.has("pass_restarts")) robot.reach.pass_restarts = reach.integer("pass_restarts", 0, 1000);
-  if (reach.has("reverse_paths")) robot.reach.reverse_paths = reach.boolean("reverse_paths");
-  if (reach.has("orientation_pass")) robot.reach.orientation_pass = reach.boolean("orientation_pass");
-  robot.reach.seed = static_cast<std::uint64_t>(reach.integer("seed", 0, 2147483647));
-  robot.reach.lift_height_m = reach.number("lift_height_m", 1e-3, 1.0);
+  const core::ConfigReader reach = childOrEmpty(r, "reach");
+  robot.reach.free_angle_rad = numberOr(reach, "free_angle_deg", 30, 0, 180) * kDeg;
+  if (reach.has("free_axis")) {
+    robot.reach.free_axis_G = vec3(reach, "free_axis");
+    if (robot.reach.free_axis_G.norm() < 1e-9) reach.fail("free_axis", "must not be zero");
+    robot.reach.free_axis_G.normalize();
+  }
+  robot.reach.restarts = integerOr(reach, "restarts", 1, 0, 10000);
+  robot.reach.first_seeds = integerOr(reach, "first_seeds", 2, 1, 1000);
+  robot.reach.probe_restarts = integerOr(reach, "probe_restarts", 20, 0, 10000);
+  robot.reach.path_retries = integerOr(reach, "path_retries", 12, 0, 1000);
+  robot.reach.repair_rounds = integerOr(reach, "repair_rounds", 6, 0, 1000);
+  robot.reach.center_rounds = integerOr(reach, "center_rounds", 3, 0, 1000);
+  robot.reach.pass_restarts = integerOr(reach, "pass_restarts", 2, 0, 1000);
+  robot.reach.reverse_paths = booleanOr(reach, "reverse_paths", true);
+  robot.reach.orientation_pass = booleanOr(reach, "orientation_pass", true);
+  robot.reach.seed = static_cast<std::uint64_t>(integerOr(reach, "seed", 1, 0, 2147483647));
+  robot.reach.lift_height_m = numberOr(reach, "lift_height_m", 0.03, 1e-3, 1.0);
   robot.reach.push_length_m = table.push_length_m;
   robot.path.length_m = table.push_length_m;
 

@@ -354,10 +354,18 @@ TEST_CASE("iCub: a push at the lowest level (z = 1.5 cm) with the fingertip pads
       if (r.status != IkStatus::Solved) continue;
       forwardKinematics(robot.chain, d, r.q);
       if (firstCollision(robot.chain, d, robot.collision) >= 0) continue;
-      // honest contact: no hand capsule surface lower than the contact tolerance below the table top
-      for (const Capsule& c : robot.collision.capsules) {
-        const Eigen::Isometry3d X_WL = robot.X_W_B * linkPose(robot.chain, d, c.link_index);
-        const double bottom = std::min((X_WL * c.from_L).z(), (X_WL * c.to_L).z()) - c.radius_m;
+      // honest contact: no shape's surface lower than the contact tolerance below the table top
+      // (a mesh: its lowest vertex; an extra capsule: its segment's lowest end minus the radius)
+      for (const LinkShape& s : robot.collision.shapes) {
+        const Eigen::Isometry3d X_WS = robot.X_W_B * linkPose(robot.chain, d, s.link_index) * s.X_L_S;
+        double bottom = 1e9;
+        for (const auto& v : s.vertices_S) bottom = std::min(bottom, (X_WS * v).z());
+        if (s.kind == ShapeKind::Capsule)
+          bottom = std::min((X_WS * Eigen::Vector3d(0, 0, -0.5 * s.size.y())).z(),
+                            (X_WS * Eigen::Vector3d(0, 0, 0.5 * s.size.y())).z()) - s.size.x();
+        // only what is over the table top counts (the forearm may hang below it in front of the table)
+        const Eigen::Vector3d o = X_WS.translation();
+        if (o.x() < 0 || o.y() < 0 || o.x() > 0.3 || o.y() > 0.3) continue;
         CHECK(bottom >= -robot.collision.contact_tolerance_m - 1e-9);
       }
       ok = checkCartesianPath(robot.chain, robot.collision, d, r.q, tip_B, push, robot.ik, rng) == PathStatus::Ok;

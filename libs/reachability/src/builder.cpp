@@ -128,7 +128,7 @@ EntryResult EntrySolver::solve(const Eigen::Vector3d& p_W, int ori, std::span<co
     if (seen) continue;
     tried_.push_back(r.q);
     kin::forwardKinematics(robot_.chain, data_, r.q);
-    if (kin::firstCollision(robot_.chain, data_, robot_.collision) >= 0) {
+    if (kin::inCollision(robot_.chain, data_, robot_.collision)) {
       // the arm touches the table: repair the posture in the null space of the tool pose first
       if (robot_.reach.repair_rounds <= 0) continue;
       kin::RepairOptions ro;
@@ -167,7 +167,7 @@ EntryResult EntrySolver::solve(const Eigen::Vector3d& p_W, int ori, std::span<co
       kin::IkResult c = kin::centerPosture(robot_.chain, data_, X_BG, r, ik, robot_.reach.center_rounds);
       if (c.status != kin::IkStatus::Solved) continue;
       kin::forwardKinematics(robot_.chain, data_, c.q);
-      if (kin::firstCollision(robot_.chain, data_, robot_.collision) >= 0) {
+      if (kin::inCollision(robot_.chain, data_, robot_.collision)) {
         if (robot_.reach.repair_rounds <= 0) continue;
         kin::RepairOptions ro;
         ro.max_rounds = robot_.reach.repair_rounds;

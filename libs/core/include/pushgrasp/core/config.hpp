@@ -51,6 +51,7 @@ class ConfigReader {
   bool boolean(const std::string& key) const;
   std::string string(const std::string& key) const;
   std::vector<double> numbers(const std::string& key, std::size_t count) const;  // fixed length
+  std::vector<std::string> strings(const std::string& key) const;  // a list of scalars
   /// A path relative to the file's folder, made absolute.
   std::filesystem::path path(const std::string& key) const;
   /// Throws the standard message for `key` with the offending value (for custom checks).
@@ -108,7 +109,7 @@ struct Config {
   std::filesystem::path planner_file; // config/planner.yaml (libs/planning reads it)
   std::filesystem::path learner_file; // config/learner.yaml (libs/physics + apps/learn read it)
   std::filesystem::path data_dir;     // generated maps, models, logs, reports
-  std::filesystem::path map_file;     // default reach map (.pgmap)
+  std::filesystem::path map_file;     // default reach map (.pgmap): map_file, else <data_dir>/<robot.name>.pgmap
   std::filesystem::path model_dir;    // default models (<class>.pgmodel)
   TableConfig table;
   std::vector<ObjectSpec> objects;    // one per class, in class order

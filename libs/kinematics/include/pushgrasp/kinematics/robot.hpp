@@ -6,6 +6,7 @@
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/kinematics/chain.hpp"
 #include "pushgrasp/kinematics/collision.hpp"
+#include "pushgrasp/kinematics/geometry.hpp"
 #include "pushgrasp/kinematics/ik.hpp"
 #include "pushgrasp/kinematics/path.hpp"
 
@@ -38,6 +39,7 @@ struct Robot {
   std::string name;                    // e.g. "iCubLisboa01"
   std::filesystem::path config_file;   // robot.yaml
   std::filesystem::path urdf_file;     // resolved URDF
+  std::filesystem::path srdf_file;     // robot.srdf when given (its disable_collisions pairs are honoured)
   std::string urdf_hash;               // core::hashHex of the URDF text
   std::string config_hash;             // hash of robot.yaml text and the table dimensions
   ChainModel chain;                    // includes the tool transform X_tip_tool
