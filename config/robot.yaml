@@ -48,6 +48,10 @@ robot:
   # (just above the table), wrist and forearm above.
   tool: {xyz: [0.050, 0.0205, -0.004], rpy_deg: [-90, 0, -90]}
 
+  # Only name, urdf, base_link, tip_link, base_in_table and tool are required. The ik, path, reach
+  # and collision settings below are the defaults (libs/kinematics, kinematics::makeRobot): a new
+  # robot can leave them out. package_paths: folders holding packages for package:// URIs (like
+  # ROS_PACKAGE_PATH, also read); srdf: an SRDF whose disable_collisions pairs are honoured.
   ik:
     position_tolerance_m: 1.0e-5
     orientation_tolerance_rad: 1.0e-5

@@ -19,35 +19,6 @@
 namespace pushgrasp::execution {
 namespace {
 
-/// Distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection 5.1.9).
-double segmentSegmentDistance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
-                              const Eigen::Vector3d& q2) {
-  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  constexpr double eps = 1e-12;
-  if (a <= eps && e <= eps) return r.norm();
-  if (a <= eps) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= eps) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return ((p1 + d1 * s) - (p2 + d2 * t)).norm();
-}
 
 /// Uniform samples from the project's generator, so that a query repeats for the same seed
 /// (OMPL's own generators are seeded once per process).
@@ -126,18 +97,6 @@ ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings setti
     robot_.collision.capsules.push_back(c);
   }
   finger_pad_ = static_cast<int>(robot_.collision.capsules.size()) - 1;
-  // self-collision: capsules on links that are not neighbours among the capsule-carrying links
-  // (the chest and the upper arm touch at the shoulder, the upper arm and the forearm at the
-  // elbow, the forearm and the hand at the wrist)
-  std::vector<int> links;
-  for (const kinematics::Capsule& c : robot_.collision.capsules) links.push_back(c.link_index);
-  std::vector<int> order = links;
-  std::sort(order.begin(), order.end());
-  order.erase(std::unique(order.begin(), order.end()), order.end());
-  const auto rank = [&](int link) { return static_cast<int>(std::lower_bound(order.begin(), order.end(), link) - order.begin()); };
-  for (std::size_t i = 0; i < links.size(); ++i)
-    for (std::size_t j = i + 1; j < links.size(); ++j)
-      if (std::abs(rank(links[i]) - rank(links[j])) >= 2) self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
 }
 
 void ArmMotionPlanner::padsClosed(bool closed) {
@@ -198,28 +157,12 @@ Eigen::Isometry3d ArmMotionPlanner::toolPose(const Eigen::VectorXd& q) {
 bool ArmMotionPlanner::collisionFree(const Eigen::VectorXd& q, const ObjectObstacle* object) {
   const kinematics::CollisionModel& cm = robot_.collision;
   kinematics::forwardKinematics(robot_.chain, data_, q);
-  if (kinematics::firstCollision(robot_.chain, data_, cm) >= 0) return false;
-  // capsule segments in W
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> seg;
-  seg.reserve(cm.capsules.size());
-  for (const kinematics::Capsule& c : cm.capsules) {
-    const Eigen::Isometry3d X_W_L = cm.X_W_B * kinematics::linkPose(robot_.chain, data_, c.link_index);
-    seg.emplace_back(X_W_L * c.from_L, X_W_L * c.to_L);
-  }
-  if (object) {
-    kinematics::Box box;
-    box.min_W = -object->half_extents - Eigen::Vector3d::Constant(settings_.object_margin_m);
-    box.max_W = -box.min_W;
-    const Eigen::Isometry3d X_OW = object->X_WO.inverse();
-    for (std::size_t i = 0; i < seg.size(); ++i)
-      if (kinematics::segmentBoxDistance(X_OW * seg[i].first, X_OW * seg[i].second, box) < cm.capsules[i].radius_m)
-        return false;
-  }
-  for (const auto& [i, j] : self_pairs_) {
-    const double d = segmentSegmentDistance(seg[static_cast<std::size_t>(i)].first, seg[static_cast<std::size_t>(i)].second,
-                                            seg[static_cast<std::size_t>(j)].first, seg[static_cast<std::size_t>(j)].second);
-    if (d < cm.capsules[static_cast<std::size_t>(i)].radius_m + cm.capsules[static_cast<std::size_t>(j)].radius_m) return false;
-  }
+  // the table and the arm itself (kinematics' self-collision pairs: non-adjacent links that can touch)
+  if (kinematics::inCollision(robot_.chain, data_, cm)) return false;
+  // the object (its box grown by the margin), by each shape's exact geometry
+  if (object && kinematics::firstBoxCollision(robot_.chain, data_, cm, object->X_WO,
+                                              object->half_extents + Eigen::Vector3d::Constant(settings_.object_margin_m)) >= 0)
+    return false;
   return true;
 }
 

@@ -359,6 +359,38 @@ int firstTableCollision(const ChainModel& model, const ChainData& data, const Co
   return -1;
 }
 
+int firstBoxCollision(const ChainModel& model, const ChainData& data, const CollisionModel& cm,
+                      const Eigen::Isometry3d& X_W_O, const Eigen::Vector3d& half_O) {
+  Box box;
+  box.min_W = -half_O;
+  box.max_W = half_O;
+  const Eigen::Isometry3d X_O_B = X_W_O.inverse() * cm.X_W_B;
+  for (std::size_t s = 0; s < cm.shapes.size(); ++s) {
+    const LinkShape& sh = cm.shapes[s];
+    const Eigen::Isometry3d X_O_L = X_O_B * linkPose(model, data, sh.link_index);
+    const auto [first, last] = cm.shape_capsules[s];
+    bool near = false;
+    for (int k = first; k < last && !near; ++k) {
+      const Capsule& c = cm.capsules[static_cast<std::size_t>(k)];
+      near = segmentBoxDistance(X_O_L * c.from_L, X_O_L * c.to_L, box) < c.radius_m;
+    }
+    if (!near) continue;
+    if (capsuleExact(sh)) return static_cast<int>(s);
+    const Eigen::Isometry3d X_O_S = X_O_L * sh.X_L_S;
+    if (gjk([&](const Eigen::Vector3d& d) { return shapeSupport(sh, X_O_S, d); },
+            [&](const Eigen::Vector3d& d) { return boxSupport(box, d); }))
+      return static_cast<int>(s);
+  }
+  // capsules added without a shape (a gripper's pads): exact as they are
+  for (std::size_t k = 0; k < cm.capsules.size(); ++k) {
+    const Capsule& c = cm.capsules[k];
+    if (c.shape >= 0) continue;
+    const Eigen::Isometry3d X_O_L = X_O_B * linkPose(model, data, c.link_index);
+    if (segmentBoxDistance(X_O_L * c.from_L, X_O_L * c.to_L, box) < c.radius_m) return static_cast<int>(cm.shapes.size() + k);
+  }
+  return -1;
+}
+
 int firstSelfCollision(const ChainModel& model, const ChainData& data, const CollisionModel& cm) {
   if (!cm.self_collision) return -1;
   for (const auto& [a, b] : cm.checked_shape_pairs)

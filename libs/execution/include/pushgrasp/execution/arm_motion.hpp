@@ -119,7 +119,6 @@ class ArmMotionPlanner : public MotionPlanner {
   std::mt19937_64 rng_;
   std::uint64_t seed_;
   std::array<int, 4> transit_counts_{};
-  std::vector<std::pair<int, int>> self_pairs_;  // capsule index pairs checked for self-collision
 };
 
 }  // namespace pushgrasp::execution

@@ -102,6 +102,10 @@ bool shapesIntersect(const ChainModel& model, const ChainData& data, const Colli
 /// First capsule whose shape collides with the table at the configuration of the last
 /// forwardKinematics(model, data, q) call, or -1 when no shape does.
 int firstTableCollision(const ChainModel& model, const ChainData& data, const CollisionModel& cm);
+/// First shape (index into cm.shapes) touching the box of half extents `half_O` centred at X_W_O
+/// (an object on the table), exactly, at the last forwardKinematics call; -1 when none.
+int firstBoxCollision(const ChainModel& model, const ChainData& data, const CollisionModel& cm,
+                      const Eigen::Isometry3d& X_W_O, const Eigen::Vector3d& half_O);
 /// First checked link pair (index into cm.pairs) in collision, -1 when none (or self_collision off).
 int firstSelfCollision(const ChainModel& model, const ChainData& data, const CollisionModel& cm);
 /// Table collision (the capsule index, >= 0), else -1 (self-collision not checked: see inCollision).
