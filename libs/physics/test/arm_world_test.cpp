@@ -79,7 +79,7 @@ kinematics::Robot gantry(bool finger) {
   collision:
     contact_tolerance_m: 0.003
     clearance_m: 0.0
-    capsules:
+    extra:
 )";
   if (finger)
     yaml += "      - {link: tool, radius_m: 0.005, from: [-0.005, 0, 0.06], to: [-0.005, 0, -0.003], gripper: true}\n";

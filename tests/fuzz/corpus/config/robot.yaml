@@ -84,7 +84,7 @@ robot:
   collision:
     contact_tolerance_m: 0.003
     clearance_m: 0.0
-    capsules:
+    extra:
       - {link: chest, radius_m: 0.085, from: [-0.02, 0.06, 0], to: [-0.02, 0.15, 0]}
       - {link: r_upper_arm, radius_m: 0.035, from: [-0.02, 0, -0.05], to: [-0.02, 0, 0.075]}
       - {link: r_forearm, radius_m: 0.033, from: [0, -0.01, -0.025], to: [0, -0.085, -0.025]}
