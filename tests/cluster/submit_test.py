@@ -98,7 +98,7 @@ with tempfile.TemporaryDirectory() as tmp:
     # the default shard count and the default map path of the default config
     r = run("map", "--dry-run")
     check(r.returncode == 0 and "#SBATCH --array=0-3" in r.stdout and
-          f"merge --out {SOURCE}/build/data/icub.pgmap" in r.stdout, f"defaults: {r.stdout}")
+          f"merge --out {SOURCE}/build/data/iCubLisboa01.pgmap" in r.stdout, f"defaults: {r.stdout}")
     # --help teaches: usage, every option, examples
     r = run("--help")
     check(r.returncode == 0 and all(w in r.stdout for w in ("--shards N", "--partition P", "--time T", "--dry-run",
