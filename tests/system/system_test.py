@@ -478,10 +478,11 @@ def case_policy(s):
     """exec serve --planner policy: no planner process, the policy's action at every observed state."""
     cfg = s.config
     text = open(cfg).read()
-    for key, value in (("data_dir", DATA), ("map_file", "reach.pgmap"), ("model_dir", ".")):
+    for key, value in (("data_dir", DATA), ("model_dir", ".")):
         lines = [f"{key}: {value}" if line.startswith(key + ":") else line for line in text.splitlines()]
         check(lines != text.splitlines(), f"{key} is not in config/pushgrasp.yaml")
         text = "\n".join(lines) + "\n"
+    text += "map_file: reach.pgmap\n"  # absent by default (<robot name>.pgmap): the fixture's map
     open(cfg, "w").write(text)
     s.exec("--planner", "policy")
     s.wait_beats("pushgrasp-exec")
