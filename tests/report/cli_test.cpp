@@ -298,3 +298,28 @@ TEST_CASE("report: report --help teaches with examples", "[report][cli]") {
   CHECK(r.out.find("Examples:") != std::string::npos);
   CHECK(r.out.find("model") != std::string::npos);
 }
+
+TEST_CASE("report: report robot draws the collision model at a posture; bad postures exit 2", "[report][cli][robot]") {
+  const fs::path d = scratch("robot");
+  const Run a = run("robot --out " + (d / "a").string(), d);
+  INFO(a.err);
+  REQUIRE(a.code == 0);
+  CHECK(a.out.find("shapes") != std::string::npos);
+  const std::string png = core::readFile(d / "a" / "robot.png");
+  CHECK(png.substr(1, 3) == "PNG");
+  // the same posture gives the same bytes; another posture another image
+  REQUIRE(run("robot --out " + (d / "b").string(), d).code == 0);
+  CHECK(core::readFile(d / "b" / "robot.png") == png);
+  const Run bent = run("robot --joints 0,0,0,-60,40,20,60,0,0,0 --out " + (d / "c").string(), d);
+  INFO(bent.err);
+  REQUIRE(bent.code == 0);
+  CHECK(core::readFile(d / "c" / "robot.png") != png);
+  const Run ik = run("robot --at 0.15,0.10,0.05,18 --out " + (d / "e").string(), d);
+  INFO(ik.err);
+  CHECK(ik.code == 0);
+  checkUsageError(run("robot --joints 1,2 --out " + (d / "x").string(), d));
+  checkUsageError(run("robot --joints 0,0,0,0,0,0,0,0,0,900 --out " + (d / "x").string(), d));
+  checkUsageError(run("robot --at 0.15,0.15,0.03,99 --out " + (d / "x").string(), d));
+  checkUsageError(run("robot --at 5,5,5,0 --out " + (d / "x").string(), d));
+  checkUsageError(run("robot --at 0.1,0.1 --out " + (d / "x").string(), d));
+}

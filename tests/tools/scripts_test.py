@@ -16,7 +16,7 @@ def run(args, env=None):
 class HelpTest(unittest.TestCase):
     def test_help_is_the_comment_block_only(self):
         for tool in ("tools/demo", "tools/lcm-spy", "tools/test", "tools/bootstrap", "tools/fuzz", "tools/cluster/submit",
-                     "tools/cluster/local-slurm"):
+                     "tools/cluster/local-slurm", "tools/get-ur5"):
             with self.subTest(tool=tool):
                 r = run([os.path.join(ROOT, tool), "--help"])
                 self.assertEqual(r.returncode, 0, r.stderr)
@@ -25,7 +25,7 @@ class HelpTest(unittest.TestCase):
                     self.assertNotRegex(line, r"^(set -|root=|cd |for |if )", f"{tool} --help prints code")
 
     def test_unknown_option_is_refused(self):
-        for tool in ("tools/demo", "tools/lcm-spy"):
+        for tool in ("tools/demo", "tools/lcm-spy", "tools/get-ur5"):
             with self.subTest(tool=tool):
                 r = run([os.path.join(ROOT, tool), "--frobnicate"])
                 self.assertEqual(r.returncode, 2)

@@ -6,6 +6,7 @@
 #include "learning_curve.hpp"
 #include "policy_page.hpp"
 #include "report_io.hpp"
+#include "robot_view.hpp"
 #include "run_log.hpp"
 #include "run_report.hpp"
 #include "watch.hpp"
@@ -14,12 +15,16 @@
 #include "pushgrasp/messaging/files.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 #include "pushgrasp/render/image.hpp"
+#include "pushgrasp/render/renderer.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -153,6 +158,31 @@ int main(int argc, char** argv) {
     map_cmd->add_option("--out", common.out, "output folder")->required();
     map_cmd->footer("Writes map.png, and map_cell_<ix>_<iy>.png with --cell.\n"
                     "Example: pushgrasp-report map build/data/icub.pgmap --compare all.pgmap --out report");
+
+    // robot
+    auto* robot_cmd = app.add_subcommand("robot", "the robot's collision model over the table at a posture (PNG)");
+    std::string joints_text, at_text;
+    std::uint64_t robot_seed = 1;
+    int robot_width = 900, robot_height = 700;
+    auto* joints_opt = robot_cmd->add_option("--joints", joints_text,
+                                             "J1,...,Jn: the posture, degrees, one per chain joint in chain order "
+                                             "(pushgrasp-reach robot lists them); default: the first IK seed");
+    auto* at_opt = robot_cmd->add_option("--at", at_text,
+                                         "X,Y,Z,ORI: the posture IK finds for the tool at (X, Y, Z) m in the table "
+                                         "frame with table II orientation ORI (0..71)");
+    joints_opt->excludes(at_opt);
+    robot_cmd->add_option("--seed", robot_seed, "with --at: seed of the IK restarts (same seed, same image)")
+        ->check(core::seedProblem)->capture_default_str();
+    robot_cmd->add_option("--width", robot_width, "image width, px")->check(CLI::Range(200, 2000))->capture_default_str();
+    robot_cmd->add_option("--height", robot_height, "image height, px")->check(CLI::Range(200, 2000))->capture_default_str();
+    robot_cmd->add_option("--out", common.out, "output folder")->required();
+    robot_cmd->footer("Writes robot.png: the shapes the reach maps check (URDF meshes grey, URDF boxes/cylinders/\n"
+                      "spheres blue, collision.extra capsules orange, gripper shapes darker, anything touching the\n"
+                      "table or a checked link pair red) and the tool frame G1 (x red, y green, z blue).\n"
+                      "Examples:\n"
+                      "  pushgrasp-report robot --out build/data/reports/robot\n"
+                      "  pushgrasp-report robot --at 0.15,0.10,0.05,18 --out r\n"
+                      "  pushgrasp-report robot --joints 0,0,0,-30,30,0,45,0,0,0 --out r");
 
     // model
     auto* model_cmd = app.add_subcommand("model", "one push-model row as in fig. 6");
@@ -291,6 +321,36 @@ int main(int argc, char** argv) {
       report::prepareOutDir(out);
       written.push_back(report::writePng(out, "policy.png", render::encodePng(mean.image)));
       written.push_back(report::writePng(out, "policy_best.png", render::encodePng(best.image)));
+    } else if (*robot_cmd) {
+      const core::Config cfg = core::loadConfig(common.config);
+      const kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
+      std::vector<double> joints;
+      if (!joints_text.empty()) joints = core::parseNumbers(joints_text, "--joints");
+      std::optional<std::array<double, 4>> at;
+      if (!at_text.empty()) {
+        const std::vector<double> v = core::parseNumbers(at_text, "--at");
+        if (v.size() != 4) throw std::invalid_argument("--at: expected X,Y,Z,ORI, got '" + at_text + "'");
+        at = std::array<double, 4>{v[0], v[1], v[2], v[3]};
+      }
+      const Eigen::VectorXd q = report::robotPosture(robot, joints, at, robot_seed);
+      const report::RobotDrawing d = report::drawRobot(robot, q, cfg.table);
+      render::RenderOptions ro;
+      ro.width = robot_width;
+      ro.height = robot_height;
+      const render::Image im = render::renderScene(d.scene, d.camera, ro);
+      report::prepareOutDir(out);
+      written.push_back(report::writePng(out, "robot.png", render::encodePng(im)));
+      if (!common.json) {
+        std::string posture, touching;
+        for (Eigen::Index i = 0; i < q.size(); ++i) {
+          char b[32];
+          std::snprintf(b, sizeof b, "%s%.1f", i ? "," : "", q[i] * 180.0 / M_PI);
+          posture += b;
+        }
+        for (const auto& t : d.touching) touching += (touching.empty() ? "" : ", ") + t;
+        std::cout << robot.name << " at joints " << posture << " deg: " << d.shapes << " shapes, "
+                  << (touching.empty() ? "nothing touches" : "touching: " + touching) << '\n';
+      }
     } else if (*model_cmd) {
       const auto [ori, part] = parsePair(row_text, "--row");
       const learning::PushModel model = report::readPushModel(model_file);

@@ -240,6 +240,25 @@ void drawCapsule(const Capsule& c) {
   drawSphere(c.to_W, c.radius_m);
 }
 
+void drawMesh(const Mesh& m) {
+  color(m.color);
+  const int n = static_cast<int>(m.vertices_M.size());
+  glBegin(GL_TRIANGLES);
+  for (const auto& t : m.triangles) {
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    const Eigen::Vector3d a = m.X_WM * m.vertices_M[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d b = m.X_WM * m.vertices_M[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d c = m.X_WM * m.vertices_M[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d nrm = (b - a).cross(c - a);
+    if (nrm.norm() < 1e-15) continue;
+    normal(nrm.normalized());
+    vertex(a);
+    vertex(b);
+    vertex(c);
+  }
+  glEnd();
+}
+
 void drawArrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r,
                const Color& col) {
   const Eigen::Vector3d d = to - from;
@@ -383,6 +402,11 @@ Image renderScene(const Scene& scene, const Camera& camera, const RenderOptions&
   // solid geometry
   if (scene.table) drawTable(*scene.table, ss);
   for (const auto& c : scene.capsules) drawCapsule(c);
+  if (!scene.meshes.empty()) {
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // mesh windings vary between files
+    for (const auto& m : scene.meshes) drawMesh(m);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+  }
   for (const auto& l : scene.lines)
     if (!l.on_top) drawPolyline(l, ss);
   for (const auto& a : scene.arrows)

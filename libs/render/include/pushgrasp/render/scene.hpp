@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -57,6 +58,15 @@ struct Capsule {
   Color color = Color::rgb8(200, 200, 205);
 };
 
+/// A triangle mesh posed in W (e.g. a link's collision mesh): vertices in the mesh frame M, faces
+/// as vertex index triples, flat shaded (one normal per face, both sides lit).
+struct Mesh {
+  Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3d> vertices_M;
+  std::vector<std::array<int, 3>> triangles;
+  Color color = Color::rgb8(200, 200, 205);
+};
+
 /// A coordinate frame: x red, y green, z blue axes of `length_m` (e.g. the gripper tool frame).
 struct Triad {
   Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();
@@ -78,6 +88,7 @@ struct Scene {
   std::vector<Arrow> arrows;
   std::vector<Polyline> lines;
   std::vector<Capsule> capsules;
+  std::vector<Mesh> meshes;
   std::vector<Triad> triads;
   Light light;
   Color background = Color::rgb8(255, 255, 255);
