@@ -70,11 +70,6 @@ void bindCapsules(const ChainModel& model, std::vector<Capsule>& capsules, const
   }
 }
 
-namespace {
-
-using Support = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
-
-// support point of a shape posed by X_F_S (F: the frame of the query) along d (in F)
 Eigen::Vector3d shapeSupport(const LinkShape& s, const Eigen::Isometry3d& X_F_S, const Eigen::Vector3d& d) {
   const Eigen::Vector3d d_S = X_F_S.linear().transpose() * d;
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -106,6 +101,10 @@ Eigen::Vector3d shapeSupport(const LinkShape& s, const Eigen::Isometry3d& X_F_S,
   }
   return X_F_S * p;
 }
+
+namespace {
+
+using Support = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
 
 Eigen::Vector3d boxSupport(const Box& b, const Eigen::Vector3d& d) {
   return {d.x() >= 0 ? b.max_W.x() : b.min_W.x(), d.y() >= 0 ? b.max_W.y() : b.min_W.y(),

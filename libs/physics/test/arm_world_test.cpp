@@ -186,32 +186,40 @@ TEST_CASE("on the iCub the pads are the fingers: nothing of the hand is left bet
   between.min_W = Eigen::Vector3d(-g.max_width_m, g.pad_offset_y_m - 0.5 * g.pad_length_m, -0.5 * g.pad_depth_m);
   between.max_W = Eigen::Vector3d(0, g.pad_offset_y_m + 0.5 * g.pad_length_m, 0.5 * g.pad_depth_m);
   const Eigen::Isometry3d X_GJ = (r.chain.X_last_tip * r.chain.X_tip_tool).inverse();
+  const auto boxSupport = [&](const Eigen::Vector3d& d) {
+    return Eigen::Vector3d(d.x() >= 0 ? between.max_W.x() : between.min_W.x(), d.y() >= 0 ? between.max_W.y() : between.min_W.y(),
+                           d.z() >= 0 ? between.max_W.z() : between.min_W.z());
+  };
+  const std::vector<kinematics::LinkShape>& shapes = r.collision.shapes;
+  const auto onHand = [&](const kinematics::LinkShape& sh) {
+    return r.chain.links[static_cast<std::size_t>(sh.link_index)].joint == r.chain.dof() - 1;
+  };
   const auto hits = [&](const std::vector<bool>& built) {
     int n = 0;
-    for (std::size_t i = 0; i < r.collision.capsules.size(); ++i) {
-      const kinematics::Capsule& cap = r.collision.capsules[i];
-      const kinematics::LinkFrame& lf = r.chain.links[static_cast<std::size_t>(cap.link_index)];
-      if (!built[i] || lf.joint != r.chain.dof() - 1) continue;
-      const Eigen::Isometry3d X_GL = X_GJ * lf.X_joint_link;
-      if (kinematics::segmentBoxDistance(X_GL * cap.from_L, X_GL * cap.to_L, between) < cap.radius_m) ++n;
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      const kinematics::LinkShape& sh = shapes[i];
+      if (!built[i] || !onHand(sh)) continue;
+      const Eigen::Isometry3d X_GS = X_GJ * r.chain.links[static_cast<std::size_t>(sh.link_index)].X_joint_link * sh.X_L_S;
+      if (kinematics::convexIntersect([&](const Eigen::Vector3d& d) { return kinematics::shapeSupport(sh, X_GS, d); }, boxSupport)) ++n;
     }
     return n;
   };
-  const std::vector<bool> built = physics::builtCapsules(r, g);
-  INFO("capsules left out: " << std::count(built.begin(), built.end(), false) << " of " << built.size());
+  const std::vector<bool> built = physics::builtShapes(r, g);
+  REQUIRE(built.size() == shapes.size());
+  INFO("shapes left out: " << std::count(built.begin(), built.end(), false) << " of " << built.size());
   CHECK(hits(built) == 0);
-  // the hand's capsules that are built: the palm (at least one on the hand), none off the hand left out
-  int hand_built = 0;
+  // the hand's shapes that are built: the palm (the URDF's r_hand mesh), none off the hand left out
+  int hand_built = 0, extras_left_out = 0;
   for (std::size_t i = 0; i < built.size(); ++i) {
-    const kinematics::Capsule& cap = r.collision.capsules[i];
-    const bool hand = r.chain.links[static_cast<std::size_t>(cap.link_index)].joint == r.chain.dof() - 1;
-    if (!hand) CHECK(built[i]);
-    if (hand && built[i]) ++hand_built;
+    if (!onHand(shapes[i])) CHECK(built[i]);
+    if (onHand(shapes[i]) && built[i]) ++hand_built;
+    if (!built[i] && shapes[i].source == kinematics::ShapeSource::Extra) ++extras_left_out;
   }
   CHECK(hand_built >= 1);
-  // with every capsule built, the iCub's fingers lie between the pads (why they are left out)
+  CHECK(extras_left_out == 2);  // robot.yaml's two finger capsules
+  // with every shape built, the iCub's fingers lie between the pads (why they are left out)
   g.pads_replace_fingers = false;
-  CHECK(hits(physics::builtCapsules(r, g)) >= 1);
+  CHECK(hits(physics::builtShapes(r, g)) >= 1);
 }
 
 TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends within the goal tolerance", "[physics][arm]") {
@@ -421,4 +429,36 @@ TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it; openi
   w.runUntilIdle(3.0);
   CHECK(w.gripperState().width_m == Approx(s.gripper.max_width_m).margin(0.002));
   CHECK(w.objectPose().translation().z() == Approx(h).margin(0.002));
+}
+
+TEST_CASE("a gripper command that never comes to rest ends after its travel time and settle_timeout_s", "[physics][arm]") {
+  const core::Config c = projectConfig();
+  const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
+  physics::ArmWorldSettings s = defaultSettings(c);
+  s.gripper.pad_offset_y_m = 0;
+  s.gripper.hold_s = 1e6;  // the pads on the box never count as holding: only the time bound ends the close
+  physics::ArmWorld w(gantry(false), c.table, dice, s, 1);
+  const core::ObjectPose start{0.15, 0.15, 0};
+  const Eigen::Vector3d grasp(start.x, start.y - 0.5 * dice.dims.y, 0.5 * dice.dims.z);
+  const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.05);
+  w.reset(dice, start, gantryQ(above), 1);
+  w.runUntilIdle(1.0);
+  REQUIRE(w.commandTrajectory(gantryPath(1, above, {grasp}, 0.1)).accepted());
+  w.runUntilIdle(2.0);
+  physics::GripperCommand close;
+  close.id = 1;
+  close.mode = physics::GripperMode::Close;
+  REQUIRE(w.commandGripper(close).accepted());
+  const double bound = (s.gripper.max_width_m - s.gripper.min_width_m) / s.gripper.speed_m_s + s.drive.settle_timeout_s;
+  const double t0 = w.time_s();
+  while (w.gripperState().status == physics::GripperStatus::Moving && w.time_s() - t0 < 10.0) w.step();
+  const double took = w.time_s() - t0;
+  w.runUntilIdle(2.0);  // the box settles
+  const physics::GripperState g = w.gripperState();
+  INFO("closed for " << took << " s, bound " << bound << " s: " << g.reason);
+  CHECK(g.status == physics::GripperStatus::Done);
+  CHECK(took == Approx(bound).margin(0.01));
+  CHECK(g.width_m == Approx(dice.dims.y).margin(0.002));  // stopped on the box
+  CHECK_THAT(g.reason, Catch::Contains("not reached in time"));
+  CHECK_FALSE(w.busy());
 }

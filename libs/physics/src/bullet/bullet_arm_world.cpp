@@ -12,8 +12,11 @@
 //   = kp (q_des - q) / dt + qdot_des (+ kd (qdot_des - qdot)), clamped to the velocity limit, with
 //   the impulse per step bounded by the URDF effort x dt. Stable at any gain, unlike an explicit
 //   PD torque on links of a few grams. Joint limits by btMultiBodyJointLimitConstraint.
-// - Collision shapes: the robot's capsules (kinematics::CollisionModel) as btCapsuleShape children
-//   of one btCompoundShape per link (a capsule's margin is its radius, so the shape is exact).
+// - Collision shapes: the robot's collision shapes (kinematics::CollisionModel::shapesOf: the URDF's
+//   boxes, cylinders, spheres and meshes, and config's extra capsules) as children of one
+//   btCompoundShape per link: btBoxShape, btCylinderShapeZ, btSphereShape, btCapsuleShapeZ (exact:
+//   a capsule's margin is its radius) and a mesh's convex hull (btConvexHullShape, margin at most
+//   1 mm), the same solids as the executor's exact collision checks.
 //   Boxes (table, object, pads) with margin bullet_margin_m (Bullet's default 4 cm is larger than
 //   the objects). No self-collision (the executor plans self-collision-free paths).
 // - The gripper: the thumb pad a fixed link and the finger pad a prismatic link on the last arm
@@ -127,22 +130,23 @@ double gauss(std::mt19937_64& rng) {
 
 }  // namespace
 
-std::vector<bool> builtCapsules(const kinematics::Robot& robot, const GripperSpec& gripper) {
+std::vector<bool> builtShapes(const kinematics::Robot& robot, const GripperSpec& gripper) {
   const kinematics::ChainModel& chain = robot.chain;
-  const std::vector<kinematics::Capsule>& caps = robot.collision.capsules;
-  std::vector<bool> built(caps.size(), true);
+  const std::vector<kinematics::LinkShape>& shapes = robot.collision.shapes;
+  std::vector<bool> built(shapes.size(), true);
   if (!gripper.pads_replace_fingers) return built;
   // X_GJ: the last joint's frame seen from the tool frame
   const Eigen::Isometry3d X_GJ = (chain.X_last_tip * chain.X_tip_tool).inverse();
   const double half_depth = 0.5 * gripper.pad_depth_m;
-  for (std::size_t i = 0; i < caps.size(); ++i) {
-    const kinematics::Capsule& c = caps[i];
-    if (!c.gripper || c.link_index < 0 || c.link_index >= static_cast<int>(chain.links.size())) continue;
-    const kinematics::LinkFrame& lf = chain.links[static_cast<std::size_t>(c.link_index)];
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    const kinematics::LinkShape& sh = shapes[i];
+    if (!sh.gripper || sh.link_index < 0 || sh.link_index >= static_cast<int>(chain.links.size())) continue;
+    const kinematics::LinkFrame& lf = chain.links[static_cast<std::size_t>(sh.link_index)];
     if (lf.joint != chain.dof() - 1) continue;
-    const Eigen::Isometry3d X_GL = X_GJ * lf.X_joint_link;
-    const double za = (X_GL * c.from_L).z(), zb = (X_GL * c.to_L).z();
-    if (std::min(za, zb) - c.radius_m <= half_depth && std::max(za, zb) + c.radius_m >= -half_depth) built[i] = false;
+    const Eigen::Isometry3d X_GS = X_GJ * lf.X_joint_link * sh.X_L_S;
+    const double zmax = kinematics::shapeSupport(sh, X_GS, Eigen::Vector3d::UnitZ()).z();
+    const double zmin = kinematics::shapeSupport(sh, X_GS, -Eigen::Vector3d::UnitZ()).z();
+    if (zmin <= half_depth && zmax >= -half_depth) built[i] = false;
   }
   return built;
 }
@@ -159,7 +163,7 @@ struct ArmWorld::Impl {
   std::vector<std::string> joint_names;
   std::vector<BodyFrame> frames;              // per moving joint
   std::vector<std::string> link_names;        // per multibody link (n arm links, thumb, finger), then base
-  std::vector<std::vector<int>> capsules_of;  // per multibody link (-1 base -> index n + 2)
+  std::vector<std::vector<int>> shapes_of;    // robot.collision.shapes per multibody link (-1 base -> index n + 2)
   Eigen::Isometry3d X_W_B = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_Clast_G = Eigen::Isometry3d::Identity();  // tool frame in the last link's body frame
   double dt = 0.002;
@@ -211,6 +215,7 @@ struct ArmWorld::Impl {
   GripperState grip;
   double grip_force_limit = 0;
   double grip_slow_s = 0;
+  double grip_deadline = 0;  // a gripper command ends by then (travel at speed_m_s + settle_timeout_s)
   bool gripping = false;
   // object / contacts
   bool fallen = false;
@@ -293,14 +298,14 @@ struct ArmWorld::Impl {
     }
     link_names[static_cast<std::size_t>(thumbLink())] = kThumbPadLink;
     link_names[static_cast<std::size_t>(fingerLink())] = kFingerPadLink;
-    capsules_of.assign(static_cast<std::size_t>(n + 3), {});
-    const std::vector<bool> built = builtCapsules(robot, settings.gripper);
-    for (std::size_t c = 0; c < robot.collision.capsules.size(); ++c) {
-      if (!built[c]) continue;  // a finger the pads stand for
-      const int li = robot.collision.capsules[c].link_index;
-      if (li < 0 || li >= static_cast<int>(chain.links.size())) continue;
+    shapes_of.assign(static_cast<std::size_t>(n + 3), {});
+    const std::vector<bool> built = builtShapes(robot, settings.gripper);
+    for (int li = 0; li < static_cast<int>(chain.links.size()); ++li) {
       const int j = chain.links[static_cast<std::size_t>(li)].joint;
-      capsules_of[static_cast<std::size_t>(j < 0 ? baseSlot() : j)].push_back(static_cast<int>(c));
+      for (const kinematics::LinkShape* sh : robot.collision.shapesOf(li)) {
+        const std::size_t si = static_cast<std::size_t>(sh - robot.collision.shapes.data());
+        if (built[si]) shapes_of[static_cast<std::size_t>(j < 0 ? baseSlot() : j)].push_back(static_cast<int>(si));
+      }
     }
     // tool frame in the last link's body frame: X_C_J * X_J_T * X_T_G
     X_Clast_G = frames.back().X_JC.inverse() * chain.X_last_tip * chain.X_tip_tool;
@@ -308,22 +313,50 @@ struct ArmWorld::Impl {
     if (g.min_width_m >= g.max_width_m) throw std::invalid_argument("arm world: gripper min_width_m must be below max_width_m");
   }
 
-  // a compound of the capsules attached to multibody slot `slot`, in body frame C (X_JC of the link)
-  btCollisionShape* capsuleShape(World& wd, int slot, const Eigen::Isometry3d& X_CJ) {
-    if (capsules_of[static_cast<std::size_t>(slot)].empty()) return nullptr;
+  // a compound of the shapes attached to multibody slot `slot` (kinematics::CollisionModel::shapesOf
+  // of its links, as the executor's collision checks see them), in body frame C (X_JC of the link)
+  btCollisionShape* linkShape(World& wd, int slot, const Eigen::Isometry3d& X_CJ) {
+    if (shapes_of[static_cast<std::size_t>(slot)].empty()) return nullptr;
     auto compound = std::make_unique<btCompoundShape>();
-    for (int ci : capsules_of[static_cast<std::size_t>(slot)]) {
-      const kinematics::Capsule& cap = robot.collision.capsules[static_cast<std::size_t>(ci)];
-      const kinematics::LinkFrame& lf = robot.chain.links[static_cast<std::size_t>(cap.link_index)];
-      const Eigen::Isometry3d X_CL = X_CJ * lf.X_joint_link;
-      const Eigen::Vector3d a = X_CL * cap.from_L, b = X_CL * cap.to_L;
-      const Eigen::Vector3d d = b - a;
-      const double len = d.norm();
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.translation() = 0.5 * (a + b);
-      if (len > 1e-9) X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), d / len).toRotationMatrix();
-      auto child = std::make_unique<btCapsuleShape>(btScalar(cap.radius_m), btScalar(len));
-      compound->addChildShape(bt(X), child.get());
+    const btScalar margin = btScalar(settings.engine.bullet_margin_m);
+    for (int si : shapes_of[static_cast<std::size_t>(slot)]) {
+      const kinematics::LinkShape& sh = robot.collision.shapes[static_cast<std::size_t>(si)];
+      const kinematics::LinkFrame& lf = robot.chain.links[static_cast<std::size_t>(sh.link_index)];
+      const Eigen::Isometry3d X_CS = X_CJ * lf.X_joint_link * sh.X_L_S;
+      std::unique_ptr<btCollisionShape> child;
+      switch (sh.kind) {
+        case kinematics::ShapeKind::Box: {
+          const Eigen::Vector3d half = 0.5 * sh.size;
+          auto box = std::make_unique<btBoxShape>(bt(half));
+          box->setMargin(std::min(margin, btScalar(0.5 * half.minCoeff())));
+          child = std::move(box);
+          break;
+        }
+        case kinematics::ShapeKind::Cylinder: {
+          auto cyl = std::make_unique<btCylinderShapeZ>(btVector3(btScalar(sh.size.x()), btScalar(sh.size.x()), btScalar(0.5 * sh.size.y())));
+          cyl->setMargin(std::min(margin, btScalar(0.5 * std::min(sh.size.x(), 0.5 * sh.size.y()))));
+          child = std::move(cyl);
+          break;
+        }
+        case kinematics::ShapeKind::Sphere:
+          child = std::make_unique<btSphereShape>(btScalar(sh.size.x()));  // margin = radius: exact
+          break;
+        case kinematics::ShapeKind::Capsule:
+          child = std::make_unique<btCapsuleShapeZ>(btScalar(sh.size.x()), btScalar(sh.size.y()));  // exact
+          break;
+        case kinematics::ShapeKind::Mesh: {
+          // the mesh's convex hull, as the exact check (GJK on its vertices) sees it; a hull's
+          // margin grows it outwards, so it is kept small
+          auto hull = std::make_unique<btConvexHullShape>();
+          for (const Eigen::Vector3d& v : sh.vertices_S) hull->addPoint(bt(v), false);
+          hull->recalcLocalAabb();
+          hull->optimizeConvexHull();
+          hull->setMargin(std::min(margin, btScalar(0.001)));
+          child = std::move(hull);
+          break;
+        }
+      }
+      compound->addChildShape(bt(X_CS), child.get());
       wd.shapes.push_back(std::move(child));
     }
     btCollisionShape* s = compound.get();
@@ -441,10 +474,10 @@ struct ArmWorld::Impl {
     wd.mb->setJointPos(fingerLink(), btScalar(g.max_width_m));
     wd.world->addMultiBody(wd.mb.get(), kGroupArm, kGroupTable | kGroupObject);
 
-    // colliders: capsules per link, the base's if any, the pads
+    // colliders: the collision shapes per link, the base's if any, the pads
     for (int j = 0; j < n; ++j)
-      addCollider(wd, j, capsuleShape(wd, j, frames[static_cast<std::size_t>(j)].X_JC.inverse()), settings.arm_friction);
-    if (btCollisionShape* s = capsuleShape(wd, baseSlot(), Eigen::Isometry3d::Identity()))
+      addCollider(wd, j, linkShape(wd, j, frames[static_cast<std::size_t>(j)].X_JC.inverse()), settings.arm_friction);
+    if (btCollisionShape* s = linkShape(wd, baseSlot(), Eigen::Isometry3d::Identity()))
       addCollider(wd, -1, s, settings.arm_friction);
     addCollider(wd, thumbLink(), boxShape(wd, pad_half), g.pad_friction);
     addCollider(wd, fingerLink(), boxShape(wd, pad_half), g.pad_friction);
@@ -778,6 +811,13 @@ struct ArmWorld::Impl {
         if (grip_slow_s >= g.hold_s) {  // blocked (by the object when closing): holds
           gripping = false;
           grip.status = GripperStatus::Done;
+        } else if (time >= grip_deadline) {
+          // blocked without coming to rest (a pad pressed on the table judders): ends as the arm's
+          // trajectory does, settle_timeout_s after the time the travel takes
+          gripping = false;
+          grip.status = GripperStatus::Done;
+          grip.reason = "stopped at width " + std::to_string(width) + " m, " + std::to_string(grip.target_width_m) +
+                        " m not reached in time";
         }
       }
     }
@@ -839,6 +879,8 @@ struct ArmWorld::Impl {
     grip.status = GripperStatus::Moving;
     grip_force_limit = c.max_force_n > 0 ? c.max_force_n : g.max_force_n;
     grip_slow_s = 0;
+    grip_deadline = time + std::abs(double(w->mb->getJointPos(fingerLink())) - target) / g.speed_m_s +
+                    settings.drive.settle_timeout_s;
     gripping = true;
     return {};
   }

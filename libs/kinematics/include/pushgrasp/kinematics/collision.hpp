@@ -80,6 +80,10 @@ double segmentSegmentDistance(const Eigen::Vector3d& a0, const Eigen::Vector3d& 
 /// (radius + clearance, or radius - contact tolerance for gripper capsules).
 double capsuleReach(const Capsule& c, const CollisionModel& cm);
 
+/// Support point of shape `s` posed by X_F_S (F: any frame) along d (in F): the point of its
+/// convex hull farthest along d (a mesh's or box's vertices, a cylinder, sphere or capsule).
+Eigen::Vector3d shapeSupport(const LinkShape& s, const Eigen::Isometry3d& X_F_S, const Eigen::Vector3d& d);
+
 /// Whether two convex sets given by support functions (point of the set farthest along d)
 /// intersect (GJK; touching counts as apart).
 bool convexIntersect(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& support_a,

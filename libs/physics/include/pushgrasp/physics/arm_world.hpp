@@ -57,18 +57,20 @@ struct GripperSpec {
   double speed_m_s = 0.1;           // drive speed
   double width_tolerance_m = 0.001; // WIDTH/OPEN done within this
   double hold_speed_m_s = 0.002;    // CLOSE done when the pad moves slower than this ...
-  double hold_s = 0.05;             // ... for this long (the pads hold)
-  /// The pads are the hand's fingers: the robot's gripper capsules that reach the pads' slab
+  double hold_s = 0.05;             // ... for this long (the pads hold); any command ends at the
+                                    // latest when its travel at speed_m_s and drive.settle_timeout_s
+                                    // have passed (a pad blocked on the table judders, never at rest)
+  /// The pads are the hand's fingers: the robot's gripper shapes that reach the pads' slab
   /// along Z_G (|z_G| <= pad_depth_m / 2: the fingers of the iCub, past the palm) are not built,
   /// and a push is made with the pads closed (their faces at y_G = 0 centred on the tool origin).
-  /// false: every capsule is built and the pads are extra (the gantry test's finger pushes).
+  /// false: every shape is built and the pads are extra (the gantry test's finger pushes).
   bool pads_replace_fingers = true;
 };
 
-/// Which of robot.collision.capsules the arm world builds (GripperSpec::pads_replace_fingers):
-/// false for a gripper capsule on the links the last joint moves whose segment, grown by its
-/// radius, reaches the pads' slab |z_G| <= pad_depth_m / 2; true for every other capsule.
-std::vector<bool> builtCapsules(const kinematics::Robot& robot, const GripperSpec& gripper);
+/// Which of robot.collision.shapes the arm world builds (GripperSpec::pads_replace_fingers):
+/// false for a gripper shape on the links the last joint moves whose extent along Z_G (its convex
+/// hull) reaches the pads' slab |z_G| <= pad_depth_m / 2; true for every other shape.
+std::vector<bool> builtShapes(const kinematics::Robot& robot, const GripperSpec& gripper);
 
 /// Joint drives and trajectory checks.
 struct ArmDriveSettings {
