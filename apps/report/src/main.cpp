@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
     app.footer(
         "Examples:\n"
         "  pushgrasp-report plan --plan case1.pgplan --object SSL --out report   # pushgrasp-plan solve --out\n"
-        "  pushgrasp-report map build/data/icub.pgmap --out report\n"
-        "  pushgrasp-report map build/data/icub.pgmap --compare all.pgmap --cell 4,3 --out report\n"
+        "  pushgrasp-report map build/data/iCubLisboa01.pgmap --out report\n"
+        "  pushgrasp-report map build/data/iCubLisboa01.pgmap --compare all.pgmap --cell 4,3 --out report\n"
         "                                 # all.pgmap: pushgrasp-reach build --ubiquitous --out all.pgmap\n"
         "  pushgrasp-report model build/data/models/SSL.pgmodel --row 36,0 --out report\n"
         "  pushgrasp-report run build/data/runs/demo.lcmlog --out report/demo   # tools/demo's last run\n"
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
     map_cmd->add_option("--labels", labels_text, "A,B: panel labels (default: robot names)");
     map_cmd->add_option("--out", common.out, "output folder")->required();
     map_cmd->footer("Writes map.png, and map_cell_<ix>_<iy>.png with --cell.\n"
-                    "Example: pushgrasp-report map build/data/icub.pgmap --compare all.pgmap --out report");
+                    "Example: pushgrasp-report map build/data/iCubLisboa01.pgmap --compare all.pgmap --out report");
 
     // robot
     auto* robot_cmd = app.add_subcommand("robot", "the robot's collision model over the table at a posture (PNG)");

@@ -45,11 +45,16 @@ fs::path resolveUrdf(const std::string& reference, const fs::path& config_dir) {
   if (!safeName(robot)) throw std::invalid_argument("URDF reference '" + reference + "': bad robot name");
   const fs::path rel = fs::path("share") / "iCub" / "robots" / robot / "model.urdf";
   // where Python packages put their data files: the environments named by the environment, the
-  // project's .venv beside the config folder (a source checkout), then the usual prefixes
+  // project's .venv beside the config folder or a folder above it (a source checkout: config/ or
+  // config/robots/), then the usual prefixes
   std::vector<fs::path> prefixes;
   for (const char* var : {"PUSHGRASP_VENV", "VIRTUAL_ENV"})
     if (const char* env = std::getenv(var); env && *env) prefixes.emplace_back(env);
-  prefixes.push_back(config_dir / ".." / ".venv");
+  const fs::path dir = fs::absolute(config_dir).lexically_normal();
+  for (fs::path up = dir.parent_path(); !up.empty(); up = up.parent_path()) {
+    prefixes.push_back(up / ".venv");
+    if (up == up.root_path()) break;
+  }
   if (const char* home = std::getenv("HOME"); home && *home) prefixes.push_back(fs::path(home) / ".local");
   prefixes.emplace_back("/usr/local");
   prefixes.emplace_back("/usr");

@@ -1,11 +1,15 @@
 // Unit tests of libs/reachability: the map layout, the builder on a small test arm (shards merged
-// equal a one-shot build, same seed -> same map), merge errors and statistics.
+// equal a one-shot build, same seed -> same map), merge errors and statistics; the iCub map with
+// the URDF's geometry against the hand-measured capsules (a sample of cells).
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/util.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/reachability/builder.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <cmath>
 
 using namespace pushgrasp;
 using namespace pushgrasp::reachability;
@@ -150,4 +154,33 @@ TEST_CASE("level and orientation statistics, validation", "[reachability]") {
   m.push[0] = 0;
   m.grasp.pop_back();
   CHECK_THROWS_AS(validateMap(m, "m"), std::invalid_argument);
+}
+
+TEST_CASE("iCub: the map with the URDF's geometry stays within a few percent of the hand-measured capsules' map", "[reachability][icub]") {
+  // one cell in 11 of the 600 (shard 0/11: spread over x, y and z) with config/robot.yaml (the
+  // URDF's meshes, the finger extras, self-collision) and with config/robots/icub_hand_capsules.yaml
+  // (the first version's capsules, no self-collision): the same arm, so the maps must agree within
+  // a few percent (measured: -2.9 % push, -3.0 % grasp, as over the whole map)
+  const core::Config config = core::loadConfig(kSource / "config/pushgrasp.yaml");
+  const kinematics::Robot urdf = kinematics::loadRobot(config.robot_file, config.table);
+  const kinematics::Robot capsules = kinematics::loadRobot(kSource / "config/robots/icub_hand_capsules.yaml", config.table);
+  REQUIRE(urdf.collision.shapes.size() > capsules.collision.shapes.size());
+  BuildOptions opt;
+  opt.threads = 2;
+  opt.progress = false;
+  opt.created_utime = 1;
+  opt.shard_n = 11;
+  const auto count = [](const std::vector<std::uint8_t>& bits) {
+    long n = 0;
+    for (auto b : bits) n += b;
+    return n;
+  };
+  const ReachMap a = buildReachMap(urdf, config.table, opt), b = buildReachMap(capsules, config.table, opt);
+  const double push_a = double(count(a.push)), push_b = double(count(b.push));
+  const double grasp_a = double(count(a.grasp)), grasp_b = double(count(b.grasp));
+  INFO("push " << push_a << " / " << push_b << ", grasp " << grasp_a << " / " << grasp_b << " (URDF / capsules)");
+  REQUIRE(push_b > 500);
+  REQUIRE(grasp_b > 500);
+  CHECK(std::abs(push_a / push_b - 1) < 0.05);
+  CHECK(std::abs(grasp_a / grasp_b - 1) < 0.05);
 }

@@ -52,7 +52,8 @@ struct Robot {
 };
 
 /// Resolves a URDF reference: "icub-models:<robot>" looks for share/iCub/robots/<robot>/model.urdf
-/// (where pip puts icub-models' data) under $PUSHGRASP_VENV, $VIRTUAL_ENV, `config_dir`/../.venv,
+/// (where pip puts icub-models' data) under $PUSHGRASP_VENV, $VIRTUAL_ENV, the .venv of each folder above
+/// `config_dir` (config/../.venv, config/robots/../../.venv),
 /// ~/.local, /usr/local and /usr; anything else is a path relative to `config_dir`. No path of
 /// the build is compiled in and no process is started.
 /// Throws std::invalid_argument naming the reference when nothing is found.
