@@ -22,13 +22,9 @@ WorldSetup makeWorld(WorldKind kind, const core::Config& config, const physics::
   ms.pad_depth_m = sim.gripper.pad_depth_m;
   ms.pad_offset_y_m = sim.gripper.pad_offset_y_m;
   ms.push_closed = sim.gripper.pads_replace_fingers;
-  // the motions are checked with the capsules the arm world builds (the pads replace the fingers)
+  // the motions are checked with the shapes the arm world builds (the pads replace the fingers)
   kinematics::Robot checked = *w.robot;
-  const std::vector<bool> built = physics::builtCapsules(checked, sim.gripper);
-  std::vector<kinematics::Capsule> kept;
-  for (std::size_t i = 0; i < checked.collision.capsules.size(); ++i)
-    if (built[i]) kept.push_back(checked.collision.capsules[i]);
-  checked.collision.capsules = std::move(kept);
+  kinematics::keepShapes(checked.collision, physics::builtShapes(checked, sim.gripper));
   w.motions = std::make_unique<ArmMotionPlanner>(std::move(checked), ms);
   if (kind == WorldKind::Arm) {
     w.world = std::make_unique<ArmDriverWorld>(std::make_unique<InProcessArmDriver>(*w.robot, config.table, sim), *w.robot);

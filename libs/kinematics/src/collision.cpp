@@ -305,6 +305,43 @@ void buildBroadPhase(CollisionModel& cm, int pieces) {
   }
 }
 
+void keepShapes(CollisionModel& cm, const std::vector<bool>& keep) {
+  if (keep.size() != cm.shapes.size())
+    throw std::invalid_argument("keepShapes: " + std::to_string(keep.size()) + " flags for " +
+                                std::to_string(cm.shapes.size()) + " shapes");
+  std::vector<int> renumber(cm.shapes.size(), -1);
+  std::vector<LinkShape> shapes;
+  std::vector<Capsule> capsules;
+  std::vector<std::pair<int, int>> ranges;
+  std::vector<Eigen::Vector4d> spheres;
+  const bool have_ranges = cm.shape_capsules.size() == cm.shapes.size();
+  for (std::size_t i = 0; i < cm.shapes.size(); ++i) {
+    if (!keep[i]) continue;
+    renumber[i] = static_cast<int>(shapes.size());
+    shapes.push_back(cm.shapes[i]);
+    if (i < cm.shape_sphere_L.size()) spheres.push_back(cm.shape_sphere_L[i]);
+    const int first = static_cast<int>(capsules.size());
+    if (have_ranges)
+      for (int k = cm.shape_capsules[i].first; k < cm.shape_capsules[i].second; ++k) {
+        Capsule c = cm.capsules[static_cast<std::size_t>(k)];
+        c.shape = renumber[i];
+        capsules.push_back(c);
+      }
+    ranges.emplace_back(first, static_cast<int>(capsules.size()));
+  }
+  for (const Capsule& c : cm.capsules)
+    if (c.shape < 0) capsules.push_back(c);  // no shape of their own: kept as they are
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [a, b] : cm.checked_shape_pairs)
+    if (renumber[static_cast<std::size_t>(a)] >= 0 && renumber[static_cast<std::size_t>(b)] >= 0)
+      pairs.emplace_back(renumber[static_cast<std::size_t>(a)], renumber[static_cast<std::size_t>(b)]);
+  cm.shapes = std::move(shapes);
+  cm.capsules = std::move(capsules);
+  cm.shape_capsules = std::move(ranges);
+  cm.shape_sphere_L = std::move(spheres);
+  cm.checked_shape_pairs = std::move(pairs);
+}
+
 bool shapeHitsTable(const ChainModel& model, const ChainData& data, const CollisionModel& cm, int shape) {
   const LinkShape& s = cm.shapes[static_cast<std::size_t>(shape)];
   const Eigen::Isometry3d X_W_S = cm.X_W_B * linkPose(model, data, s.link_index) * s.X_L_S;

@@ -345,3 +345,43 @@ TEST_CASE("refusals: a missing or unreadable mesh names the file; no geometry un
   CHECK(none.reach.path_retries == 12);
   CHECK(none.collision.contact_tolerance_m == Approx(0.003));
 }
+
+TEST_CASE("keepShapes: the kept shapes keep their capsules, pairs and spheres, renumbered", "[kinematics][geometry]") {
+  CollisionModel cm = icub().collision;
+  const std::size_t n = cm.shapes.size();
+  REQUIRE(n > 3);
+  REQUIRE(!cm.checked_shape_pairs.empty());
+  // a capsule without a shape (as the executor adds the gripper's pads) stays
+  Capsule pad = cm.capsules.front();
+  pad.shape = -1;
+  cm.capsules.push_back(pad);
+  const CollisionModel before = cm;
+  std::vector<bool> keep(n, true);
+  const auto [drop_a, drop_b] = before.checked_shape_pairs.front();
+  keep[static_cast<std::size_t>(drop_a)] = false;  // a shape of a checked pair goes
+  keepShapes(cm, keep);
+  REQUIRE(cm.shapes.size() == n - 1);
+  REQUIRE(cm.shape_capsules.size() == n - 1);
+  REQUIRE(cm.shape_sphere_L.size() == n - 1);
+  const auto [a0, a1] = before.shape_capsules[static_cast<std::size_t>(drop_a)];
+  CHECK(cm.capsules.size() == before.capsules.size() - static_cast<std::size_t>(a1 - a0));
+  CHECK(cm.capsules.back().shape == -1);
+  std::size_t pairs_left = 0;
+  for (const auto& [a, b] : before.checked_shape_pairs) pairs_left += a != drop_a && b != drop_a;
+  CHECK(cm.checked_shape_pairs.size() == pairs_left);
+  for (std::size_t i = 0, j = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    CHECK(cm.shapes[j].urdf_link == before.shapes[i].urdf_link);
+    CHECK(cm.shape_sphere_L[j] == before.shape_sphere_L[i]);
+    const auto [f, l] = cm.shape_capsules[j];
+    const auto [bf, bl] = before.shape_capsules[i];
+    REQUIRE(l - f == bl - bf);
+    for (int k = 0; k < l - f; ++k) {
+      CHECK(cm.capsules[static_cast<std::size_t>(f + k)].shape == static_cast<int>(j));
+      CHECK(cm.capsules[static_cast<std::size_t>(f + k)].to_L == before.capsules[static_cast<std::size_t>(bf + k)].to_L);
+    }
+    ++j;
+  }
+  (void)drop_b;
+  CHECK_THROWS_AS(keepShapes(cm, std::vector<bool>(1, true)), std::invalid_argument);
+}

@@ -97,6 +97,13 @@ void bindCapsules(const ChainModel& model, std::vector<Capsule>& capsules, const
 /// and each capsule shape itself.
 void buildBroadPhase(CollisionModel& cm, int pieces);
 
+/// Keeps only the shapes i with keep[i] (keep has one entry per shape): their capsules, bounding
+/// spheres and checked shape pairs follow, renumbered; capsules without a shape (a gripper's
+/// pads) stay. For a world that builds fewer solids than the model holds (pads in place of
+/// fingers), so that the checks test what that world has. Throws std::invalid_argument when
+/// keep's size is not the number of shapes.
+void keepShapes(CollisionModel& cm, const std::vector<bool>& keep);
+
 /// Shape `shape` posed at the last forwardKinematics call touches the table (beyond the contact
 /// tolerance for gripper shapes, within clearance_m for the others), exactly.
 bool shapeHitsTable(const ChainModel& model, const ChainData& data, const CollisionModel& cm, int shape);
