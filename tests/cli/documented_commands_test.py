@@ -293,7 +293,7 @@ class Services:
             return
         d = self.tree.data
         logs = open(os.path.join(self.tree.dir, "services.log"), "a")
-        for argv in (["pushgrasp-plan", "serve", "--map", f"{d}/icub.pgmap", "--model", f"{d}/models/SSL.pgmodel"],
+        for argv in (["pushgrasp-plan", "serve", "--map", f"{d}/iCubLisboa01.pgmap", "--model", f"{d}/models/SSL.pgmodel"],
                      ["pushgrasp-learn", "serve", "--model", f"{d}/models/SSL.pgmodel", "--out-dir", f"{d}/models/live"],
                      ["pushgrasp-exec", "serve", "--experience", f"{d}/runs/experience-commands.lcmlog"]):
             self.procs.append(subprocess.Popen(argv, cwd=self.tree.dir, env=self.tree.env, stdout=logs, stderr=logs))
