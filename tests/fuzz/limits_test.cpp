@@ -18,6 +18,7 @@
 #include "pushgrasp/plan_t.hpp"
 #include "pushgrasp/plan_request_t.hpp"
 #include "pushgrasp/planning/params.hpp"
+#include "pushgrasp/planning/service.hpp"
 #include "pushgrasp/reach_map_t.hpp"
 #include "pushgrasp/transition_model_t.hpp"
 
@@ -470,5 +471,13 @@ TEST_CASE("every shipped config file has no unknown key; a typo in any of them i
         (dir / "learner.yaml").string() + ": learner.push.settle_step: unknown key (did you mean 'settle_steps'?)");
   CHECK(error([&] { exec::loadExecSettings(typo("executor.yaml", "  max_replans:", "  max_replan:")); }) ==
         (dir / "executor.yaml").string() + ": executor.max_replan: unknown key (did you mean 'max_replans'?)");
+  // every physical quantity is bounded above too
+  CHECK_THAT(error([&] { exec::loadExecSettings(typo("executor.yaml", "  drift_tolerance_m: 0.03", "  drift_tolerance_m: 1.0e300")); }),
+             Catch::Contains("executor.drift_tolerance_m"));
+  CHECK_THAT(error([&] {
+               planning::loadPlannerConfig(typo("planner.yaml", "  obstacles: []",
+                                                "  obstacles: [{center_m: [0.1, 0.1], half_size_m: [0.02, 0.02], height_m: 1.0e300}]"));
+             }),
+             Catch::Contains("height_m"));
   fs::remove_all(dir);
 }

@@ -131,14 +131,14 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
     return s;
   }
   const core::ConfigReader r = root.child("executor");
-  if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.positive("drift_tolerance_m");
+  if (r.has("drift_tolerance_m")) s.drift_tolerance_m = r.number("drift_tolerance_m", 1e-6, 1);
   if (r.has("max_replans")) s.max_replans = r.integer("max_replans", 0, 1000);
   if (r.has("search_retries")) s.search_retries = r.integer("search_retries", 0, 1000);
   if (r.has("plan_max_targets")) s.plan_max_targets = r.integer("plan_max_targets", 0, 1000000);
   if (r.has("max_actions")) s.max_actions = r.integer("max_actions", 1, 10000);
   if (r.has("plan_timeout_s")) s.plan_timeout_s = r.number("plan_timeout_s", 0.01, 3600);
   if (r.has("plan_retries")) s.plan_retries = r.integer("plan_retries", 1, 100);
-  if (r.has("goal_threshold_m")) s.goal_threshold_m = r.positive("goal_threshold_m");
+  if (r.has("goal_threshold_m")) s.goal_threshold_m = r.number("goal_threshold_m", 1e-6, 1);
   if (r.has("noise_position_m")) s.noise.position_m = r.number("noise_position_m", 0, 0.05);
   if (r.has("noise_yaw_deg")) s.noise.yaw_rad = r.number("noise_yaw_deg", 0, 45) * M_PI / 180.0;
   root.checkAllRead();  // a key no loader read is refused with its path

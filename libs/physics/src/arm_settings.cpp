@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace pushgrasp::physics {
 namespace {
@@ -13,8 +14,16 @@ namespace {
 void num(const core::ConfigReader& r, const char* key, double& v, double lo, double hi) {
   if (r.has(key)) v = r.number(key, lo, hi);
 }
-void pos(const core::ConfigReader& r, const char* key, double& v) {
-  if (r.has(key)) v = r.positive(key);
+// a positive physical quantity with an upper bound (a huge value would run a step or a command
+// for ever, or allocate without limit)
+void pos(const core::ConfigReader& r, const char* key, double& v, double hi) {
+  if (!r.has(key)) return;
+  v = r.positive(key);
+  if (v > hi) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", hi);
+    r.fail(key, std::string("expected a positive number of at most ") + text);
+  }
 }
 void integer(const core::ConfigReader& r, const char* key, int& v, int lo, int hi) {
   if (r.has(key)) v = r.integer(key, lo, hi);
@@ -35,43 +44,43 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     integer(e, "bullet_solver_iterations", c.engine.bullet_solver_iterations, 1, 1000);
     num(e, "bullet_erp", c.engine.bullet_erp, 0, 1);
   }
-  pos(r, "state_rate_hz", c.state_rate_hz);
+  pos(r, "state_rate_hz", c.state_rate_hz, 10000);
   num(r, "arm_friction", c.arm_friction, 0, 10);
   num(r, "table_friction", c.table_friction, 0, 10);
-  pos(r, "rest_linear_m_s", c.rest_linear_m_s);
-  pos(r, "rest_angular_rad_s", c.rest_angular_rad_s);
+  pos(r, "rest_linear_m_s", c.rest_linear_m_s, 10);
+  pos(r, "rest_angular_rad_s", c.rest_angular_rad_s, 100);
   num(r, "settle_limit_s", c.settle_limit_s, 0, 600);
   if (r.has("drive")) {
     const auto d = r.child("drive");
     auto& s = c.drive;
     num(d, "kp", s.kp, 1e-3, 1);
     num(d, "kd", s.kd, 0, 10);
-    pos(d, "max_speed_rad_s", s.max_speed_rad_s);
-    pos(d, "effort_scale", s.effort_scale);
-    pos(d, "min_link_mass_kg", s.min_link_mass_kg);
-    pos(d, "min_link_inertia", s.min_link_inertia);
-    pos(d, "start_tolerance_rad", s.start_tolerance_rad);
-    pos(d, "goal_tolerance_rad", s.goal_tolerance_rad);
-    pos(d, "settle_timeout_s", s.settle_timeout_s);
+    pos(d, "max_speed_rad_s", s.max_speed_rad_s, 100);
+    pos(d, "effort_scale", s.effort_scale, 1000);
+    pos(d, "min_link_mass_kg", s.min_link_mass_kg, 100);
+    pos(d, "min_link_inertia", s.min_link_inertia, 100);
+    pos(d, "start_tolerance_rad", s.start_tolerance_rad, 6.3);
+    pos(d, "goal_tolerance_rad", s.goal_tolerance_rad, 6.3);
+    pos(d, "settle_timeout_s", s.settle_timeout_s, 3600);
     integer(d, "max_points", s.max_points, 1, 100000);
-    pos(d, "max_duration_s", s.max_duration_s);
+    pos(d, "max_duration_s", s.max_duration_s, 86400);
   }
   if (r.has("gripper")) {
     const auto g = r.child("gripper");
     auto& s = c.gripper;
-    pos(g, "max_width_m", s.max_width_m);
+    pos(g, "max_width_m", s.max_width_m, 1);
     num(g, "min_width_m", s.min_width_m, 0, 1);
-    pos(g, "pad_thickness_m", s.pad_thickness_m);
-    pos(g, "pad_length_m", s.pad_length_m);
-    pos(g, "pad_depth_m", s.pad_depth_m);
+    pos(g, "pad_thickness_m", s.pad_thickness_m, 0.1);
+    pos(g, "pad_length_m", s.pad_length_m, 0.5);
+    pos(g, "pad_depth_m", s.pad_depth_m, 0.5);
     num(g, "pad_offset_y_m", s.pad_offset_y_m, -0.2, 0.2);
-    pos(g, "pad_mass_kg", s.pad_mass_kg);
+    pos(g, "pad_mass_kg", s.pad_mass_kg, 10);
     num(g, "pad_friction", s.pad_friction, 0, 10);
-    pos(g, "max_force_n", s.max_force_n);
-    pos(g, "speed_m_s", s.speed_m_s);
-    pos(g, "width_tolerance_m", s.width_tolerance_m);
-    pos(g, "hold_speed_m_s", s.hold_speed_m_s);
-    pos(g, "hold_s", s.hold_s);
+    pos(g, "max_force_n", s.max_force_n, 10000);
+    pos(g, "speed_m_s", s.speed_m_s, 10);
+    pos(g, "width_tolerance_m", s.width_tolerance_m, 0.1);
+    pos(g, "hold_speed_m_s", s.hold_speed_m_s, 10);
+    pos(g, "hold_s", s.hold_s, 60);
     if (g.has("pads_replace_fingers")) s.pads_replace_fingers = g.boolean("pads_replace_fingers");
     if (s.min_width_m >= s.max_width_m) g.fail("min_width_m", "must be below max_width_m");
   }

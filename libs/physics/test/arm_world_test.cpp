@@ -138,6 +138,13 @@ TEST_CASE("sim.yaml loads, and its bad values are refused naming the key", "[phy
   CHECK(s.state_rate_hz == 100);
   CHECK(s.gripper.max_width_m > s.gripper.min_width_m);
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {drive: {kp: -1}}", "s.yaml", {}), Catch::Contains("sim.drive.kp"));
+  // every positive quantity has an upper bound: a year-long settle or a 1e300 speed is refused
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {speed_m_s: 1.0e300}}", "s.yaml", {}),
+                    Catch::Contains("sim.gripper.speed_m_s") && Catch::Contains("at most 10"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {drive: {settle_timeout_s: 3.2e7}}", "s.yaml", {}),
+                    Catch::Contains("sim.drive.settle_timeout_s"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {state_rate_hz: 1.0e9}", "s.yaml", {}),
+                    Catch::Contains("sim.state_rate_hz"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {gripper: {min_width_m: 0.2}}", "s.yaml", {}),
                     Catch::Contains("min_width_m"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("other: 1", "s.yaml", {}), Catch::Contains("sim"));

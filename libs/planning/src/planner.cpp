@@ -87,8 +87,11 @@ std::vector<Obstacle> loadObstacles(const core::ConfigReader& node) {
     ob.center_W = {c[0], c[1]};
     ob.half_size = {h[0], h[1]};
     if (!(h[0] > 0 && h[1] > 0)) o.fail("half_size_m", "expected two positive numbers");
+    // bounds: an obstacle within the reach of a table top (core::kMaxTableSizeM)
+    if (std::abs(c[0]) > 100 || std::abs(c[1]) > 100) o.fail("center_m", "expected coordinates within 100 m");
+    if (h[0] > 100 || h[1] > 100) o.fail("half_size_m", "expected half sizes of at most 100 m");
     ob.yaw = o.has("yaw_deg") ? o.number("yaw_deg", -360.0, 360.0) * kPi / 180.0 : 0.0;
-    ob.height_m = o.has("height_m") ? o.positive("height_m") : 0.1;
+    ob.height_m = o.has("height_m") ? o.number("height_m", 1e-6, 100.0) : 0.1;
     out.push_back(ob);
   }
   return out;
