@@ -16,6 +16,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,30 @@ fs::path tempDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
+}
+
+// Runs `write` in a forked child under a file-size limit of `limit_bytes` (SIGXFSZ ignored, so the
+// write fails with EFBIG): 0 when it threw std::runtime_error, 3 when it threw anything else, 4
+// when it claimed success.
+int exitOfWriteUnderFileLimit(std::size_t limit_bytes, const std::function<void()>& write) {
+  std::cout.flush();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    rlimit lim{static_cast<rlim_t>(limit_bytes), static_cast<rlim_t>(limit_bytes)};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    try {
+      write();
+    } catch (const std::runtime_error&) {
+      std::_Exit(0);
+    } catch (...) {
+      std::_Exit(3);
+    }
+    std::_Exit(4);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 reachability::ReachMap smallMap() {
@@ -288,25 +313,7 @@ TEST_CASE("a map is not written over a FIFO or device; a failed write keeps the 
   messaging::saveReachMap(good, smallMap());
   const std::string before = slurp(good);
   reachability::ReachMap big = reachability::ReachMap::ubiquitous(10, 10, 6, 0.03, Eigen::Vector3d::Zero());
-  std::cout.flush();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    rlimit lim{static_cast<rlim_t>(before.size() + 100), static_cast<rlim_t>(before.size() + 100)};
-    ::setrlimit(RLIMIT_FSIZE, &lim);
-    try {
-      messaging::saveReachMap(good, big);
-    } catch (const std::runtime_error&) {
-      std::_Exit(0);
-    } catch (...) {
-      std::_Exit(3);
-    }
-    std::_Exit(4);  // it claimed success
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(exitOfWriteUnderFileLimit(before.size() + 100, [&] { messaging::saveReachMap(good, big); }) == 0);
   CHECK(slurp(good) == before);
   int files = 0;
   for (auto& e : fs::directory_iterator(dir)) {
@@ -421,26 +428,10 @@ TEST_CASE("an append that fails under a file-size limit leaves the whole events 
     a.append(outcomeEvent(1));
   }
   const std::string before = slurp(file);
-  std::cout.flush();
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    rlimit lim{static_cast<rlim_t>(before.size() + 30), static_cast<rlim_t>(before.size() + 30)};
-    ::setrlimit(RLIMIT_FSIZE, &lim);
-    try {
-      messaging::LogAppender a(file);
-      a.append(outcomeEvent(2));  // 28 + 27 + 42 bytes: more than the 30 allowed
-    } catch (const std::runtime_error&) {
-      std::_Exit(0);
-    } catch (...) {
-      std::_Exit(3);
-    }
-    std::_Exit(4);  // it claimed success
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 0);
+  CHECK(exitOfWriteUnderFileLimit(before.size() + 30, [&] {
+          messaging::LogAppender a(file);
+          a.append(outcomeEvent(2));  // 28 + 27 + 42 bytes: more than the 30 allowed
+        }) == 0);
   CHECK(slurp(file) == before);
   CHECK(readAll(file).size() == 2);
 }

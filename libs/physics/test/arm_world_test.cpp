@@ -397,21 +397,32 @@ TEST_CASE("an arm push moves the box as the learning scene's point pusher does f
   CHECK(w.objectOnTable());
 }
 
+namespace {
+
+// The box at (15, 15) cm, the gantry's tool lowered from 5 cm above to the grasp pose: G's
+// closing axis X_G = -y_W, the thumb's inner face on the box's -y facet, the pads at mid-height.
+// Returns that pose's tool position.
+Eigen::Vector3d descendToGrasp(physics::ArmWorld& w, const core::ObjectSpec& box) {
+  const core::ObjectPose start{0.15, 0.15, 0};
+  const Eigen::Vector3d grasp(start.x, start.y - 0.5 * box.dims.y, 0.5 * box.dims.z);
+  const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.05);
+  w.reset(box, start, gantryQ(above), 1);
+  w.runUntilIdle(1.0);
+  REQUIRE(w.commandTrajectory(gantryPath(1, above, {grasp}, 0.1)).accepted());
+  w.runUntilIdle(2.0);
+  return grasp;
+}
+
+}  // namespace
+
 TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it; opening drops it", "[physics][arm]") {
   const core::Config c = projectConfig();
   const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
   physics::ArmWorldSettings s = defaultSettings(c);
   s.gripper.pad_offset_y_m = 0;  // the pads centred on the tool origin
   physics::ArmWorld w(gantry(false), c.table, dice, s, 1);
-  const core::ObjectPose start{0.15, 0.15, 0};
-  // G: closing axis X_G = -y_W; the thumb's inner face on the box's -y facet, the pads at mid-height
   const double h = 0.5 * dice.dims.z;
-  const Eigen::Vector3d grasp(start.x, start.y - 0.5 * dice.dims.y, h);
-  const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.05);
-  w.reset(dice, start, gantryQ(above), 1);
-  w.runUntilIdle(1.0);
-  REQUIRE(w.commandTrajectory(gantryPath(1, above, {grasp}, 0.1)).accepted());
-  w.runUntilIdle(2.0);
+  const Eigen::Vector3d grasp = descendToGrasp(w, dice);
   physics::GripperCommand close;
   close.id = 1;
   close.mode = physics::GripperMode::Close;
@@ -445,13 +456,7 @@ TEST_CASE("a gripper command that never comes to rest ends after its travel time
   s.gripper.pad_offset_y_m = 0;
   s.gripper.hold_s = 1e6;  // the pads on the box never count as holding: only the time bound ends the close
   physics::ArmWorld w(gantry(false), c.table, dice, s, 1);
-  const core::ObjectPose start{0.15, 0.15, 0};
-  const Eigen::Vector3d grasp(start.x, start.y - 0.5 * dice.dims.y, 0.5 * dice.dims.z);
-  const Eigen::Vector3d above = grasp + Eigen::Vector3d(0, 0, 0.05);
-  w.reset(dice, start, gantryQ(above), 1);
-  w.runUntilIdle(1.0);
-  REQUIRE(w.commandTrajectory(gantryPath(1, above, {grasp}, 0.1)).accepted());
-  w.runUntilIdle(2.0);
+  descendToGrasp(w, dice);
   physics::GripperCommand close;
   close.id = 1;
   close.mode = physics::GripperMode::Close;
