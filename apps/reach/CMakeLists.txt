@@ -1,5 +1,5 @@
 # pushgrasp-reach: build / merge / info / robot / fk / ik / bench-ik / bench-build / verify.
-set(reach_libs pushgrasp::reachability pushgrasp::kinematics pushgrasp::core CLI11::CLI11
+set(reach_libs pushgrasp::app_common pushgrasp::reachability pushgrasp::kinematics pushgrasp::core CLI11::CLI11
     nlohmann_json::nlohmann_json)
 pushgrasp_add_app(reach SOURCES main.cpp map_io.cpp bench.cpp robot_info.cpp LIBS ${reach_libs})
 # .pgmap files through libs/messaging when it is part of the build, else map_io.cpp's format

@@ -4,6 +4,7 @@
 #include "map_io.hpp"
 #include "robot_info.hpp"
 
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/util.hpp"
@@ -38,21 +39,15 @@ int map_cells(const nlohmann::json& row) { return row["cells"].get<int>(); }
 constexpr double kPaperSeconds = 5 * 3600 + 7 * 60;  // section V-B: 5 h 7 min with MoveIt!
 constexpr double kDeg = M_PI / 180.0;
 
-struct Common {
-  std::string config;
-  std::optional<std::uint64_t> seed;
-  bool json = false;
-};
-
 struct Loaded {
   core::Config config;
   kinematics::Robot robot;
 };
 
-Loaded loadAll(const Common& c) {
-  Loaded l{core::loadConfig(c.config), {}};
+Loaded loadAll(const app::GlobalOptions& g) {
+  Loaded l{core::loadConfig(g.configPath()), {}};
   l.robot = kinematics::loadRobot(l.config.robot_file, l.config.table);
-  if (c.seed) l.robot.reach.seed = *c.seed;
+  if (g.seed) l.robot.reach.seed = *g.seed;
   return l;
 }
 
@@ -94,7 +89,7 @@ json mapSummary(const reachability::ReachMap& m) {
 
 void publishMap(const reachability::ReachMap& map, const std::string& url) {
 #if PUSHGRASP_HAVE_MESSAGING
-  messaging::Bus bus(url.empty() ? messaging::defaultLcmUrl() : url);
+  messaging::Bus bus(url);
   bus.publish(messaging::kChannelReachMap, messaging::toMsg(map));
 #else
   (void)map;
@@ -109,6 +104,8 @@ int main(int argc, char** argv) {
   return core::guardedMain([&]() -> int {
     CLI::App app{"pushgrasp-reach: pushability and graspability maps of the robot arm (paper sections "
                  "II-A, III-A1, V-B), and by-hand checks of its kinematics."};
+    app::GlobalOptions g;
+    app::addGlobalOptions(app, g);
     app.require_subcommand(1);
     app.footer(
         "Examples:\n"
@@ -122,34 +119,33 @@ int main(int argc, char** argv) {
         "  pushgrasp-reach fk --joints 0,0,0,-0.5,0.5,0,1,0,0,0 --json\n"
         "  pushgrasp-reach ik --position -0.35,0.21,0.05 --rpy 1.34,-1.28,-1.56 --json   # the fk example's tool pose\n"
         "  pushgrasp-reach bench-ik --samples 10000 ; pushgrasp-reach bench-build --json\n"
+        "  pushgrasp-reach --json --config config/pushgrasp.yaml info build/data/iCubLisboa01.pgmap   # globals on either side\n"
+        "Global options (--config, --json, --quiet/--no-progress, --lcm-url, --seed) go before or after the\n"
+        "subcommand. --seed: the map's base seed (default: reach.seed of robot.yaml; another seed makes another\n"
+        "map, its config hash says so), the IK restarts of ik and bench-ik (default 1), verify's sample (default 7).\n"
+        "--lcm-url: where build --publish sends the map. --quiet: no progress bar (build, verify).\n"
         "Exit codes: 0 done, 1 task failed (IK not solved, verify below 99.5 %), 2 bad input.");
-    Common common;
-    common.config = core::defaultConfigPath().string();
-    auto addCommon = [&](CLI::App* sub) {
-      sub->add_option("--config", common.config, "top-level config (pushgrasp.yaml)")->capture_default_str();
-      sub->add_option("--seed", common.seed, "base seed (default: robot.yaml reach.seed / 1)")->check(core::seedProblem);
-      sub->add_flag("--json", common.json, "print the result as JSON on stdout");
+
+    int threads = 0;  // 0: every core
+    const auto addThreads = [&threads](CLI::App* sub) {
+      sub->add_option("--threads", threads, "worker threads, 1..1024 (default: all cores; the result does not depend on it)")
+          ->check(core::threadsProblem);
     };
 
     // build
     auto* build = app.add_subcommand("build", "build the push and grasp map (or one shard) and write it");
-    std::string out, shard_text = "0/1", lcm_url;
-    int threads = 0;
-    bool publish = false, ubiquitous = false, no_progress = false;
-    addCommon(build);
+    std::string out, shard_text = "0/1";
+    bool publish = false, ubiquitous = false;
     build->add_option("--out", out, "output .pgmap (default: map_file of the config; shards get .shardKofN)");
-    build->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
-    build->add_option("--shard", shard_text, "compute only cells with cell % N == K");
-    build->add_flag("--publish", publish, "also publish the map on PUSHGRASP_REACH_MAP");
-    build->add_option("--lcm-url", lcm_url, "LCM URL for --publish (default: $PUSHGRASP_LCM_URL or udpm ttl=0)");
+    addThreads(build);
+    build->add_option("--shard", shard_text, "K/N: compute only cells with cell % N == K (0 <= K < N)");
+    build->add_flag("--publish", publish, "also publish the map on PUSHGRASP_REACH_MAP (to --lcm-url)");
     build->add_flag("--ubiquitous", ubiquitous, "write the all-true map of an ubiquitous manipulator (fig. 10(b))");
-    build->add_flag("--no-progress", no_progress, "no progress bar");
     build->footer("Example: pushgrasp-reach build --threads 2 --out build/data/iCubLisboa01.pgmap");
 
     // merge
     auto* merge = app.add_subcommand("merge", "join shard files into one map (identical to a one-machine build)");
     std::vector<std::string> inputs;
-    addCommon(merge);
     merge->add_option("--out", out, "merged .pgmap")->required();
     merge->add_option("shards", inputs, "shard files")->required();
     merge->footer("Example: pushgrasp-reach merge --out m.pgmap m.shard0of2.pgmap m.shard1of2.pgmap");
@@ -157,7 +153,6 @@ int main(int argc, char** argv) {
     // info
     auto* info = app.add_subcommand("info", "print a map's grid, counts per level and orientation, provenance");
     std::string map_file;
-    addCommon(info);
     info->add_option("file", map_file, "a .pgmap")->required();
     info->footer("Example: pushgrasp-reach info build/data/iCubLisboa01.pgmap --json");
 
@@ -165,7 +160,6 @@ int main(int argc, char** argv) {
     auto* fk = app.add_subcommand("fk", "forward kinematics of the chain in its base frame (root_link)");
     std::string joints_text, frame;
     bool degrees = false;
-    addCommon(fk);
     fk->add_option("--joints", joints_text, "q1,...,qn in chain order (rad, or deg with --deg)")->required();
     fk->add_option("--frame", frame, "any link of the chain (default: the tool frame G1)");
     fk->add_flag("--deg", degrees, "joints in degrees");
@@ -177,12 +171,12 @@ int main(int argc, char** argv) {
     std::string position_text, rpy_text, seed_text;
     bool in_world = false;
     double free_deg = 0;
-    addCommon(ik);
     ik->add_option("--position", position_text, "x,y,z of the tool in m (base frame, or W with --world)")->required();
     ik->add_option("--rpy", rpy_text, "fixed-XYZ angles r,p,y of the tool (rad, or deg with --deg)")->required();
     ik->add_flag("--deg", degrees, "angles in degrees");
     ik->add_flag("--world", in_world, "the pose is in the table frame W instead of the chain base");
-    ik->add_option("--free-deg", free_deg, "free rotation about the tool's push axis, +- degrees (default 0)");
+    ik->add_option("--free-deg", free_deg, "free rotation about the tool's push axis, +- degrees (0..180)")
+        ->check(CLI::Range(0.0, 180.0))->capture_default_str();
     ik->add_option("--initial", seed_text, "initial joints q1,...,qn (rad; default: mid limits)");
     ik->footer("Example: pushgrasp-reach ik --world --position 0.1,0.15,0.05 --rpy 90,0,90 --deg --json\n"
                "Output: {\"status\", \"joints\", \"position_error_m\", \"orientation_error_rad\", ...}; exit 1 when not solved.");
@@ -191,9 +185,10 @@ int main(int argc, char** argv) {
     auto* bik = app.add_subcommand("bench-ik", "IK speed and success: ours next to KDL's LMA and NR_JL");
     int samples = 10000;
     double timeout_ms = 5;
-    addCommon(bik);
-    bik->add_option("--samples", samples, "random reachable poses")->capture_default_str();
-    bik->add_option("--timeout-ms", timeout_ms, "per-solve timeout")->capture_default_str();
+    bik->add_option("--samples", samples, "random reachable poses (1..10000000)")
+        ->check(CLI::Range(1, 10000000))->capture_default_str();
+    bik->add_option("--timeout-ms", timeout_ms, "per-solve budget, ms (0.01..60000)")
+        ->check(CLI::Range(0.01, 60000.0))->capture_default_str();
     bik->footer("Example: pushgrasp-reach bench-ik --samples 10000 --json\n"
                 "Each solver gets its own best protocol: the mid-limits seed, then random restarts until its\n"
                 "own convergence test passes within the joint limits or the budget (--timeout-ms) is spent.\n"
@@ -201,8 +196,7 @@ int main(int argc, char** argv) {
 
     // bench-build
     auto* bbuild = app.add_subcommand("bench-build", "time the default 600-cell x 72 push+grasp build");
-    addCommon(bbuild);
-    bbuild->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
+    addThreads(bbuild);
     std::string reference;
     bbuild->add_option("--reference", reference, "also build this robot section (a robot.yaml) beside the configured one");
     bbuild->footer("Example: pushgrasp-reach bench-build --reference config/robots/icub_hand_capsules.yaml --json\n"
@@ -212,36 +206,29 @@ int main(int argc, char** argv) {
     // verify
     auto* verify = app.add_subcommand("verify", "re-solve a random sample of entries thoroughly, print agreement");
     int restarts = 40, path_retries = 10;
-    samples = 10000;
-    addCommon(verify);
+    int verify_samples = 1000;
     verify->add_option("file", map_file, "a .pgmap")->required();
-    verify->add_option("--samples", samples, "entries to re-check (default 1000)");
-    verify->add_option("--restarts", restarts, "IK restarts of the thorough solver")->capture_default_str();
-    verify->add_option("--path-retries", path_retries, "further IK solutions tried when a path fails")->capture_default_str();
-    verify->add_option("--threads", threads, "worker threads (default: all cores)")->check(core::threadsProblem);
+    verify->add_option("--samples", verify_samples, "entries to re-check (1..10000000)")
+        ->check(CLI::Range(1, 10000000))->capture_default_str();
+    verify->add_option("--restarts", restarts, "IK restarts of the thorough solver (0..100000)")
+        ->check(CLI::Range(0, 100000))->capture_default_str();
+    verify->add_option("--path-retries", path_retries, "further IK solutions tried when a path fails (0..100000)")
+        ->check(CLI::Range(0, 100000))->capture_default_str();
+    addThreads(verify);
     verify->footer("Example: pushgrasp-reach verify build/data/iCubLisboa01.pgmap --samples 2000 --json (target >= 99.5 %)");
 
     // robot
     auto* robot_cmd = app.add_subcommand("robot", "print the chain, collision shapes per link, self-collision pairs, tool frame");
-    addCommon(robot_cmd);
     robot_cmd->footer("Example: pushgrasp-reach robot --json | python3 -m json.tool\n"
                       "Shows where each shape came from (urdf_primitive, urdf_mesh with its file, extra) and the\n"
                       "capsules fitted around it; the self-collision pairs with their reason (adjacent, never,\n"
                       "always, srdf: not checked; checked).");
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-      return app.exit(e) == 0 ? 0 : 2;
-    } catch (const CLI::CallForAllHelp& e) {
-      return app.exit(e) == 0 ? 0 : 2;
-    } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument(e.what());
-    }
+    if (const auto code = app::parseCommandLine(app, argc, argv)) return *code;
 
     if (*build) {
-      const core::Shard shard = core::parseShard(shard_text);
-      const core::Config cfg = core::loadConfig(common.config);
+      const core::Shard shard = app::fromFlag("--shard", shard_text, [](const std::string& t) { return core::parseShard(t); });
+      const core::Config cfg = core::loadConfig(g.configPath());
       reachability::ReachMap map;
       const auto t0 = std::chrono::steady_clock::now();
       if (ubiquitous) {
@@ -251,28 +238,28 @@ int main(int argc, char** argv) {
         map.provenance.created_utime = core::creationUtime();
       } else {
         kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
-        if (common.seed && *common.seed != robot.reach.seed) {
+        if (g.seed && *g.seed != robot.reach.seed) {
           // a seed other than robot.yaml's makes another map: its config hash says so, and merge
           // refuses to join shards built with different seeds
-          robot.reach.seed = *common.seed;
-          robot.config_hash = core::hashHex(robot.config_hash + "\nreach.seed " + std::to_string(*common.seed));
+          robot.reach.seed = *g.seed;
+          robot.config_hash = core::hashHex(robot.config_hash + "\nreach.seed " + std::to_string(*g.seed));
         }
         reachability::BuildOptions opt;
         opt.threads = threads;
         opt.shard_k = shard.k;
         opt.shard_n = shard.n;
-        opt.progress = !no_progress;
+        opt.progress = !g.quiet && !g.json;
         map = reachability::buildReachMap(robot, cfg.table, opt);
       }
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const fs::path file = shardPath(out.empty() ? cfg.map_file : fs::path(out), shard);
       reach_app::saveReachMap(file, map);
-      if (publish) publishMap(map, lcm_url);
+      if (publish) publishMap(map, g.lcmUrl());
       json j = mapSummary(map);
       j["file"] = file.string();
       j["seconds"] = seconds;
       j["shard"] = std::to_string(shard.k) + "/" + std::to_string(shard.n);
-      if (common.json) {
+      if (g.json) {
         std::cout << j.dump() << "\n";
       } else {
         std::printf("wrote %s: %ld of %d cells, %ld pushable and %ld graspable entries, %.2f s\n",
@@ -290,7 +277,7 @@ int main(int argc, char** argv) {
       json j = mapSummary(map);
       j["file"] = out;
       j["shards"] = inputs.size();
-      if (common.json) std::cout << j.dump() << "\n";
+      if (g.json) std::cout << j.dump() << "\n";
       else std::printf("wrote %s from %zu shards: %ld pushable and %ld graspable entries\n", out.c_str(),
                        inputs.size(), static_cast<long>(j["push"]), static_cast<long>(j["grasp"]));
       return 0;
@@ -317,7 +304,7 @@ int main(int argc, char** argv) {
       j["levels"] = lv;
       j["orientation_push"] = po;
       j["orientation_grasp"] = go;
-      if (common.json) {
+      if (g.json) {
         std::cout << j.dump() << "\n";
         return 0;
       }
@@ -339,14 +326,14 @@ int main(int argc, char** argv) {
     }
 
     if (*robot_cmd) {
-      const Loaded l = loadAll(common);
-      if (common.json) std::cout << reach_app::robotJson(l.robot).dump() << "\n";
+      const Loaded l = loadAll(g);
+      if (g.json) std::cout << reach_app::robotJson(l.robot).dump() << "\n";
       else std::cout << reach_app::robotText(l.robot);
       return 0;
     }
 
     if (*fk) {
-      const Loaded l = loadAll(common);
+      const Loaded l = loadAll(g);
       const kinematics::ChainModel& m = l.robot.chain;
       auto q = numbersOf(joints_text, "--joints", static_cast<std::size_t>(m.dof()));
       Eigen::VectorXd qv(m.dof());
@@ -367,7 +354,7 @@ int main(int argc, char** argv) {
       }
       const Eigen::Quaterniond qt(X.linear());
       const Eigen::Vector3d p = X.translation();
-      if (common.json) {
+      if (g.json) {
         std::cout << json{{"frame", name}, {"base", m.base_link}, {"position", {p.x(), p.y(), p.z()}},
                           {"quaternion", {qt.w(), qt.x(), qt.y(), qt.z()}}}.dump() << "\n";
       } else {
@@ -378,7 +365,7 @@ int main(int argc, char** argv) {
     }
 
     if (*ik) {
-      Loaded l = loadAll(common);
+      Loaded l = loadAll(g);
       const kinematics::ChainModel& m = l.robot.chain;
       const auto p = numbersOf(position_text, "--position", 3);
       const auto r = numbersOf(rpy_text, "--rpy", 3);
@@ -396,7 +383,7 @@ int main(int argc, char** argv) {
       opt.free_angle_rad = free_deg * kDeg;
       opt.free_axis_G = l.robot.reach.free_axis_G;
       kinematics::ChainData d(m);
-      std::mt19937_64 rng(common.seed.value_or(1));
+      std::mt19937_64 rng(g.seedOr(1));
       const auto t0 = std::chrono::steady_clock::now();
       const kinematics::IkResult res = kinematics::solveIk(m, d, X, seeds, opt, rng);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -406,7 +393,7 @@ int main(int argc, char** argv) {
         collision = kinematics::firstCollision(m, d, l.robot.collision) >= 0;
       }
       std::vector<double> qj(res.q.data(), res.q.data() + res.q.size());
-      if (common.json) {
+      if (g.json) {
         std::cout << json{{"status", kinematics::statusName(res.status)}, {"joints", qj},
                           {"joint_names", m.jointNames()}, {"position_error_m", res.position_error_m},
                           {"orientation_error_rad", res.orientation_error_rad},
@@ -424,10 +411,9 @@ int main(int argc, char** argv) {
     }
 
     if (*bik) {
-      if (samples < 1) throw std::invalid_argument("--samples: expected >= 1, got " + std::to_string(samples));
-      const Loaded l = loadAll(common);
-      const auto stats = reach_app::benchIk(l.robot, samples, common.seed.value_or(1), timeout_ms * 1e-3, true);
-      if (common.json) {
+      const Loaded l = loadAll(g);
+      const auto stats = reach_app::benchIk(l.robot, samples, g.seedOr(1), timeout_ms * 1e-3, true);
+      if (g.json) {
         json s = json::array();
         for (const auto& st : stats)
           s.push_back({{"name", st.name}, {"success_rate", st.success_rate()}, {"mean_ms", st.mean_ms},
@@ -449,7 +435,7 @@ int main(int argc, char** argv) {
     }
 
     if (*bbuild) {
-      const Loaded l = loadAll(common);
+      const Loaded l = loadAll(g);
       reachability::BuildOptions opt;
       opt.threads = threads;
       opt.progress = false;
@@ -468,7 +454,7 @@ int main(int argc, char** argv) {
       }
       if (!reference.empty()) {
         kinematics::Robot ref = kinematics::loadRobot(reference, l.config.table);
-        if (common.seed) ref.reach.seed = *common.seed;
+        if (g.seed) ref.reach.seed = *g.seed;
         rows.push_back({"reference", ref});
       }
       json out = json::array();
@@ -491,7 +477,7 @@ int main(int argc, char** argv) {
         first["self_collision_rejected_push"] = out[1]["push"].get<long>() - out[0]["push"].get<long>();
         first["self_collision_rejected_grasp"] = out[1]["grasp"].get<long>() - out[0]["grasp"].get<long>();
       }
-      if (common.json) {
+      if (g.json) {
         first["rows"] = out;
         std::cout << first.dump() << "\n";
       } else {
@@ -510,17 +496,16 @@ int main(int argc, char** argv) {
     }
 
     if (*verify) {
-      const Loaded l = loadAll(common);
+      const Loaded l = loadAll(g);
       const reachability::ReachMap map = reach_app::loadReachMap(map_file);
       if (map.provenance.robot == "ubiquitous")
         throw std::invalid_argument(map_file + ": an ubiquitous map has no robot to verify against");
       if (map.provenance.urdf_hash != l.robot.urdf_hash)
         throw std::invalid_argument(map_file + ": built from another URDF (hash " + map.provenance.urdf_hash +
                                     ", config has " + l.robot.urdf_hash + ")");
-      const int n = verify->count("--samples") ? samples : 1000;
-      const auto v = reachability::verifyMap(map, l.robot, n, common.seed.value_or(7), restarts, path_retries,
-                                                threads, !common.json);
-      if (common.json) {
+      const auto v = reachability::verifyMap(map, l.robot, verify_samples, g.seedOr(7), restarts, path_retries,
+                                                threads, !g.json && !g.quiet);
+      if (g.json) {
         std::cout << json{{"checked", v.checked}, {"agreement", v.agreement}, {"agree", v.agree},
                           {"map_true_thorough_false", v.map_true_thorough_false},
                           {"map_false_thorough_true", v.map_false_thorough_true}}.dump() << "\n";

@@ -23,7 +23,7 @@ endforeach()
 if(TARGET pushgrasp::messaging AND TARGET pushgrasp::kinematics)
   pushgrasp_add_app(report
     SOURCES src/main.cpp src/report_io.cpp src/run_log.cpp src/run_report.cpp src/watch.cpp src/arm.cpp src/robot_view.cpp src/learning_curve.cpp
-    LIBS pushgrasp_report_figures pushgrasp::messaging pushgrasp::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
+    LIBS pushgrasp::app_common pushgrasp_report_figures pushgrasp::messaging pushgrasp::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog)
 else()
   message(STATUS "pushgrasp-report: app skipped until libs/messaging exists (figures library built)")
 endif()

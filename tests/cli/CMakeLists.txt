@@ -14,4 +14,4 @@ set_tests_properties(documented_commands PROPERTIES
 add_test(NAME cli_convention
   COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/convention_test.py)
 set_tests_properties(cli_convention PROPERTIES LABELS integration TIMEOUT 300
-  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

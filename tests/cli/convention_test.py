@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""One command-line convention (apps/common): global options before or after the subcommand,
-an unknown subcommand named with the app's subcommands, strict numbers, every error one line
-naming the flag (or file) its value came from, exit 2. No data files: plans on the ubiquitous
-map with the kinematic model."""
+"""One command-line convention (apps/common) in every app: global options before or after the
+subcommand, an unknown subcommand named with the app's subcommands, strict numbers, every error
+one line naming the flag (or file and key) its value came from, exit 2. No data files: plans on
+the ubiquitous map with the kinematic model; the few files pushgrasp-reach and pushgrasp-report
+read are made here."""
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 
 BIN = os.environ["PUSHGRASP_BIN_DIR"]
 CASE1 = ["--ubiquitous", "--kinematic-model", "--start", "0.2,0.1,38", "--goal", "0.1,0.2,24"]
@@ -19,8 +22,9 @@ def timeless(text):
     return re.sub(r'("time_ms": )[0-9.e+-]+|(time )[0-9.]+ ms', r"\1\2", text)
 
 
-def run(app, *args):
+def run(app, *args, **extra_env):
     env = {k: v for k, v in os.environ.items() if k != "PUSHGRASP_CONFIG"}
+    env.update(extra_env)
     return subprocess.run([os.path.join(BIN, app), *args], capture_output=True, text=True, timeout=120, env=env)
 
 
@@ -42,7 +46,9 @@ def bad_input(what, r, *must_contain, absent=()):
 for app, subs in (("pushgrasp-plan", ("solve", "bench", "serve", "policy")),
                   ("pushgrasp-exec", ("serve", "run", "bench", "merge", "bench-learning")),
                   ("pushgrasp-learn", ("push", "grasp", "all", "info", "compare", "merge", "bench", "serve", "experience")),
-                  ("pushgrasp-sim", ("serve", "bench"))):
+                  ("pushgrasp-sim", ("serve", "bench")),
+                  ("pushgrasp-reach", ("build", "merge", "info", "fk", "ik", "bench-ik", "bench-build", "verify", "robot")),
+                  ("pushgrasp-report", ("plan", "run", "watch", "map", "robot", "model", "learning", "policy"))):
     r = run(app, "frobnicate")
     bad_input(f"{app} frobnicate", r, "unknown subcommand 'frobnicate' (try: ", *subs)
     r = run(app, "--json", "frobnicate", "--seed", "3")
@@ -94,6 +100,80 @@ bad_input("exec run --rule best", run("pushgrasp-exec", "run", "--start", "0.2,0
                                       "--local", "--rule", "best"), "--rule 'best'")
 bad_input("exec run --goal 0.1,0.2", run("pushgrasp-exec", "run", "--start", "0.2,0.1,38", "--goal", "0.1,0.2", "--local"),
           "--goal '0.1,0.2'")
+
+# pushgrasp-reach and pushgrasp-report: the same convention
+tmp = tempfile.mkdtemp(prefix="pushgrasp-convention-")
+JOINTS = ["--joints", "0,0,0,-0.5,0.5,0,1,0,0,0"]
+IK = ["--position", "-0.35,0.21,0.05", "--rpy", "1.34,-1.28,-1.56"]  # the fk example's tool pose
+before = run("pushgrasp-reach", "--json", "fk", *JOINTS)
+after = run("pushgrasp-reach", "fk", *JOINTS, "--json")
+check("reach --json fk == fk --json (JSON)", before.returncode == after.returncode == 0
+      and before.stdout == after.stdout and before.stdout.startswith("{"), after)
+def joints(r):
+    try:
+        return json.loads(r.stdout)["joints"]
+    except (ValueError, KeyError):
+        return None
+a3 = run("pushgrasp-reach", "--seed", "3", "--json", "ik", *IK, "--initial", "1,0,0,0,0,0,0,0,0,0")
+b3 = run("pushgrasp-reach", "ik", *IK, "--initial", "1,0,0,0,0,0,0,0,0,0", "--json", "--seed", "3")
+check("reach --seed 3 --json ik == ik --json --seed 3 (the same joints)", a3.returncode == b3.returncode == 0
+      and joints(a3) is not None and joints(a3) == joints(b3), b3)
+ubiq = os.path.join(tmp, "all.pgmap")
+q1 = run("pushgrasp-reach", "--quiet", "build", "--ubiquitous", "--out", ubiq, "--json")
+q2 = run("pushgrasp-reach", "build", "--ubiquitous", "--out", os.path.join(tmp, "all2.pgmap"), "--no-progress")
+check("reach --quiet build --json and build --no-progress (one option, either side)",
+      q1.returncode == q2.returncode == 0 and q1.stdout.startswith("{") and os.path.exists(ubiq), q1)
+i1 = run("pushgrasp-reach", "--json", "info", ubiq)
+i2 = run("pushgrasp-reach", "info", ubiq, "--json")
+check("reach --json info FILE == info FILE --json", i1.returncode == 0 and i1.stdout == i2.stdout
+      and i1.stdout.startswith("{"), i2)
+bad_input("reach build --threads -5", run("pushgrasp-reach", "build", "--ubiquitous", "--out", ubiq, "--threads", "-5"),
+          "--threads", "-5", absent=("threads: threads",))
+bad_input("reach verify --threads 0", run("pushgrasp-reach", "verify", ubiq, "--threads", "0"), "--threads", "'0'")
+bad_input("reach bench-build --threads 2.5", run("pushgrasp-reach", "bench-build", "--threads", "2.5"), "--threads")
+bad_input("reach --seed -1 fk", run("pushgrasp-reach", "--seed", "-1", "fk", *JOINTS), "--seed", "-1")
+bad_input("reach ik --seed -1", run("pushgrasp-reach", "ik", *IK, "--seed", "-1"), "--seed", "-1")
+bad_input("reach bench-ik --samples -5", run("pushgrasp-reach", "bench-ik", "--samples", "-5"), "--samples", "-5")
+bad_input("reach verify --restarts -1", run("pushgrasp-reach", "verify", ubiq, "--restarts", "-1"), "--restarts")
+bad_input("reach ik --position 0.1,0.2", run("pushgrasp-reach", "ik", "--position", "0.1,0.2", "--rpy", "0,0,0"),
+          "--position", "0.1,0.2")
+bad_input("reach build --shard 3/2", run("pushgrasp-reach", "build", "--shard", "3/2", "--out", ubiq), "--shard '3/2'")
+bad_input("reach --config missing.yaml robot", run("pushgrasp-reach", "--config", "/nonexistent/pushgrasp.yaml", "robot"),
+          "/nonexistent/pushgrasp.yaml")
+# a bad value in a config file: named by its file and key
+cfg = os.path.join(tmp, "config")
+shutil.copytree(os.path.join(os.environ["PUSHGRASP_SOURCE_DIR"], "config"), cfg)
+robot_yaml = os.path.join(cfg, "robot.yaml")
+with open(robot_yaml, encoding="utf-8") as f:
+    text = f.read()
+with open(robot_yaml, "w", encoding="utf-8") as f:
+    f.write(re.sub(r"(?m)^(    seed: )1\b", r"\g<1>-3", text, count=1))
+venv = os.path.join(os.environ["PUSHGRASP_SOURCE_DIR"], ".venv")
+bad_input("reach robot, robot.yaml reach.seed: -3", run("pushgrasp-reach", "robot", "--config", os.path.join(cfg, "pushgrasp.yaml"),
+                                                        PUSHGRASP_VENV=venv), robot_yaml, "robot.reach.seed", "-3")
+
+plan = os.path.join(tmp, "case1.pgplan")
+r = run("pushgrasp-plan", "solve", *CASE1, "--out", plan)
+check("plan solve --out case1.pgplan (for report)", r.returncode == 0 and os.path.exists(plan), r)
+p1 = run("pushgrasp-report", "--json", "plan", plan, "--out", os.path.join(tmp, "p1"))
+p2 = run("pushgrasp-report", "plan", plan, "--out", os.path.join(tmp, "p2"), "--json")
+check("report --json plan FILE == plan FILE --json (files written, the same bytes)",
+      p1.returncode == p2.returncode == 0 and '"files"' in p1.stdout
+      and p1.stdout.replace("p1", "p2") == p2.stdout
+      and open(os.path.join(tmp, "p1", "plan_0.png"), "rb").read() == open(os.path.join(tmp, "p2", "plan_0.png"), "rb").read(), p2)
+m1 = run("pushgrasp-report", "map", ubiq, "--out", os.path.join(tmp, "m1"), "--json", "--config",
+         os.path.join(cfg, "pushgrasp.yaml"))
+check("report map FILE --json --config (globals after the subcommand)", m1.returncode == 0 and '"files"' in m1.stdout, m1)
+bad_input("report plan --plan FILE (one name: the positional FILE)", run("pushgrasp-report", "plan", "--plan", plan, "--out", tmp),
+          "--plan")
+bad_input("report --seed -1 plan --arm", run("pushgrasp-report", "--seed", "-1", "plan", plan, "--arm", "--out", tmp), "--seed", "-1")
+bad_input("report robot --seed 1.5", run("pushgrasp-report", "robot", "--at", "0.15,0.10,0.05,18", "--out", tmp, "--seed", "1.5"),
+          "--seed", "1.5")
+bad_input("report map --level -1", run("pushgrasp-report", "map", ubiq, "--level", "-1", "--out", tmp), "--level")
+bad_input("report model --row 36", run("pushgrasp-report", "model", plan, "--row", "36", "--out", tmp), "--row")
+bad_input("report --config missing.yaml plan", run("pushgrasp-report", "plan", plan, "--out", tmp, "--config",
+                                                   "/nonexistent/pushgrasp.yaml"), "/nonexistent/pushgrasp.yaml")
+shutil.rmtree(tmp, ignore_errors=True)
 
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)

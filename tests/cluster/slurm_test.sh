@@ -37,7 +37,7 @@ same() {  # same FILE_A FILE_B what
 
 # the map: one process on every core, then 2 shards on the cluster
 t0=$(now)
-"$bin/pushgrasp-reach" build --no-progress --out one/map.pgmap >/dev/null
+"$bin/pushgrasp-reach" build --quiet --out one/map.pgmap >/dev/null
 t1=$(now)
 "$submit" map --shards 2 --time 10 --wait -- --out cluster/map.pgmap
 t2=$(now)

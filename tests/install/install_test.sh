@@ -31,6 +31,6 @@ cmake --build "$work/consumer" >/dev/null
 help=$(env -u PUSHGRASP_CONFIG "$prefix/bin/pushgrasp-plan" solve --help)
 grep -qF "$prefix/share/pushgrasp/config/pushgrasp.yaml" <<<"$help" \
   || { echo "installed pushgrasp-plan does not default to the installed config" >&2; exit 1; }
-"$prefix/bin/pushgrasp-report" plan --plan "$work/case1.pgplan" --out "$work/report" >/dev/null
+"$prefix/bin/pushgrasp-report" plan "$work/case1.pgplan" --out "$work/report" >/dev/null
 ls "$work/report"/*.png >/dev/null
 echo "install: ok (prefix $prefix)"

@@ -162,13 +162,13 @@ TEST_CASE("reach fk and ik on the iCub: JSON keys, round trip, unreachable", "[r
 TEST_CASE("reach build, shards + merge equal a one-shot build; info", "[reach][cli]") {
   const fs::path cfg = armConfig("build");
   const fs::path dir = cfg.parent_path();
-  const Run one = reach("build --no-progress --threads 2 --json --config " + q(cfg) + " --out " + q(dir / "one.pgmap"), "build_one");
+  const Run one = reach("build --quiet --threads 2 --json --config " + q(cfg) + " --out " + q(dir / "one.pgmap"), "build_one");
   REQUIRE(one.code == 0);
   const json b = json::parse(one.out);
   CHECK(b["cells"] == 18);
   CHECK(b["push"].get<long>() > 0);
   for (int k = 0; k < 2; ++k) {
-    const Run s = reach("build --no-progress --threads 1 --shard " + std::to_string(k) + "/2 --config " + q(cfg) +
+    const Run s = reach("build --quiet --threads 1 --shard " + std::to_string(k) + "/2 --config " + q(cfg) +
                             " --out " + q(dir / "part.pgmap"),
                         "build_shard");
     REQUIRE(s.code == 0);
@@ -226,7 +226,7 @@ TEST_CASE("reach build --ubiquitous writes the all-true map", "[reach][cli]") {
 TEST_CASE("reach: corrupt, truncated, foreign and missing map files are errors", "[reach][cli][errors]") {
   const fs::path cfg = armConfig("corrupt");
   const fs::path dir = cfg.parent_path();
-  REQUIRE(reach("build --no-progress --config " + q(cfg) + " --out " + q(dir / "good.pgmap"), "corrupt_build").code == 0);
+  REQUIRE(reach("build --quiet --config " + q(cfg) + " --out " + q(dir / "good.pgmap"), "corrupt_build").code == 0);
   const std::string bytes = core::readFile(dir / "good.pgmap");
   // corrupt headers: the first byte (magic / LCM sync word) and the bytes of the message type.
   // (A flipped bit inside the bit arrays of an LCM .pgmap is not detectable: it has no checksum.)
@@ -252,10 +252,10 @@ TEST_CASE("reach: a bad URDF and a URDF without the chain are errors", "[reach][
   const fs::path bad = kTmp / "bad.urdf";
   writeText(bad, "<robot name='broken'><link name='a'/><joint name='j' type='revolute'>");
   const fs::path cfg = testConfig("badurdf", bad.string());
-  requireError(reach("build --no-progress --config " + q(cfg), "badurdf"), "bad.urdf");
+  requireError(reach("build --quiet --config " + q(cfg), "badurdf"), "bad.urdf");
   requireError(reach("fk --joints 0 --config " + q(cfg), "badurdf_fk"), "bad.urdf");
   const fs::path cfg2 = testConfig("nochain", (kSource / "tests/data/test_arm.urdf").string(), "r_hand_dh_frame");
-  requireError(reach("build --no-progress --config " + q(cfg2), "nochain"), "r_hand_dh_frame");
+  requireError(reach("build --quiet --config " + q(cfg2), "nochain"), "r_hand_dh_frame");
   const fs::path cfg3 = testConfig("nofile", (kTmp / "no_such.urdf").string());
   requireError(reach("bench-ik --samples 10 --config " + q(cfg3), "nofile"), "no_such.urdf");
 }
@@ -286,7 +286,7 @@ TEST_CASE("reach bench-ik, bench-build and verify print the JSON keys scripts us
   CHECK(b["speedup"].get<double>() == Approx(18420 / b["seconds"].get<double>()));
 
   const fs::path map = cfg.parent_path() / "v.pgmap";
-  REQUIRE(reach("build --no-progress --config " + q(cfg) + " --out " + q(map), "bench_map").code == 0);
+  REQUIRE(reach("build --quiet --config " + q(cfg) + " --out " + q(map), "bench_map").code == 0);
   const Run v = reach("verify " + q(map) + " --samples 200 --restarts 20 --json --config " + q(cfg), "verify");
   CHECK((v.code == 0 || v.code == 1));
   const json vj = json::parse(v.out);

@@ -100,21 +100,21 @@ reachability::ReachMap smallMap(bool all) {
 TEST_CASE("report: report plan writes the page and both views, byte-identical on a rerun", "[report][cli]") {
   const fs::path d = scratch("plan");
   messaging::savePlan(d / "p.pgplan", smallPlan());
-  const Run a = run("plan --plan " + (d / "p.pgplan").string() + " --out " + (d / "a").string(), d);
+  const Run a = run("plan " + (d / "p.pgplan").string() + " --out " + (d / "a").string(), d);
   INFO(a.err);
   REQUIRE(a.code == 0);
   for (const char* f : {"plan_3.png", "plan_3_perspective.png", "plan_3_top.png"}) CHECK(fs::exists(d / "a" / f));
-  const Run b = run("--json plan --plan " + (d / "p.pgplan").string() + " --out " + (d / "b").string(), d);
+  const Run b = run("--json plan " + (d / "p.pgplan").string() + " --out " + (d / "b").string(), d);
   REQUIRE(b.code == 0);
   CHECK(b.out.find("\"files\"") != std::string::npos);
   CHECK(core::readFile(d / "a" / "plan_3.png") == core::readFile(d / "b" / "plan_3.png"));
   CHECK(core::readFile(d / "a" / "plan_3.png").substr(1, 3) == "PNG");
   // the arm (robot.yaml's URDF, IK per action) changes the image; a missing action is an error
-  const Run arm = run("plan --plan " + (d / "p.pgplan").string() + " --arm --out " + (d / "arm").string(), d);
+  const Run arm = run("plan " + (d / "p.pgplan").string() + " --arm --out " + (d / "arm").string(), d);
   INFO(arm.err);
   CHECK(arm.code == 0);
   CHECK(core::readFile(d / "arm" / "plan_3.png") != core::readFile(d / "a" / "plan_3.png"));
-  checkUsageError(run("plan --plan " + (d / "p.pgplan").string() + " --arm --arm-action 9 --out " + (d / "arm").string(), d));
+  checkUsageError(run("plan " + (d / "p.pgplan").string() + " --arm --arm-action 9 --out " + (d / "arm").string(), d));
 }
 
 TEST_CASE("report: report map and model write their figures", "[report][cli]") {
@@ -170,12 +170,12 @@ TEST_CASE("report: report policy writes the mean and best-yaw heat maps, bad fil
 
 TEST_CASE("report: report errors: missing file, bad --row, unwritable --out exit 2 with error:", "[report][cli]") {
   const fs::path d = scratch("errors");
-  checkUsageError(run("plan --plan " + (d / "none.pgplan").string() + " --out " + (d / "o").string(), d));
+  checkUsageError(run("plan " + (d / "none.pgplan").string() + " --out " + (d / "o").string(), d));
   checkUsageError(run("map " + (d / "none.pgmap").string() + " --out " + (d / "o").string(), d));
   checkUsageError(run("model " + (d / "none.pgmodel").string() + " --row 36,0 --out " + (d / "o").string(), d));
   // a file that is not a plan
   core::writeFileAtomic(d / "junk.pgplan", "not an lcm log");
-  checkUsageError(run("plan --plan " + (d / "junk.pgplan").string() + " --out " + (d / "o").string(), d));
+  checkUsageError(run("plan " + (d / "junk.pgplan").string() + " --out " + (d / "o").string(), d));
 
   learning::PushModel model(core::canonicalDims(0.03, 0.03, 0.10), core::kDefaultD, 0.01);
   model.add(36, 0, 2, 36, 5);
@@ -188,10 +188,10 @@ TEST_CASE("report: report errors: missing file, bad --row, unwritable --out exit
   core::writeFileAtomic(d / "plainfile", "x");
   checkUsageError(run("model " + mf + " --row 36,0 --out " + (d / "plainfile" / "sub").string(), d));
   messaging::savePlan(d / "p.pgplan", smallPlan());
-  checkUsageError(run("plan --plan " + (d / "p.pgplan").string() + " --out " + (d / "plainfile").string(), d));
+  checkUsageError(run("plan " + (d / "p.pgplan").string() + " --out " + (d / "plainfile").string(), d));
   // no subcommand, unknown object
   checkUsageError(run("", d));
-  checkUsageError(run("plan --plan " + (d / "p.pgplan").string() + " --object XYZ --out " + (d / "o").string(), d));
+  checkUsageError(run("plan " + (d / "p.pgplan").string() + " --object XYZ --out " + (d / "o").string(), d));
 }
 
 namespace {

@@ -4,7 +4,7 @@
 # of the paper's fig. 10(b); the iCub map is built and checked by tests/reach and tools/demo.
 set(data ${CMAKE_BINARY_DIR}/test-data/system)
 add_test(NAME system_fixture_map
-  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-reach build --ubiquitous --no-progress --out ${data}/reach.pgmap)
+  COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-reach build --ubiquitous --quiet --out ${data}/reach.pgmap)
 add_test(NAME system_fixture_model
   COMMAND ${CMAKE_BINARY_DIR}/bin/pushgrasp-learn all --class SSL --quiet --out-dir ${data})
 set_tests_properties(system_fixture_map system_fixture_model PROPERTIES

@@ -113,11 +113,11 @@ with tempfile.TemporaryDirectory() as tmp:
     files = []
     for name in ("a.pgmap", "b.pgmap"):
         files.append(os.path.join(tmp, name))
-        subprocess.run([os.path.join(BIN, "pushgrasp-reach"), "build", "--ubiquitous", "--no-progress", "--out", files[-1]],
+        subprocess.run([os.path.join(BIN, "pushgrasp-reach"), "build", "--ubiquitous", "--quiet", "--out", files[-1]],
                        check=True, capture_output=True, env=env, timeout=60)
     check(open(files[0], "rb").read() == open(files[1], "rb").read(), "same SOURCE_DATE_EPOCH, different map bytes")
     env["SOURCE_DATE_EPOCH"] = "soon"
-    r = subprocess.run([os.path.join(BIN, "pushgrasp-reach"), "build", "--ubiquitous", "--no-progress", "--out",
+    r = subprocess.run([os.path.join(BIN, "pushgrasp-reach"), "build", "--ubiquitous", "--quiet", "--out",
                         os.path.join(tmp, "c.pgmap")], capture_output=True, text=True, env=env, timeout=60)
     check(r.returncode == 2 and r.stderr.startswith("error: SOURCE_DATE_EPOCH") and r.stderr.count("\n") == 1 and
           not os.path.exists(os.path.join(tmp, "c.pgmap")), f"bad SOURCE_DATE_EPOCH: {r.returncode} {r.stderr!r}")

@@ -77,6 +77,20 @@ std::string firstWord(CLI::App& app, int argc, const char* const* argv) {
   return "";
 }
 
+/// "--threads: threads: expected ..." (CLI11 naming the flag, then the check naming the value
+/// again) -> "--threads: expected ...".
+std::string withoutRepeatedName(const std::string& what) {
+  if (what.rfind("--", 0) != 0) return what;
+  const auto c = what.find(": ");
+  if (c == std::string::npos) return what;
+  const std::string name = what.substr(2, c - 2);
+  std::string again = name;
+  std::replace(again.begin(), again.end(), '-', '_');
+  for (const std::string& n : {name, again})
+    if (what.compare(c + 2, n.size() + 2, n + ": ") == 0) return what.substr(0, c + 2) + what.substr(c + 4 + n.size());
+  return what;
+}
+
 }  // namespace
 
 std::optional<int> parseCommandLine(CLI::App& app, int argc, const char* const* argv) {
@@ -112,7 +126,7 @@ std::optional<int> parseCommandLine(CLI::App& app, int argc, const char* const* 
     }
     throw std::invalid_argument(e.what());
   } catch (const CLI::ParseError& e) {
-    throw std::invalid_argument(e.what());  // one `error:` line, exit 2
+    throw std::invalid_argument(withoutRepeatedName(e.what()));  // one `error:` line, exit 2
   }
   return std::nullopt;
 }

@@ -11,6 +11,7 @@
 #include "run_report.hpp"
 #include "watch.hpp"
 
+#include "pushgrasp/app/cli.hpp"
 #include "pushgrasp/core/util.hpp"
 #include "pushgrasp/messaging/files.hpp"
 #include "pushgrasp/messaging/bus.hpp"
@@ -34,12 +35,6 @@ namespace {
 using namespace pushgrasp;
 namespace fs = std::filesystem;
 
-struct Common {
-  std::string config = core::defaultConfigPath().string();
-  std::string lcm_url = messaging::defaultLcmUrl();
-  bool json = false;
-  std::string out;
-};
 
 /// The object a plan moved: a class name ("SSL") or an object name from config/objects.yaml.
 const core::ObjectSpec& findObject(const core::Config& cfg, const std::string& which) {
@@ -50,8 +45,8 @@ const core::ObjectSpec& findObject(const core::Config& cfg, const std::string& w
   throw std::invalid_argument("--object '" + which + "': not in " + cfg.file.string() + " (" + names + ")");
 }
 
-void printFiles(const Common& c, const std::vector<fs::path>& files) {
-  if (c.json) {
+void printFiles(bool json, const std::vector<fs::path>& files) {
+  if (json) {
     nlohmann::json j;
     j["files"] = nlohmann::json::array();
     for (const auto& f : files) j["files"].push_back(f.string());
@@ -72,15 +67,22 @@ std::pair<int, int> parsePair(const std::string& text, const char* what) {
 
 int main(int argc, char** argv) {
   return core::guardedMain([&]() -> int {
-    CLI::App app{"pushgrasp-report: PNG figures of plans, reach maps and push models"};
+    CLI::App app{"pushgrasp-report: PNG figures of plans, reach maps, push models, optimal policies, the robot "
+                 "and whole runs (from files, a captured log, or a live run)"};
+    app::GlobalOptions g;
+    app::addGlobalOptions(app, g);
     app.require_subcommand(1);
-    Common common;
-    app.add_option("--config", common.config, "top-level config (table and objects)")->capture_default_str();
-    app.add_flag("--json", common.json, "print the files written as JSON");
-    app.add_option("--lcm-url", common.lcm_url, "LCM URL for watch (ttl=0 only)")->capture_default_str();
+    std::string out_dir;
     app.footer(
+        "A subcommand that reads a file takes it as its argument (plan FILE, or plan --log RUN.lcmlog; run LOG;\n"
+        "map FILE; model FILE; learning RESULT; policy FILE), writes into --out DIR and prints the files\n"
+        "written (--json: {\"files\": [...]}).\n"
+        "Global options (--config, --json, --quiet/--no-progress, --lcm-url, --seed) go before or after the\n"
+        "subcommand. --config: the table, objects and robot drawn; --lcm-url: where watch listens; --seed:\n"
+        "the IK restarts of plan --arm and robot --at (default 1, same seed, same image); --quiet: watch logs\n"
+        "warnings only.\n\n"
         "Examples:\n"
-        "  pushgrasp-report plan --plan case1.pgplan --object SSL --out report   # pushgrasp-plan solve --out\n"
+        "  pushgrasp-report plan case1.pgplan --object SSL --out report   # pushgrasp-plan solve --out\n"
         "  pushgrasp-report map build/data/iCubLisboa01.pgmap --out report\n"
         "  pushgrasp-report map build/data/iCubLisboa01.pgmap --compare all.pgmap --cell 4,3 --out report\n"
         "                                 # all.pgmap: pushgrasp-reach build --ubiquitous --out all.pgmap\n"
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
         "  pushgrasp-report run build/data/runs/demo.lcmlog --out report/demo   # tools/demo's last run\n"
         "  pushgrasp-report policy build/data/case2.pgpolicy --out report   # pushgrasp-plan policy --out\n"
         "  pushgrasp-report watch --out report/live --tasks 1 --timeout 300   # a live run's pages as its plans arrive\n"
+        "  pushgrasp-report --json map build/data/iCubLisboa01.pgmap --out report   # globals on either side\n"
         "Distances in the figures are in cm, orientations are table II indices with their\n"
         "fixed-XYZ angles. The same input always gives byte-identical PNGs.");
 
@@ -97,10 +100,9 @@ int main(int argc, char** argv) {
     std::int64_t request_id = -1;
     bool no_tree = false, arm = false;
     int arm_action = 0;
-    std::uint64_t seed = 1;
     int width = 760, height = 600;
-    auto* plan_opt = plan_cmd->add_option("--plan", plan_file, "plan file (.pgplan)");
-    auto* log_opt = plan_cmd->add_option("--log", plan_log, "a captured run (.lcmlog): draws a plan from it");
+    auto* plan_opt = plan_cmd->add_option("FILE", plan_file, "plan file (.pgplan of pushgrasp-plan solve --out)");
+    auto* log_opt = plan_cmd->add_option("--log", plan_log, "instead of FILE: a captured run (.lcmlog); draws a plan from it");
     plan_opt->excludes(log_opt);
     plan_cmd->add_option("--request", request_id, "with --log: the plan answering this request (default: the last)")
         ->needs(log_opt);
@@ -113,18 +115,18 @@ int main(int argc, char** argv) {
     plan_cmd->add_flag("--arm", arm, "draw the arm (IK of each action's gripper pose) with its tool frame");
     plan_cmd->add_option("--arm-action", arm_action, "with --arm: only at this action (1-based; 0 = every action)")
         ->check(CLI::NonNegativeNumber)->capture_default_str();
-    plan_cmd->add_option("--seed", seed, "with --arm: seed of the IK restarts (same seed, same image)")->check(core::seedProblem)
-        ->capture_default_str();
-    plan_cmd->add_option("--out", common.out, "output folder")->required();
+    plan_cmd->add_option("--out", out_dir, "output folder")->required();
     plan_cmd->footer("Writes plan_<request>.png (page), plan_<request>_perspective.png and plan_<request>_top.png.\n"
-                     "Example: pushgrasp-report plan --plan case1.pgplan --out report\n"
+                     "With --arm, --seed (global) seeds the IK restarts (default 1).\n"
+                     "Example: pushgrasp-report plan case1.pgplan --out report\n"
+                     "         pushgrasp-report plan case1.pgplan --arm --arm-action 1 --seed 2 --out report\n"
                      "         pushgrasp-report plan --log build/data/runs/demo.lcmlog --request 1000 --out report   # task 1's first plan");
 
     // run
     auto* run_cmd = app.add_subcommand("run", "a captured run: one page per plan of each task + index.html");
     std::string run_file;
     run_cmd->add_option("LOG", run_file, "lcm-logger log of the run (.lcmlog)")->required();
-    run_cmd->add_option("--out", common.out, "output folder")->required();
+    run_cmd->add_option("--out", out_dir, "output folder")->required();
     run_cmd->add_option("--object", object, "object when the log has no task or request for it")->capture_default_str();
     run_cmd->footer("Writes task_<id>_plan_<k>.png and index.html (open it in a browser).\n"
                     "Example: pushgrasp-report run build/data/runs/demo.lcmlog --out build/data/reports/demo");
@@ -133,7 +135,7 @@ int main(int argc, char** argv) {
     auto* watch_cmd = app.add_subcommand("watch", "a live run: its pages rendered as the plans arrive");
     int watch_tasks = 0;
     double watch_timeout = 0;
-    watch_cmd->add_option("--out", common.out, "output folder")->required();
+    watch_cmd->add_option("--out", out_dir, "output folder")->required();
     watch_cmd->add_option("--tasks", watch_tasks, "stop after this many tasks ended (0: until SIGINT/SIGTERM)")
         ->check(CLI::Range(0, 1000000))->capture_default_str();
     watch_cmd->add_option("--timeout", watch_timeout, "stop after this many seconds (0: no limit)")
@@ -152,17 +154,16 @@ int main(int argc, char** argv) {
     int level = 0;
     map_cmd->add_option("FILE", map_file, "reach map (.pgmap)")->required();
     map_cmd->add_option("--compare", compare_file, "a second map drawn beside the first");
-    map_cmd->add_option("--level", level, "grid level iz (0 = lowest)")->capture_default_str();
+    map_cmd->add_option("--level", level, "grid level iz (0 = lowest)")->check(CLI::Range(0, 1000))->capture_default_str();
     map_cmd->add_option("--cell", cell_text, "IX,IY: also draw this cell's orientations");
     map_cmd->add_option("--labels", labels_text, "A,B: panel labels (default: robot names)");
-    map_cmd->add_option("--out", common.out, "output folder")->required();
+    map_cmd->add_option("--out", out_dir, "output folder")->required();
     map_cmd->footer("Writes map.png, and map_cell_<ix>_<iy>.png with --cell.\n"
                     "Example: pushgrasp-report map build/data/iCubLisboa01.pgmap --compare all.pgmap --out report");
 
     // robot
     auto* robot_cmd = app.add_subcommand("robot", "the robot's collision model over the table at a posture (PNG)");
     std::string joints_text, at_text;
-    std::uint64_t robot_seed = 1;
     int robot_width = 900, robot_height = 700;
     auto* joints_opt = robot_cmd->add_option("--joints", joints_text,
                                              "J1,...,Jn: the posture, degrees, one per chain joint in chain order "
@@ -171,14 +172,13 @@ int main(int argc, char** argv) {
                                          "X,Y,Z,ORI: the posture IK finds for the tool at (X, Y, Z) m in the table "
                                          "frame with table II orientation ORI (0..71)");
     joints_opt->excludes(at_opt);
-    robot_cmd->add_option("--seed", robot_seed, "with --at: seed of the IK restarts (same seed, same image)")
-        ->check(core::seedProblem)->capture_default_str();
     robot_cmd->add_option("--width", robot_width, "image width, px")->check(CLI::Range(200, 2000))->capture_default_str();
     robot_cmd->add_option("--height", robot_height, "image height, px")->check(CLI::Range(200, 2000))->capture_default_str();
-    robot_cmd->add_option("--out", common.out, "output folder")->required();
+    robot_cmd->add_option("--out", out_dir, "output folder")->required();
     robot_cmd->footer("Writes robot.png: the shapes the reach maps check (URDF meshes grey, URDF boxes/cylinders/\n"
                       "spheres blue, collision.extra capsules orange, gripper shapes darker, anything touching the\n"
                       "table or a checked link pair red) and the tool frame G1 (x red, y green, z blue).\n"
+                      "With --at, --seed (global) seeds the IK restarts (default 1).\n"
                       "Examples:\n"
                       "  pushgrasp-report robot --out build/data/reports/robot\n"
                       "  pushgrasp-report robot --at 0.15,0.10,0.05,18 --out r\n"
@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
     std::string model_file, row_text;
     model_cmd->add_option("FILE", model_file, "model file (.pgmodel)")->required();
     model_cmd->add_option("--row", row_text, "ORI,PART: orientation 0..71 and object part")->required();
-    model_cmd->add_option("--out", common.out, "output folder")->required();
+    model_cmd->add_option("--out", out_dir, "output folder")->required();
     model_cmd->footer("Writes model_<class>_ori<ORI>_part<PART>.png.\n"
                       "Example: pushgrasp-report model build/data/models/SSL.pgmodel --row 36,0 --out report");
 
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     auto* learning_cmd = app.add_subcommand("learning", "the learning curve of a pushgrasp-exec bench-learning --json result");
     std::string learning_file;
     learning_cmd->add_option("RESULT", learning_file, "bench-learning result (.json)")->required();
-    learning_cmd->add_option("--out", common.out, "output folder")->required();
+    learning_cmd->add_option("--out", out_dir, "output folder")->required();
     learning_cmd->footer("Writes learning.png: success per window of tasks, with learning and without (the control).\n"
                          "Example: pushgrasp-exec bench-learning --engine ode --json > r.json\n"
                          "         pushgrasp-report learning r.json --out report");
@@ -207,27 +207,20 @@ int main(int argc, char** argv) {
                                                     "orientation class of the start (fig. 8's layout)");
     std::string policy_file;
     policy_cmd->add_option("FILE", policy_file, "policy file (.pgpolicy of pushgrasp-plan policy --out)")->required();
-    policy_cmd->add_option("--out", common.out, "output folder")->required();
+    policy_cmd->add_option("--out", out_dir, "output folder")->required();
     policy_cmd->footer("Writes policy.png (per class of start orientations: the mean over its 12 yaws at each table\n"
                        "point) and policy_best.png (the best yaw); the goal's point is outlined in red.\n"
                        "Example: pushgrasp-plan policy --goal 0.10,0.20,0:-90:0 --out case1.pgpolicy\n"
                        "         pushgrasp-report policy case1.pgpolicy --out report");
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::CallForHelp&) {
-      std::cout << app.help();
-      return 0;
-    } catch (const CLI::ParseError& e) {
-      if (e.get_exit_code() == 0) return app.exit(e);
-      throw std::invalid_argument(e.what());
-    }
+    if (const auto code = app::parseCommandLine(app, argc, argv)) return *code;
+    const std::uint64_t seed = g.seedOr(1);
 
     std::vector<fs::path> written;
-    const fs::path out = common.out;
+    const fs::path out = out_dir;
     if (*plan_cmd) {
-      if (plan_file.empty() && plan_log.empty()) throw std::invalid_argument("plan: give --plan FILE or --log FILE");
-      const core::Config cfg = core::loadConfig(common.config);
+      if (plan_file.empty() && plan_log.empty()) throw std::invalid_argument("plan: give a plan FILE or --log RUN.lcmlog");
+      const core::Config cfg = core::loadConfig(g.configPath());
       core::ObjectSpec spec = findObject(cfg, object);
       planning::Plan plan;
       if (!plan_file.empty()) {
@@ -296,13 +289,13 @@ int main(int argc, char** argv) {
             out, "map_cell_" + std::to_string(opt.cell->first) + "_" + std::to_string(opt.cell->second) + ".png",
             render::encodePng(f.cell_detail->image)));
     } else if (*run_cmd) {
-      const core::Config cfg = core::loadConfig(common.config);
+      const core::Config cfg = core::loadConfig(g.configPath());
       written = report::writeRunReport(cfg, findObject(cfg, object), run_file, out, width, height);
     } else if (*watch_cmd) {
-      const core::Config cfg = core::loadConfig(common.config);
+      const core::Config cfg = core::loadConfig(g.configPath());
       const report::WatchResult w =
-          report::watchRun(cfg, findObject(cfg, object), out, common.lcm_url, watch_tasks, watch_timeout, width, height);
-      printFiles(common, w.files);
+          report::watchRun(cfg, findObject(cfg, object), out, g.lcmUrl(), watch_tasks, watch_timeout, width, height, g.quiet);
+      printFiles(g.json, w.files);
       return w.tasks_ended >= watch_tasks ? 0 : 1;
     } else if (*learning_cmd) {
       nlohmann::json result;
@@ -322,7 +315,7 @@ int main(int argc, char** argv) {
       written.push_back(report::writePng(out, "policy.png", render::encodePng(mean.image)));
       written.push_back(report::writePng(out, "policy_best.png", render::encodePng(best.image)));
     } else if (*robot_cmd) {
-      const core::Config cfg = core::loadConfig(common.config);
+      const core::Config cfg = core::loadConfig(g.configPath());
       const kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
       std::vector<double> joints;
       if (!joints_text.empty()) joints = core::parseNumbers(joints_text, "--joints");
@@ -332,7 +325,7 @@ int main(int argc, char** argv) {
         if (v.size() != 4) throw std::invalid_argument("--at: expected X,Y,Z,ORI, got '" + at_text + "'");
         at = std::array<double, 4>{v[0], v[1], v[2], v[3]};
       }
-      const Eigen::VectorXd q = report::robotPosture(robot, joints, at, robot_seed);
+      const Eigen::VectorXd q = report::robotPosture(robot, joints, at, seed);
       const report::RobotDrawing d = report::drawRobot(robot, q, cfg.table);
       render::RenderOptions ro;
       ro.width = robot_width;
@@ -340,7 +333,7 @@ int main(int argc, char** argv) {
       const render::Image im = render::renderScene(d.scene, d.camera, ro);
       report::prepareOutDir(out);
       written.push_back(report::writePng(out, "robot.png", render::encodePng(im)));
-      if (!common.json) {
+      if (!g.json) {
         std::string posture, touching;
         for (Eigen::Index i = 0; i < q.size(); ++i) {
           char b[32];
@@ -361,7 +354,7 @@ int main(int argc, char** argv) {
                                              std::to_string(ori) + "_part" + std::to_string(part) + ".png",
                                          render::encodePng(im)));
     }
-    printFiles(common, written);
+    printFiles(g.json, written);
     return 0;
   });
 }

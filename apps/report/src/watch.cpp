@@ -16,8 +16,10 @@ namespace pushgrasp::report {
 namespace fs = std::filesystem;
 
 WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, const fs::path& out,
-                     const std::string& lcm_url, int tasks, double timeout_s, int width, int height) {
+                     const std::string& lcm_url, int tasks, double timeout_s, int width, int height,
+                     bool quiet) {
   messaging::logToStderr("pushgrasp-report");
+  if (quiet) spdlog::set_level(spdlog::level::warn);
   messaging::Bus bus(lcm_url);
   RunReportWriter writer(cfg, fallback, out, "live on " + bus.url(), width, height);
   messaging::Heartbeat heartbeat(bus, "pushgrasp-report");

@@ -18,8 +18,10 @@ struct WatchResult {
 /// when a plan for it arrives and when it ends, then index.html. Stops on SIGINT/SIGTERM, after
 /// `tasks` tasks ended (0: no such limit) or after `timeout_s` seconds (0: none). A message that
 /// does not decode is logged and counted, never fatal. Throws std::invalid_argument for a bad
-/// URL or an output folder that cannot be written.
+/// URL or an output folder that cannot be written. `quiet`: warnings only on stderr (no line per
+/// page written).
 WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, const std::filesystem::path& out,
-                     const std::string& lcm_url, int tasks, double timeout_s, int width, int height);
+                     const std::string& lcm_url, int tasks, double timeout_s, int width, int height,
+                     bool quiet = false);
 
 }  // namespace pushgrasp::report
