@@ -65,12 +65,15 @@ learner:
 
   # learning from experience (pushgrasp-learn serve / experience, pushgrasp-exec bench-learning):
   # an executed outcome is added to its row as this many trials. The simulated rows hold
-  # trials_per_part = 40 push trials and trials_per_roll = 10 grasp trials.
+  # trials_per_part = 40 push trials and trials_per_roll = 10 grasp trials, each from the box
+  # exactly at its orientation's yaw, so most simulated push rows hold one outcome; executed
+  # pushes start anywhere in the 30 deg yaw bin and spread over 3-4 outcomes.
   # Chosen by measurement (README, "Learning from experience, measured": the Bullet prior in ODE,
-  # 200 tasks): weight 1 lifts the last 50 tasks from 74 % to 94 % and is the only weight whose
-  # rows move towards the world's own model (distance -20 %); 3 and 10 reach 92-94 % while the
-  # distance rises (a row becomes the frequencies of its few executed pushes).
+  # 200 tasks, seeds 1 and 2, the distance to the world's model learned with the executor's
+  # pushes): weight 10 reaches 94 % / 96 % of the last 50 tasks (control 70 % / 76 %) and cuts
+  # the distance by 72 % / 65 %; weight 1 moves a row by a fortieth a push (88 %, -42 %); 5 gives
+  # 96 % / 94 % and -63 %; 20 and 30 no more than 10 (90 %, -71 % / -72 %).
   experience:
-    push_weight: 1               # one executed outcome counts as one simulated trial;
-    grasp_weight: 1              # pushgrasp-exec bench-learning --push-weight W --grasp-weight W
+    push_weight: 10              # one executed outcome counts as ten simulated trials;
+    grasp_weight: 10             # pushgrasp-exec bench-learning --push-weight W --grasp-weight W
                                  # measures another value against the control

@@ -55,6 +55,15 @@ with tempfile.TemporaryDirectory() as tmp:
             check(set(w) >= {"first_task", "tasks", "success_rate", "mean_actions", "tv_to_world"}, f"keys {w}")
             check(0 <= w["success_rate"] <= 1 and w["mean_actions"] >= 0 and 0 <= w["tv_to_world"] <= 1, f"window {w}")
     fin = res["final"]
+    # every task not reached is listed with its case and why it ended
+    for part, name in ((res, "learning"), (res["control"], "control")):
+        fails = part["failures"]
+        rate = sum(w["success_rate"] * w["tasks"] for w in part["windows"]) / 8
+        check(len(fails) == round(8 * (1 - rate)), f"{name}: {len(fails)} failures listed, success {rate}")
+        for x in fails:
+            check(0 <= x["task"] < 8 and x["case"] in ("random", "table IV case 1", "table IV case 2") and x["end"],
+                  f"{name} failure {x}")
+            check((x["case"] == "random") == (x["task"] % 4 != 0), f"{name} failure {x}: not the sequence's case")
     check(fin["outcomes_learned"] > 0 and fin["executed_pushes"] > 0, f"nothing learned: {fin}")
     check(fin["outcomes_refused"] == 0, f"refused outcomes: {fin}")
     # on this map mixed plans are mostly grasps: every executed action was learned (a push row that
@@ -73,7 +82,7 @@ with tempfile.TemporaryDirectory() as tmp:
     r = subprocess.run(own, capture_output=True, text=True, timeout=900)
     check(r.returncode == 0, f"bench-learning (own world model) failed: {r.stderr[-2000:]}")
     res_own = json.loads(r.stdout)
-    check(res_own["world_model"] == "executor pushes, 2 per row", f"world_model {res_own['world_model']}")
+    check(res_own["world_model"] == "executor pushes, 2 per row, start yaw +-15 deg", f"world_model {res_own['world_model']}")
     # the yardstick changes the distances only: the same tasks, outcomes and success
     strip = lambda ws: [(w["success_rate"], w["mean_actions"]) for w in ws]
     check(strip(res_own["windows"]) == strip(res["windows"]), "another yardstick changed the run")

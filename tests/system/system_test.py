@@ -10,6 +10,7 @@ Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by t
 """
 import os
 import random
+import re
 import select
 import shutil
 import signal
@@ -227,9 +228,8 @@ def case_experience(s):
     learner_yaml = os.path.join(os.path.dirname(s.config), "learner.yaml")
     with open(learner_yaml) as f:
         text = f.read()
-    text2 = text.replace("    push_weight: 1 ", f"    push_weight: {weight} ").replace("    grasp_weight: 1 ",
-                                                                                   f"    grasp_weight: {weight} ")
-    check(text2 != text and text2.count(f"_weight: {weight} ") == 2, "learner.yaml: no experience weights to set")
+    text2, n = re.subn(r"^(    (?:push|grasp)_weight:) [0-9.e+-]+ ", rf"\g<1> {weight} ", text, flags=re.M)
+    check(n == 2 and text2.count(f"_weight: {weight} ") == 2, "learner.yaml: no experience weights to set")
     with open(learner_yaml, "w") as f:
         f.write(text2)
     def model_file(path):

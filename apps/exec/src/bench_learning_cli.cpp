@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -32,6 +33,12 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->add_option("--world-trials", a.world_trials,
                 "executor pushes per row for the world's own model (default: learner.push.trials_per_part)")
       ->check(CLI::Range(1, 100000));
+  b->add_option("--world-yaw-spread", a.world_yaw_spread_deg,
+                "the world's own model starts each push turned by a uniform yaw within +-this many degrees of its "
+                "row's orientation (15: anywhere in the orientation's 30 deg bin, as the executor meets the box after "
+                "a push; 0: exactly at the bin's yaw)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 15.0));
   b->add_option("--trials-model", a.trials_model,
                 "the learner's trial model of --engine, reported beside (default: learned now with config/learner.yaml's "
                 "push trials and --seed)");
@@ -48,7 +55,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->footer(
       "Global options (before or after the subcommand): --engine: the world's physics engine, bullet or ode "
       "(default ode); --seed: the task sequence, planning, sensing and the world's model (default 1); --json: "
-      "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], control, final.\n"
+      "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], failures [{task, case, end}], control, "
+      "final.\n"
       "Examples:\n"
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
@@ -58,18 +66,36 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"
       "the pushes the learning run executed in it; tv_all_rows: the mean over all rows. The world's own model is\n"
       "learned with the executor's pushes (facet centre of the seen box, straight in, outcome between two noisy\n"
-      "observations), as the experience the run learns from: the learner's trials (random offsets, a 15 deg\n"
-      "tilt cone, the box known exactly) give another distribution (reported as tv_to_trials_model).");
+      "observations; the box turned anywhere within its orientation's 30 deg yaw bin, --world-yaw-spread), as the\n"
+      "experience the run learns from: the learner's trials (random offsets, a 15 deg tilt cone, the box known\n"
+      "exactly at its bin's yaw) give another distribution (reported as tv_to_trials_model).");
   return b;
 }
 
 namespace {
+
+std::string yawSpreadText(double deg) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, ", start yaw +-%g deg", deg);
+  return buf;
+}
 
 nlohmann::json windowsJson(const std::vector<LearningWindow>& ws) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& w : ws)
     out.push_back({{"first_task", w.first_task}, {"tasks", w.tasks}, {"success_rate", w.success_rate},
                    {"mean_actions", w.mean_actions}, {"tv_to_world", w.tv_to_world}, {"tv_all_rows", w.tv_all_rows}});
+  return out;
+}
+
+/// The tasks a run did not reach: index (0-based), table IV's case or random, why it ended.
+nlohmann::json failuresJson(const LearningRun& run, int tasks) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < tasks && i < static_cast<int>(run.reached.size()); ++i)
+    if (!run.reached[static_cast<std::size_t>(i)])
+      out.push_back({{"task", i},
+                     {"case", learningTaskCase(i) == 0 ? std::string("random") : "table IV case " + std::to_string(learningTaskCase(i))},
+                     {"end", run.ends[static_cast<std::size_t>(i)]}});
   return out;
 }
 
@@ -119,7 +145,8 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
     PointWorld point(cfg.table, learner, settings.noise);
     core::Progress progress("world model (" + a.world + ", " + a.engine + ", executor pushes)",
                             worldModelPushCount(object, cfg.table, per_row), !a.json);
-    world = learnPushModelInWorld(point, object, cfg.table, settings, engine, per_row, learner.prior.push_alpha, a.seed,
+    world = learnPushModelInWorld(point, object, cfg.table, settings, engine, per_row,
+                                  a.world_yaw_spread_deg * M_PI / 180, learner.prior.push_alpha, a.seed,
                                   [&] { progress.advance(); });
     progress.finish();
   }
@@ -155,10 +182,14 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                      {"seed", a.seed},
                      {"mode", a.mode},
                      {"rule", a.rule},
-                     {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" : a.world_model},
+                     {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" + yawSpreadText(a.world_yaw_spread_deg) : a.world_model},
                      {"experience", {{"push_weight", opt.experience.push_weight}, {"grasp_weight", opt.experience.grasp_weight}}},
-                     {"windows", windowsJson(r.learning.windows)}};
-    if (r.control) j["control"] = {{"windows", windowsJson(r.control->windows)}, {"success_rate", r.control->success_rate(0, a.tasks)}};
+                     {"windows", windowsJson(r.learning.windows)},
+                     {"failures", failuresJson(r.learning, a.tasks)}};
+    if (r.control)
+      j["control"] = {{"windows", windowsJson(r.control->windows)},
+                      {"success_rate", r.control->success_rate(0, a.tasks)},
+                      {"failures", failuresJson(*r.control, a.tasks)}};
     j["final"] = {{"last_tasks", last},
                   {"success_rate", last_rate},
                   {"control_success_rate", r.control ? nlohmann::json(control_last) : nlohmann::json()},

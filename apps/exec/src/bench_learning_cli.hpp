@@ -14,6 +14,7 @@ struct BenchLearningArgs {
   int tasks = 200, window = 25, threads = 2, world_trials = 0;  // 0: learner.push.trials_per_part
   std::uint64_t seed = 1;
   double push_weight = -1, grasp_weight = -1;  // < 0: learner.yaml's
+  double world_yaw_spread_deg = 15;            // the world model's starts: anywhere in their yaw bin
   bool no_control = false, json = false;
 };
 

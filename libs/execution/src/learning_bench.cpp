@@ -59,6 +59,8 @@ double weightedTv(const learning::PushModel& m, const learning::PushModel& world
   return weight > 0 ? sum / weight : 0.0;
 }
 
+int learningTaskCase(int i) { return i % 4 == 0 ? 1 + (i / 4) % 2 : 0; }
+
 std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed) {
   const std::vector<BenchCase> table4 = table4Cases();
   const int n_table4 = (tasks + 3) / 4;
@@ -67,7 +69,7 @@ std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed) {
   out.reserve(static_cast<std::size_t>(tasks));
   std::size_t r = 0;
   for (int i = 0; i < tasks; ++i)
-    out.push_back(i % 4 == 0 ? table4[static_cast<std::size_t>((i / 4) % 2)] : random[r++]);
+    out.push_back(learningTaskCase(i) > 0 ? table4[static_cast<std::size_t>(learningTaskCase(i) - 1)] : random[r++]);
   return out;
 }
 
@@ -134,6 +136,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
       t.engine = options.engine;
       const TaskResult r = runTask(t, settings, learner, config.table, source, events, nullptr);
       run.reached.push_back(r.reached);
+      run.ends.push_back(r.message);
       ++in_window;
       actions += r.actions;
       reached += r.reached ? 1 : 0;

@@ -27,11 +27,13 @@ PointWorld::PointWorld(const core::TableConfig& table, const physics::LearnerCon
 
 std::string PointWorld::engine() const { return scene_ ? physics::engineName(scene_->engine()) : std::string(); }
 
-WorldStatus PointWorld::reset(const TaskSpec& task, std::string& /*why*/) {
+WorldStatus PointWorld::reset(const TaskSpec& task, std::string& why) { return resetTurned(task, 0.0, why); }
+
+WorldStatus PointWorld::resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& /*why*/) {
   object_ = task.object;
   rng_ = physics::trialRng(task.seed, 0x5e5e);
   scene_ = physics::makeScene(task.engine, physics::makeSceneSpec(object_, learner_), learner_.engine_settings);
-  place(task.start);
+  place(task.start, yaw_offset_rad);
   return WorldStatus::Done;
 }
 
@@ -42,8 +44,9 @@ double PointWorld::gauss() {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-void PointWorld::place(const core::ObjectPose& pose) {
+void PointWorld::place(const core::ObjectPose& pose, double yaw_offset_rad) {
   Eigen::Isometry3d X_WO = core::objectInWorld(pose, object_.dims);
+  if (yaw_offset_rad != 0) X_WO.linear() = Eigen::AngleAxisd(yaw_offset_rad, Eigen::Vector3d::UnitZ()) * X_WO.linear();
   X_WO.translation() = toScene(X_WO.translation()) + Eigen::Vector3d(0, 0, 1e-4);
   scene_->reset(X_WO);
   settle();

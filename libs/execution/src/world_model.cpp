@@ -1,7 +1,11 @@
 #include "pushgrasp/execution/world_model.hpp"
+#include "pushgrasp/execution/point_world.hpp"
 
 #include "pushgrasp/core/grid.hpp"
 #include "pushgrasp/core/orientation.hpp"
+#include "pushgrasp/physics/trials.hpp"
+
+#include <cmath>
 
 #include <stdexcept>
 #include <string>
@@ -25,12 +29,19 @@ long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig
 
 learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,
-                                          double prior_alpha, std::uint64_t seed,
+                                          double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
                                           const std::function<void()>& progress, WorldModelStats* stats) {
   if (world.needsArmMotions())
     throw std::invalid_argument("the " + world.name() +
                                 " world needs arm motions: a model learned in it is not supported yet (use the point world)");
+  auto* point = dynamic_cast<PointWorld*>(&world);
+  if (!point)
+    throw std::invalid_argument("world model: only the point world can place the object for it (the " + world.name() +
+                                " world cannot)");
   if (trials_per_row < 1) throw std::invalid_argument("world model: trials per row must be at least 1");
+  if (!(start_yaw_spread_rad >= 0 && start_yaw_spread_rad <= M_PI / 12 + 1e-12))
+    throw std::invalid_argument("world model: the start yaw spread must be 0..15 deg, got " +
+                                std::to_string(start_yaw_spread_rad * 180 / M_PI) + " deg");
   learning::PushModel model(object.dims, table.D_m, prior_alpha);
   model.provenance.engine = physics::engineName(engine);
   WorldModelStats st;
@@ -49,7 +60,9 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
         t.engine = engine;
         std::string why;
         Observation before, after;
-        if (world.reset(t, why) != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
+        std::mt19937_64 rng = physics::trialRng(t.seed, 0x7a3);
+        const double yaw = start_yaw_spread_rad * (2 * physics::uniform01(rng) - 1);
+        if (point->resetTurned(t, yaw, why) != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
           throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why);
         PushCommand cmd;
         cmd.part = part;

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 using namespace pushgrasp;
@@ -47,6 +48,25 @@ class ArmLikeWorld : public execution::PointWorld {
   bool needsArmMotions() const override { return true; }
 };
 
+/// A world without arm motions that is not the point world (it cannot place a turned start).
+class OtherWorld : public execution::World {
+ public:
+  std::string name() const override { return "other"; }
+  std::string engine() const override { return ""; }
+  execution::WorldStatus reset(const execution::TaskSpec&, std::string&) override { return execution::WorldStatus::Done; }
+  execution::WorldStatus observe(execution::Observation&, std::string&) override { return execution::WorldStatus::Done; }
+  Eigen::Isometry3d truePose() const override { return Eigen::Isometry3d::Identity(); }
+  execution::ActionReport push(const execution::Observation&, const execution::PushCommand&) override { return {}; }
+  execution::ActionReport graspAndPlace(const execution::Observation&, const execution::GraspCommand&) override {
+    return {};
+  }
+};
+
+double yawOf(const Eigen::Isometry3d& X) {
+  const Eigen::Vector3d x = X.linear().col(0);
+  return std::atan2(x.y(), x.x());
+}
+
 }  // namespace
 
 TEST_CASE("a model learned with the executor's pushes holds what the executor reports, the same for a seed",
@@ -55,7 +75,7 @@ TEST_CASE("a model learned with the executor's pushes holds what the executor re
   execution::PointWorld world(s.cfg.table, s.learner, s.settings.noise);
   execution::WorldModelStats st;
   const learning::PushModel m = execution::learnPushModelInWorld(world, s.object, s.cfg.table, s.settings,
-                                                                 physics::Engine::Bullet, 1, 0.01, 5, {}, &st);
+                                                                 physics::Engine::Bullet, 1, 0.0, 0.01, 5, {}, &st);
   CHECK(st.pushes == execution::worldModelPushCount(s.object, s.cfg.table, 1));
   CHECK(st.fell_off == 0);  // pushed from the table's centre
   CHECK(st.counted == st.pushes);
@@ -88,20 +108,63 @@ TEST_CASE("a model learned with the executor's pushes holds what the executor re
 
   execution::PointWorld again(s.cfg.table, s.learner, s.settings.noise);
   const learning::PushModel m2 = execution::learnPushModelInWorld(again, s.object, s.cfg.table, s.settings,
-                                                                  physics::Engine::Bullet, 1, 0.01, 5);
+                                                                  physics::Engine::Bullet, 1, 0.0, 0.01, 5);
   for (int c = 0; c < learning::kCanonical; ++c)
     for (int p = 0; p < m.parts(); ++p)
       for (int o = 0; o < learning::kOutcomes; ++o) REQUIRE(m.count(c, p, o) == m2.count(c, p, o));
+}
+
+TEST_CASE("the point world starts turned within its yaw bin, and the world model starts its pushes over the bin", "[execution]") {
+  Setup s;
+  execution::PointWorld world(s.cfg.table, s.learner, s.settings.noise);
+  execution::TaskSpec t;
+  t.seed = 3;
+  t.object = s.object;
+  t.start = {0.15, 0.15, 0};  // on its end, yaw 0
+  t.engine = physics::Engine::Bullet;
+  std::string why;
+  REQUIRE(world.resetTurned(t, 0.2, why) == execution::WorldStatus::Done);
+  CHECK(yawOf(world.truePose()) == Approx(0.2).margin(1e-3));
+  REQUIRE(world.reset(t, why) == execution::WorldStatus::Done);
+  CHECK(yawOf(world.truePose()) == Approx(0.0).margin(1e-3));
+
+  // a spread of 15 deg: the one push per row starts off its row's yaw, each by another amount
+  // within +-15 deg; the same for a seed; the counts differ from the unturned model's
+  execution::PointWorld w1(s.cfg.table, s.learner, s.settings.noise), w2(s.cfg.table, s.learner, s.settings.noise);
+  const double spread = M_PI / 12;
+  const learning::PushModel a =
+      execution::learnPushModelInWorld(w1, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 3, spread, 0.01, 5);
+  const learning::PushModel b =
+      execution::learnPushModelInWorld(w2, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 3, spread, 0.01, 5);
+  const learning::PushModel flat =
+      execution::learnPushModelInWorld(w1, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 3, 0.0, 0.01, 5);
+  int differ = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < a.parts(); ++p)
+      for (int o = 0; o < learning::kOutcomes; ++o) {
+        REQUIRE(a.count(c, p, o) == b.count(c, p, o));
+        differ += a.count(c, p, o) != flat.count(c, p, o) ? 1 : 0;
+      }
+  CHECK(differ > 0);
 }
 
 TEST_CASE("a model in a world that needs arm motions, or with no trials, is refused", "[execution]") {
   Setup s;
   ArmLikeWorld arm(s.cfg.table, s.learner, s.settings.noise);
   CHECK_THROWS_AS(execution::learnPushModelInWorld(arm, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 1,
-                                                   0.01, 1),
+                                                   0.0, 0.01, 1),
                   std::invalid_argument);
   execution::PointWorld point(s.cfg.table, s.learner, s.settings.noise);
   CHECK_THROWS_AS(execution::learnPushModelInWorld(point, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 0,
-                                                   0.01, 1),
+                                                   0.0, 0.01, 1),
+                  std::invalid_argument);
+  // a start yaw spread beyond half a yaw step (or negative, or NaN), and a world that cannot place a turned start
+  for (const double spread : {0.3, -0.1, std::nan("")})
+    CHECK_THROWS_AS(execution::learnPushModelInWorld(point, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 1,
+                                                     spread, 0.01, 1),
+                    std::invalid_argument);
+  OtherWorld other;
+  CHECK_THROWS_AS(execution::learnPushModelInWorld(other, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 1,
+                                                   0.0, 0.01, 1),
                   std::invalid_argument);
 }

@@ -34,6 +34,8 @@ struct LearningBenchOptions {
 /// The bench's sequence: every fourth task is one of table IV's cases (alternating), the others
 /// random lying-box tasks; the same for a seed.
 std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed);
+/// What task `i` (0-based) of that sequence is: 1 or 2 for table IV's case, 0 for a random task.
+int learningTaskCase(int i);
 
 struct LearningWindow {
   int first_task = 0;  // 0-based index of the window's first task
@@ -47,6 +49,7 @@ struct LearningWindow {
 struct LearningRun {
   std::vector<LearningWindow> windows;
   std::vector<bool> reached;  // per task
+  std::vector<std::string> ends;  // per task: why it ended (the executor's message)
   learning::ExperienceCounts outcomes;
   double success_rate(int from, int to) const;  // tasks [from, to)
 };

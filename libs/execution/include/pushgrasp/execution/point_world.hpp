@@ -23,6 +23,10 @@ class PointWorld : public World {
   std::string name() const override { return "point"; }
   std::string engine() const override;
   WorldStatus reset(const TaskSpec& task, std::string& why) override;
+  /// reset, with the start turned about the vertical by `yaw_offset_rad` from its orientation's
+  /// yaw: a start inside the orientation's 30 deg bin, as the executor meets the object after a
+  /// push (execution::learnPushModelInWorld).
+  WorldStatus resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why);
   WorldStatus observe(Observation& seen, std::string& why) override;
   Eigen::Isometry3d truePose() const override;
   /// The pusher sphere starts its radius and the contact gap behind the contact point (above
@@ -35,7 +39,7 @@ class PointWorld : public World {
   ActionReport graspAndPlace(const Observation& seen, const GraspCommand& cmd) override;
 
  private:
-  void place(const core::ObjectPose& pose);
+  void place(const core::ObjectPose& pose, double yaw_offset_rad = 0);
   void settle();
   Eigen::Vector3d toScene(const Eigen::Vector3d& p_W) const { return p_W - centre_; }
   Eigen::Vector3d toWorld(const Eigen::Vector3d& p_S) const { return p_S + centre_; }

@@ -21,14 +21,17 @@ struct WorldModelStats {
 };
 
 /// Pushes of every pushable row (canonical orientation, part): `trials_per_row` times with the
-/// object placed at the table's centre in the row's orientation, each with its own sensing noise
+/// object placed at the table's centre in the row's orientation turned about the vertical by a
+/// uniform offset within +-`start_yaw_spread_rad` (half a 30 deg yaw step: anywhere in the
+/// orientation's bin, where the executor meets the object after a push; 0: exactly at the bin's
+/// yaw, where only a task's first push starts), each with its own sensing noise
 /// (task seeds derived from `seed`), the contact and direction as the executor computes them
 /// (pushGeometry on the observation), the outcome as the executor reports it (core::toLocalOutcome
-/// of the observed poses before and after). Worlds that need arm motions are refused
-/// (std::invalid_argument). The model's prior is `prior_alpha`. `progress` gets one call a push.
+/// of the observed poses before and after). Worlds that need arm motions, and worlds other than
+/// the point world, are refused (std::invalid_argument), as is a spread outside 0..pi/12. The model's prior is `prior_alpha`. `progress` gets one call a push.
 learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,
-                                          double prior_alpha, std::uint64_t seed,
+                                          double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
                                           const std::function<void()>& progress = {},
                                           WorldModelStats* stats = nullptr);
 
