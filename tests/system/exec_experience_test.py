@@ -50,6 +50,13 @@ with tempfile.TemporaryDirectory() as tmp:
     exp = os.path.join(tmp, "experience.lcmlog")
     first = json.loads(run("pushgrasp-exec", "run", *CASE1, "--experience", exp, "--json").stdout)
     check(first["actions"] >= 1, f"no action: {first}")
+    # --json lists the executed actions: one per action, each starting where the one before ended,
+    # the last where the run ended
+    ex = first.get("executed", [])
+    check(len(ex) == first["actions"] and all(e["type"] in ("push", "grasp") for e in ex), f"executed: {first}")
+    check(bool(ex) and all(ex[i + 1]["before"] == ex[i]["observed"] for i in range(len(ex) - 1))
+          and ex[-1]["observed"] == first["final"],
+          f"executed actions do not chain from the start to the final pose: {ex}")
     size1 = os.path.getsize(exp)
     bytes1 = open(exp, "rb").read()
     run("pushgrasp-exec", "run", *CASE1, "--experience", exp, "--json")

@@ -156,10 +156,25 @@ std::unique_ptr<exec::PolicyPlanSource> makePolicySource(const core::Config& cfg
   return source;
 }
 
+nlohmann::json poseJson(const core::ObjectPose& p) { return {{"x", p.x}, {"y", p.y}, {"ori", p.ori}}; }
+
 nlohmann::json resultJson(const exec::TaskResult& r) {
+  nlohmann::json executed = nlohmann::json::array();
+  for (const exec::ExecutedAction& a : r.executed) {
+    nlohmann::json j = {{"type", a.kind == planning::ActionKind::Push ? "push" : "grasp"},
+                        {"part", a.part},
+                        {"gripper_roll", a.gripper_roll},
+                        {"before", poseJson(a.before)},
+                        {"expected", poseJson(a.expected)},
+                        {"observed", poseJson(a.observed)},
+                        {"on_table", a.on_table}};
+    if (a.kind != planning::ActionKind::Push) j["grasped"] = a.grasped;
+    executed.push_back(std::move(j));
+  }
   return {{"reached", r.reached},
           {"message", r.message},
           {"actions", r.actions},
+          {"executed", executed},
           {"replans", r.replans},
           {"final", {{"x", r.final_pose.x}, {"y", r.final_pose.y}, {"ori", r.final_pose.ori}}},
           {"distance", r.distance},
@@ -572,6 +587,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     r->add_option("--policy", ra.policy, "with --planner policy: a .pgpolicy of pushgrasp-plan policy --out for this "
                                          "task's goal, mode and class (instead of solving it)");
+    r->footer("Example: pushgrasp-exec run --start 0.25,0.12,90:0:210 --goal 0.10,0.20,90:0:0 --local --json\n"
+              "JSON: {reached, message, actions, executed: [{type (push | grasp: a grasp and its place), part,\n"
+              "gripper_roll, grasped (grasps), before, expected, observed: {x, y, ori}, on_table}], replans, final,\n"
+              "distance, planned_probability}. Exit 0 when the goal was reached, 1 when not.");
 
     auto* b = app.add_subcommand("bench", "executed success rate: table IV's cases and 50 random tasks");
     BenchArgs ba;

@@ -424,6 +424,8 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
     const core::LocalOutcome lo = core::toLocalOutcome(before.pose, seen.pose, settings.push_length_m);
     out.cell = static_cast<int8_t>(lo.cell);
     out.outcome_ori = static_cast<int16_t>(lo.ori);
+    result.executed.push_back({a.kind, a.part, out.gripper_roll, out.success != 0, before.pose, expected, seen.pose,
+                               seen.on_table});
     if (events.state) events.state(stateMsg(task, result.actions, seen));
     if (!seen.on_table)  // no outcome to learn: the model's cells are on the table (status and state say it)
       return finish(false, "the object fell off the table");

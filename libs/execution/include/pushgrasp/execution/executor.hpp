@@ -48,6 +48,19 @@ inline constexpr std::size_t kMaxQueuedTasks = 100;
 /// mode/rule/engine take push/paper/bullet). Throws std::invalid_argument naming the bad field.
 TaskSpec taskFromMsg(const pushgrasp::task_t& m);
 
+/// One action the world executed, as the executor saw it (a grasp and the place it carries
+/// the object to are one action).
+struct ExecutedAction {
+  planning::ActionKind kind = planning::ActionKind::Push;  // Push or Grasp
+  int part = 0;                 // the object part acted on (table I's numbering)
+  int gripper_roll = 0;         // table III row of the part's facet that was executed
+  bool grasped = false;         // a grasp: the object was held
+  core::ObjectPose before;      // observed before the action
+  core::ObjectPose expected;    // what the plan expected after it
+  core::ObjectPose observed;    // observed after it
+  bool on_table = true;         // false: the object left the table (observed is where it was last seen)
+};
+
 struct TaskResult {
   bool reached = false;
   std::string message;
@@ -57,6 +70,7 @@ struct TaskResult {
   double distance = 0;
   double planned_probability = 0;  // of the first plan
   std::vector<planning::Plan> plans;
+  std::vector<ExecutedAction> executed;  // every action executed, in order (size() == actions)
   // what the world reported over the task's actions
   bool world_failed = false;      // the world did not answer or refused (message says why)
   bool arm_contact = false;       // some link other than the pads / pushing surface touched the object
