@@ -197,9 +197,13 @@ int main(int argc, char** argv) {
     // bench-build
     auto* bbuild = app.add_subcommand("bench-build", "time the default 600-cell x 72 push+grasp build");
     addThreads(bbuild);
-    std::string reference;
+    std::string reference, bench_shard = "0/1";
     bbuild->add_option("--reference", reference, "also build this robot section (a robot.yaml) beside the configured one");
+    bbuild->add_option("--shard", bench_shard, "K/N: time only the cells with cell % N == K (what one of N cluster "
+                                               "tasks builds; the speedup is against that part of the paper's time)")
+        ->capture_default_str();
     bbuild->footer("Example: pushgrasp-reach bench-build --reference config/robots/icub_hand_capsules.yaml --json\n"
+                   "         pushgrasp-reach bench-build --shard 0/6 --json   # one sixth of the cells, in seconds\n"
                    "Rows: the configured robot; the same without self-collision (its push/grasp minus the first\n"
                    "row's = entries rejected by self-collision); the reference. Paper: 18,420 s; target <= 5 s on 2 cores.");
 
@@ -439,6 +443,10 @@ int main(int argc, char** argv) {
       reachability::BuildOptions opt;
       opt.threads = threads;
       opt.progress = false;
+      const core::Shard shard =
+          app::fromFlag("--shard", bench_shard, [](const std::string& t) { return core::parseShard(t); });
+      opt.shard_k = shard.k;
+      opt.shard_n = shard.n;
       const int used = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
       // one row per robot model, built one after the other in this run
       struct Row {
@@ -465,9 +473,13 @@ int main(int argc, char** argv) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // CPU time of all threads: on a shared machine it shows what an idle one would take
         const double cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-        out.push_back({{"model", row.name}, {"cells", map.cells()}, {"orientations", map.orientations},
-                       {"seconds", seconds}, {"cpu_seconds", cpu_seconds}, {"paper_seconds", kPaperSeconds},
-                       {"speedup", kPaperSeconds / seconds}, {"threads", used}, {"push", countOnes(map.push)},
+        // the paper's time for the same part of the grid (its build covered every cell)
+        const long done = countOnes(map.done);
+        const double paper = kPaperSeconds * static_cast<double>(done) / map.cells();
+        out.push_back({{"model", row.name}, {"cells", map.cells()}, {"cells_done", done},
+                       {"shard", std::to_string(shard.k) + "/" + std::to_string(shard.n)},
+                       {"orientations", map.orientations}, {"seconds", seconds}, {"cpu_seconds", cpu_seconds},
+                       {"paper_seconds", paper}, {"speedup", paper / seconds}, {"threads", used}, {"push", countOnes(map.push)},
                        {"grasp", countOnes(map.grasp)}, {"shapes", row.robot.collision.shapes.size()},
                        {"capsules", row.robot.collision.capsules.size()},
                        {"self_collision", row.robot.collision.self_collision}});
@@ -481,8 +493,9 @@ int main(int argc, char** argv) {
         first["rows"] = out;
         std::cout << first.dump() << "\n";
       } else {
-        std::printf("built %d cells x %d orientations (push + grasp) on %d threads; paper: %.0f s\n", map_cells(out[0]),
-                    out[0]["orientations"].get<int>(), used, kPaperSeconds);
+        std::printf("built %ld of %d cells (shard %s) x %d orientations (push + grasp) on %d threads; paper: %.0f s\n",
+                    out[0]["cells_done"].get<long>(), map_cells(out[0]), out[0]["shard"].get<std::string>().c_str(),
+                    out[0]["orientations"].get<int>(), used, out[0]["paper_seconds"].get<double>());
         std::printf("  %-18s  %8s  %8s  %6s  %6s  %6s  %8s\n", "model", "wall s", "CPU s", "push", "grasp", "shapes", "capsules");
         for (const auto& r : out)
           std::printf("  %-18s  %8.2f  %8.2f  %6ld  %6ld  %6zu  %8zu\n", r["model"].get<std::string>().c_str(),

@@ -284,6 +284,18 @@ TEST_CASE("reach bench-ik, bench-build and verify print the JSON keys scripts us
   CHECK(b["orientations"] == 72);
   CHECK(b["paper_seconds"] == Approx(18420));
   CHECK(b["speedup"].get<double>() == Approx(18420 / b["seconds"].get<double>()));
+  CHECK(b["cells_done"] == 18);
+  // one shard: a third of the cells, timed against the same part of the paper's time
+  const Run bs = reach("bench-build --json --threads 1 --shard 1/3 --config " + q(cfg), "bench_build_shard");
+  REQUIRE(bs.code == 0);
+  const json s = json::parse(bs.out);
+  CHECK(s["cells"] == 18);
+  CHECK(s["cells_done"] == 6);
+  CHECK(s["shard"] == "1/3");
+  CHECK(s["paper_seconds"] == Approx(18420.0 * 6 / 18));
+  CHECK(s["speedup"].get<double>() == Approx(s["paper_seconds"].get<double>() / s["seconds"].get<double>()));
+  CHECK(s["push"].get<long>() <= b["push"].get<long>());
+  requireError(reach("bench-build --shard 3/3 --config " + q(cfg), "bench_build_badshard"), "--shard '3/3'");
 
   const fs::path map = cfg.parent_path() / "v.pgmap";
   REQUIRE(reach("build --quiet --config " + q(cfg) + " --out " + q(map), "bench_map").code == 0);
