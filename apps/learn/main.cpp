@@ -68,7 +68,7 @@ Loaded loadAll(const Common& common) {
 
 pg::core::ObjectSpec resolveObject(const Loaded& l, const LearnArgs& a) {
   if (a.cls.empty() == a.dims.empty()) throw std::invalid_argument("give exactly one of --class NAME and --dims X,Y,Z");
-  if (!a.cls.empty()) return l.cfg.object(pg::core::classFromName(a.cls));
+  if (!a.cls.empty()) return l.cfg.object(pg::app::fromFlag("--class", a.cls, pg::core::classFromName));
   const auto v = pg::core::parseNumbers(a.dims, "--dims");
   if (v.size() != 3) throw std::invalid_argument("--dims: expected three sides X,Y,Z in metres, got '" + a.dims + "'");
   pg::core::ObjectSpec s = l.cfg.object(pg::core::classify(pg::core::canonicalDims(v[0], v[1], v[2]), l.cfg.table.D_m));
@@ -81,7 +81,7 @@ pg::physics::RunOptions runOptions(const Common& common, const LearnArgs& a) {
   pg::physics::RunOptions o;
   o.seed = common.seed;
   o.threads = a.threads;
-  o.shard = pg::core::parseShard(a.shard);
+  o.shard = pg::app::fromFlag("--shard", a.shard, [](const std::string& t) { return pg::core::parseShard(t); });
   o.trials = a.trials;
   return o;
 }
@@ -194,7 +194,7 @@ int cmdAll(const Common& common, const LearnArgs& a, const std::string& out_dir,
   const auto opt = runOptions(common, a);
   const std::filesystem::path dir = out_dir.empty() ? l.cfg.model_dir : std::filesystem::path(out_dir);
   json rows = json::array();
-  for (const std::string& c : only) (void)pg::core::classFromName(c);  // validates
+  for (const std::string& c : only) (void)pg::app::fromFlag("--class", c, pg::core::classFromName);  // validates
   for (const auto& obj : l.cfg.objects) {
     if (!only.empty() && std::find(only.begin(), only.end(), pg::core::className(obj.cls)) == only.end()) continue;
     pg::physics::RunStats ps, gs;
@@ -555,6 +555,7 @@ int main(int argc, char** argv) {
     common.json = g.json;
     common.quiet = g.quiet;
     la.engine = g.engine;
+    if (!la.engine.empty()) pg::app::fromFlag("--engine", la.engine, pg::physics::engineFromName);
     const std::string serve_url = g.lcmUrl();
     if (*push) return cmdLearn(common, la, true);
     if (*grasp) return cmdLearn(common, la, false);

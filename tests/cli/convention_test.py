@@ -96,6 +96,29 @@ bad_input("plan solve --start 0.2,0.1", run("pushgrasp-plan", "solve", "--ubiqui
                                             "--start", "0.2,0.1", "--goal", "0.1,0.2,24"), "--start '0.2,0.1'")
 bad_input("plan --config missing.yaml solve", run("pushgrasp-plan", "--config", "/nonexistent/pushgrasp.yaml", "solve", *CASE1),
           "/nonexistent/pushgrasp.yaml")
+# a bad object, engine, world, shard or mode: named by its flag
+bad_input("plan solve --object XYZ", run("pushgrasp-plan", "solve", *CASE1, "--object", "XYZ"), "--object 'XYZ'")
+bad_input("exec run --object XYZ", run("pushgrasp-exec", "run", "--start", "0.2,0.1,38", "--goal", "0.1,0.2,24", "--local",
+                                       "--object", "XYZ"), "--object 'XYZ'")
+bad_input("exec --engine foo run", run("pushgrasp-exec", "--engine", "foo", "run", "--start", "0.2,0.1,38", "--goal",
+                                       "0.1,0.2,24", "--local"), "--engine 'foo'")
+bad_input("exec --world moon run", run("pushgrasp-exec", "--world", "moon", "run", "--start", "0.2,0.1,38", "--goal",
+                                       "0.1,0.2,24", "--local"), "--world 'moon'")
+bad_input("exec bench --shard 3/2", run("pushgrasp-exec", "bench", "--shard", "3/2"), "--shard '3/2'")
+bad_input("exec bench --mode sideways", run("pushgrasp-exec", "bench", "--mode", "sideways"), "--mode 'sideways'")
+bad_input("learn push --class XYZ", run("pushgrasp-learn", "push", "--class", "XYZ"), "--class 'XYZ'")
+bad_input("learn push --shard 5/2", run("pushgrasp-learn", "push", "--class", "SSL", "--shard", "5/2"), "--shard '5/2'")
+bad_input("learn --engine foo push", run("pushgrasp-learn", "--engine", "foo", "push", "--class", "SSL"), "--engine 'foo'")
+bad_input("sim bench --object XYZ", run("pushgrasp-sim", "bench", "--object", "XYZ"), "--object 'XYZ'")
+
+# an invalid start or goal is bad input, named by its flag
+bad_input("plan solve --goal off the table", run("pushgrasp-plan", "solve", "--ubiquitous", "--kinematic-model",
+                                                 "--start", "0.2,0.1,38", "--goal", "0.1,0.9,24"),
+          "--goal '0.1,0.9,24'", "invalid goal")
+bad_input("plan policy --goal off the table", run("pushgrasp-plan", "policy", "--ubiquitous", "--kinematic-model",
+                                                  "--goal", "0.9,0.2,24"), "--goal '0.9,0.2,24'", "invalid goal")
+bad_input("exec run --start off the table", run("pushgrasp-exec", "run", "--start", "0.5,0.1,38", "--goal", "0.1,0.2,24",
+                                                "--local"), "--start '0.5,0.1,38'", "off the")
 bad_input("exec run --rule best", run("pushgrasp-exec", "run", "--start", "0.2,0.1,38", "--goal", "0.1,0.2,24",
                                       "--local", "--rule", "best"), "--rule 'best'")
 bad_input("exec run --goal 0.1,0.2", run("pushgrasp-exec", "run", "--start", "0.2,0.1,38", "--goal", "0.1,0.2", "--local"),

@@ -84,11 +84,13 @@ exec::ExecSettings loadSettings(const core::Config& cfg) {
   return s;
 }
 
-void checkOnTable(const core::TableConfig& table, const core::ObjectPose& p, const std::string& what) {
-  if (p.x < 0 || p.y < 0 || p.x > table.size_x_m || p.y > table.size_y_m)
-    throw std::invalid_argument(what + " (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
-                                ") m is off the " + std::to_string(table.size_x_m) + " x " +
-                                std::to_string(table.size_y_m) + " m table");
+/// Empty when `p` lies on the table, else "(0.500, 0.100) m is off the 0.300 x 0.300 m table".
+std::string offTable(const core::TableConfig& table, const core::ObjectPose& p) {
+  if (p.x >= 0 && p.y >= 0 && p.x <= table.size_x_m && p.y <= table.size_y_m) return "";
+  char where[160];
+  std::snprintf(where, sizeof where, "(%.3f, %.3f) m is off the %.3f x %.3f m table", p.x, p.y, table.size_x_m,
+                table.size_y_m);
+  return where;
 }
 
 std::unique_ptr<exec::KinematicArm> makeArm(const core::Config& cfg, bool enabled) {
@@ -241,8 +243,8 @@ int serve(const Common& c, const ServeArgs& a) {
     try {
       t = exec::taskFromMsg(m);
       if (m.engine.empty()) t.engine = physics::engineFromName(c.engine);
-      checkOnTable(cfg.table, t.start, "start");
-      checkOnTable(cfg.table, t.goal, "goal");
+      for (const auto& [what, pose] : {std::pair{"start ", t.start}, std::pair{"goal ", t.goal}})
+        if (const std::string off = offTable(cfg.table, pose); !off.empty()) throw std::invalid_argument(what + off);
     } catch (const std::invalid_argument& e) {
       refuse(m.task_id, std::string("refused: ") + e.what());  // the sender sees why
       throw;                                                    // and the bus counts it
@@ -346,7 +348,7 @@ struct RunArgs {
 };
 
 core::ObjectSpec objectFor(const core::Config& cfg, const std::string& cls, const std::string& dims) {
-  if (dims.empty()) return cfg.object(core::classFromName(cls));
+  if (dims.empty()) return cfg.object(app::fromFlag("--object", cls, core::classFromName));
   const std::vector<double> d = core::parseNumbers(dims, "--dims");
   if (d.size() != 3) throw std::invalid_argument("--dims takes three sides in metres, got '" + dims + "'");
   core::ObjectSpec s;
@@ -368,8 +370,10 @@ int run(const Common& c, const RunArgs& a) {
   t.object = objectFor(cfg, a.object, a.dims);
   t.start = app::fromFlag("--start", a.start, core::parsePose);
   t.goal = app::fromFlag("--goal", a.goal, core::parsePose);
-  checkOnTable(cfg.table, t.start, "start");
-  checkOnTable(cfg.table, t.goal, "goal");
+  if (const std::string off = offTable(cfg.table, t.start); !off.empty())
+    throw std::invalid_argument("--start '" + a.start + "': " + off);
+  if (const std::string off = offTable(cfg.table, t.goal); !off.empty())
+    throw std::invalid_argument("--goal '" + a.goal + "': " + off);
   t.mode = a.mode;
   app::fromFlag("--mode", t.mode, planning::parseMode);
   t.rule = a.rule;
@@ -464,7 +468,7 @@ int bench(const Common& c, const BenchArgs& a) {
   exec_app::BenchParams p;
   p.runs = a.runs;
   p.random_tasks = a.random;
-  p.modes = exec_app::parseModes(a.modes);
+  p.modes = app::fromFlag("--mode", a.modes, exec_app::parseModes);
   p.planners = exec_app::parsePlanners(a.planners);
   p.worlds = exec_app::parseBenchWorlds(c.world);
   p.rules = exec_app::parseRules(a.rules);
@@ -474,7 +478,7 @@ int bench(const Common& c, const BenchArgs& a) {
   const bool arm = std::find(p.worlds.begin(), p.worlds.end(), "arm") != p.worlds.end();
   if (arm && physics::engineFromName(c.engine) != physics::Engine::Bullet)
     throw std::invalid_argument("--engine " + c.engine + ": the arm world runs in Bullet only (give --world point for ODE)");
-  const core::Shard shard = core::parseShard(a.shard);
+  const core::Shard shard = app::fromFlag("--shard", a.shard, [](const std::string& t) { return core::parseShard(t); });
   if (shard.n > 1 && a.out.empty()) throw std::invalid_argument("--shard " + a.shard + ": give --out FILE for the shard's records");
   const std::vector<exec_app::BenchTask> tasks = exec_app::benchTasks(p);
   const core::Config cfg = core::loadConfig(c.config);
@@ -640,8 +644,8 @@ int main(int argc, char** argv) {
     ba.seed = g.seedOr(ba.seed);
     bla.seed = g.seedOr(bla.seed);
     ra.json = ba.json = bla.json = merge_json = g.json;
-    physics::engineFromName(c.engine);
-    if (!b->parsed()) exec::worldFromName(c.world);  // bench reads a list (exec_app::parseBenchWorlds)
+    app::fromFlag("--engine", c.engine, physics::engineFromName);
+    if (!b->parsed()) app::fromFlag("--world", c.world, exec::worldFromName);  // bench reads a list (exec_app::parseBenchWorlds)
     if (s->parsed()) return serve(c, sa);
     if (r->parsed()) return run(c, ra);
     if (bl->parsed()) {

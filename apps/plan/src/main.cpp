@@ -152,8 +152,8 @@ int main(int argc, char** argv) {
       else std::cout << app::planText(plan);
       if (plan.status == planning::PlanStatus::InvalidStart || plan.status == planning::PlanStatus::InvalidGoal) {
         std::cout.flush();
-        std::cerr << "error: --" << (plan.status == planning::PlanStatus::InvalidStart ? "start" : "goal") << " "
-                  << (plan.status == planning::PlanStatus::InvalidStart ? start : goal) << ": " << plan.reason << "\n";
+        std::cerr << "error: --" << (plan.status == planning::PlanStatus::InvalidStart ? "start" : "goal") << " '"
+                  << (plan.status == planning::PlanStatus::InvalidStart ? start : goal) << "': " << plan.reason << "\n";
         return 2;  // bad input, as every pushgrasp command
       }
       return plan.status == planning::PlanStatus::Solved ? 0 : 1;

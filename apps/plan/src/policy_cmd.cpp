@@ -118,10 +118,10 @@ int PolicyCommand::run() {
   if (tolerance != 0) pp.set("tolerance", std::to_string(tolerance));
   if (threads >= 0) pp.set("threads", std::to_string(threads));
   if (!unobserved.empty()) pp.set("unobserved", unobserved);
-  const planning::PlanMode m = planning::parseMode(mode);
-  const core::ObjectPose g = core::parsePose(goal);
+  const planning::PlanMode m = fromFlag("--mode", mode, planning::parseMode);
+  const core::ObjectPose g = fromFlag("--goal", goal, core::parsePose);
   std::optional<core::ObjectPose> s;
-  if (!start.empty()) s = core::parsePose(start);
+  if (!start.empty()) s = fromFlag("--start", start, core::parsePose);
   planning::PlanningService service = res.service();
   const planning::Planner& planner = service.planner(res.push->objectClass());
   if (s) {
@@ -130,8 +130,10 @@ int PolicyCommand::run() {
     if (bad != planning::StateCheck::Valid &&
         !(bad == planning::StateCheck::OffTable && s->x >= 0 && s->y >= 0 && s->x <= res.config.table.size_x_m &&
           s->y <= res.config.table.size_y_m))
-      throw std::invalid_argument("--start: " + planner.stateProblem(*s));
+      throw std::invalid_argument("--start '" + start + "': invalid start: " + planner.stateProblem(*s));
   }
+  if (const std::string bad = planner.stateProblem(g); !bad.empty())
+    throw std::invalid_argument("--goal '" + goal + "': invalid goal: " + bad);
   planning::Policy pol = planning::solvePolicy(planner, g, m, pp);  // about a second: no progress bar
   pol.map_name = res.map_name;
   pol.model_name = res.model_name;

@@ -103,7 +103,7 @@ Resources loadResources(const Sources& s) {
     r.dims = core::canonicalDims(s.dims[0], s.dims[1], s.dims[2]);
     cls = core::className(core::classify(r.dims, r.config.table.D_m));
   } else {
-    r.dims = r.config.object(core::classFromName(cls)).dims;
+    r.dims = r.config.object(fromFlag("--object", cls, core::classFromName)).dims;
   }
   // the map
   if (s.ubiquitous) {

@@ -49,7 +49,7 @@ Loaded load(const Common& c) {
   Loaded l{core::loadConfig(c.config.empty() ? core::defaultConfigPath() : std::filesystem::path(c.config)), {}, {}, {}};
   l.robot = kinematics::loadRobot(l.config.robot_file, l.config.table);
   l.settings = physics::loadArmWorldSettings(l.config);
-  l.object = core::classFromName(c.object);
+  l.object = app::fromFlag("--object", c.object, core::classFromName);
   l.config.object(l.object);  // throws when the config has no object of that class
   return l;
 }
@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     for (Common* c : {&sc, &bc}) {
       c->config = g.config;
       if (!g.engine.empty()) c->engine = g.engine;
+      app::fromFlag("--engine", c->engine, physics::engineFromName);
       c->seed = g.seedOr(1);
     }
     const bool json = g.json;
