@@ -1,8 +1,9 @@
 # Every command shown in README.md's ```sh blocks and in any --help (apps, subcommands, tools/
 # scripts, the Python client), read from the files and the programs at run time and run on the
 # demo's data (tools/demo --no-build into a private folder); benchmarks and the learning of every
-# class at the small sizes README.md shows for them. `documented_commands_test.py --list` prints
-# what it would run.
+# class at the small sizes README.md shows for them; as many at a time as there are cores, each
+# after the earlier ones that write what it reads. `documented_commands_test.py --list` prints
+# what it would run and what each waits for.
 add_test(NAME documented_commands
   COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/documented_commands_test.py)
 set_tests_properties(documented_commands PROPERTIES

@@ -21,7 +21,13 @@ Long commands (benchmarks, the builds of every class) run at the small sizes REA
 them: its ```sh block after the line "At small sizes" holds one command per app and subcommand,
 and a documented command of that app and subcommand runs with each option of that line set to
 its value there (added when absent, every other occurrence replaced).
---list prints the commands and what is done with each; REGEX runs only the matching ones.
+Commands run side by side, as many as the machine has cores: each starts once every earlier
+command it shares a file or folder with has ended, when one of them writes it (--out, --out-dir,
+`>`, shard files; the default map and models for the commands that write them without --out);
+a service started for its heartbeat gets a private LCM port; the client's commands and the
+watches run one after another against the demo's services.
+--list prints the commands, what is done with each and what it waits for; REGEX runs only the
+matching ones.
 """
 import os
 import re
@@ -29,10 +35,12 @@ import resource
 import select
 import shlex
 import shutil
+import fnmatch
 import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 ROOT = os.environ["PUSHGRASP_SOURCE_DIR"]
@@ -44,6 +52,7 @@ import pushgrasp  # noqa: E402
 
 PORT = 7300 + (os.getpid() * 11) % 400
 URL = f"udpm://239.255.76.67:{PORT}?ttl=0"
+WORKERS = max(1, os.cpu_count() or 1)
 CLIENT = "tools/python/pushgrasp_client.py"
 START = time.time()
 
@@ -221,7 +230,7 @@ class Tree:
         for name in ("tools", "config", ".venv", "lcmtypes", "README.md"):
             os.symlink(os.path.join(ROOT, name), os.path.join(self.dir, name))
         os.makedirs(os.path.join(self.dir, "build", "data"))
-        for name in ("bin", "python", "share"):
+        for name in ("bin", "python", "share", "java"):
             os.symlink(os.path.join(BUILD, name), os.path.join(self.dir, "build", name))
 
     def demo(self):
@@ -264,7 +273,7 @@ def kind(cmd):
         return "fixture"
     if words[0] == "tools/test":
         return "suite"
-    if words[0] == "tools/lcm-spy":
+    if words[0] == "tools/lcm-spy" and "--check" not in words:
         return "display"
     if words[0] == "tools/cluster/local-slurm":
         return "cluster"
@@ -353,8 +362,11 @@ def run(tree, services, where, cmd, n):
         cmd = shlex.join(words)
     if k == "serve":
         words = shlex.split(cmd)
+        # a port of its own: the heartbeat seen is this process's, not the demo services'
+        url = next((words[i + 1] for i, w in enumerate(words[:-1]) if w == "--lcm-url"),
+                   f"udpm://239.255.76.67:{PORT + 400 + n % 100}?ttl=0")
+        env = dict(env, PUSHGRASP_LCM_URL=url)
         p = subprocess.Popen(words, cwd=tree.dir, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        url = next((words[i + 1] for i, w in enumerate(words[:-1]) if w == "--lcm-url"), URL)
         ok = heartbeat_of(p, words[0], 60, url)
         if p.poll() is None:
             p.send_signal(signal.SIGTERM)
@@ -372,15 +384,141 @@ def run(tree, services, where, cmd, n):
         return True, "started beside the tasks that follow (result below)"
     if k == "task" or (words0(cmd) == CLIENT and "wait" in cmd.split()):
         services.start()
-    cpu0 = cpu_seconds()
-    r = subprocess.run(["bash", "-c", cmd], cwd=tree.dir, env=env, capture_output=True, text=True, timeout=900)
+    code, out, err, cpu = shell(cmd, tree.dir, env, 900)
     if k == "display":
-        lines = r.stderr.strip().splitlines()
-        ok = r.returncode == 2 and len(lines) == 1 and lines[0].startswith("error:")
-        return ok, f"no display: exit {r.returncode}, {lines[:1]}"
-    if r.returncode != 0:
-        return False, f"exit {r.returncode}\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
-    return True, f"{time.time() - t0:.1f} s wall, {cpu_seconds() - cpu0:.1f} s CPU"
+        lines = err.strip().splitlines()
+        ok = code == 2 and len(lines) == 1 and lines[0].startswith("error:") and "display" in lines[0]
+        return ok, f"no display: exit {code}, {lines[:1]}"
+    if code != 0:
+        return False, f"exit {code}\n{out[-3000:]}\n{err[-3000:]}"
+    return True, f"{time.time() - t0:.1f} s wall, {cpu:.1f} s CPU"
+
+
+DATA = "build/data"
+# what a command reads without naming it: the config's default map and models (and config/)
+DEFAULT_READS = (f"{DATA}/iCubLisboa01.pgmap", f"{DATA}/models")
+OUT_OPTIONS = ("--out", "--out-dir")
+
+
+def pathlike(word):
+    """A word naming a file or folder: a path, a file name with an extension, or a glob of one."""
+    return ("/" in word or re.search(r"\.[A-Za-z][\w*]*$", word)) and not word.startswith("-") and "://" not in word
+
+
+def norm(path):
+    path = path.rstrip("/") or "/"
+    return path[2:] if path.startswith("./") else path
+
+
+def files_of(cmd):
+    """(reads, writes): the files and folders a command touches, as far as its words say. A value of
+    --out/--out-dir or after `>` is written (with --shard K/N also its .shardKofN name); every
+    other path is read; a pushgrasp command also reads the default map and models, and writes
+    them when it builds or learns without --out. Lanes: one service started at a time (its
+    heartbeat), the demo's services used by one command at a time."""
+    try:
+        words = shlex.split(cmd)
+    except ValueError:
+        return set(), set()
+    k = kind(cmd)
+    reads, writes = set(), set()
+    if k == "serve":
+        writes.add("lane:serve")
+    if k in ("watch", "task") or words[0] == CLIENT:
+        writes.add("lane:services")
+    shard = next((words[i + 1] for i, w in enumerate(words[:-1]) if w == "--shard"), None)
+    i = 1
+    while i < len(words):
+        w = words[i]
+        if (w in OUT_OPTIONS or w == ">") and i + 1 < len(words):
+            out = norm(words[i + 1])
+            writes.add(out)
+            if shard and re.fullmatch(r"\d+/\d+", shard):
+                stem, ext = os.path.splitext(out)
+                k_, n_ = shard.split("/")
+                writes.add(f"{stem}.shard{k_}of{n_}{ext}")
+            i += 2
+            continue
+        if pathlike(w):
+            reads.add(norm(w))
+        i += 1
+    app = os.path.basename(words[0])
+    if app.startswith("pushgrasp-") or words[0] == CLIENT or words[0].startswith("tools/"):
+        reads.update(DEFAULT_READS)
+    if not any(w in OUT_OPTIONS for w in words):
+        if app == "pushgrasp-reach" and "build" in words:
+            writes.add(DEFAULT_READS[0])
+        if app == "pushgrasp-learn" and any(w in ("push", "grasp", "all") for w in words):
+            writes.add(DEFAULT_READS[1])
+    if k == "serve" and app == "pushgrasp-exec":
+        writes.add(f"{DATA}/experience.lcmlog")  # serve's default --experience
+    if k == "fixture":
+        writes.add(DATA)
+    return reads, writes
+
+
+def related(a, b):
+    """The same file, one inside the other, or one a glob matching the other."""
+    return (a == b or a.startswith(b + "/") or b.startswith(a + "/")
+            or fnmatch.fnmatchcase(a, b) or fnmatch.fnmatchcase(b, a))
+
+
+def conflict(x, y):
+    """Two commands that must not overlap: one writes what the other reads or writes."""
+    (rx, wx), (ry, wy) = x, y
+    return any(related(a, b) for a in wx for b in ry | wy) or any(related(a, b) for a in rx for b in wy)
+
+
+def waits_for(commands):
+    """For each command, the earlier ones it must wait for."""
+    toks = [files_of(cmd) for _, cmd in commands]
+    return [[j for j in range(i) if conflict(toks[i], toks[j])] for i in range(len(commands))]
+
+
+def schedule(commands, deps, run_one, report):
+    """Runs every command once the ones it waits for have ended, at most WORKERS at a time, the
+    earliest ready first; `report(i, result)` as each ends."""
+    n = len(commands)
+    state = ["waiting"] * n
+    cond = threading.Condition()
+    running = [0]
+
+    def work(i):
+        try:
+            result = run_one(i)
+        except Exception as e:  # a bug of this test, not of the command
+            result = (False, f"{type(e).__name__}: {e}")
+        with cond:
+            report(i, result)
+            state[i] = "done"
+            running[0] -= 1
+            cond.notify_all()
+
+    with cond:
+        while any(s != "done" for s in state):
+            for i in range(n):
+                if running[0] >= WORKERS:
+                    break
+                if state[i] == "waiting" and all(state[j] == "done" for j in deps[i]):
+                    state[i] = "running"
+                    running[0] += 1
+                    threading.Thread(target=work, args=(i,), daemon=True).start()
+            cond.wait()
+
+
+def shell(cmd, cwd, env, timeout):
+    """(exit code, stdout, stderr, CPU seconds of the command and its children)."""
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        p = subprocess.Popen(["bash", "-c", cmd], cwd=cwd, env=env, stdout=out, stderr=err, start_new_session=True)
+        timer = threading.Timer(timeout, lambda: os.killpg(p.pid, signal.SIGKILL))
+        timer.start()
+        _, status, usage = os.wait4(p.pid, 0)
+        timer.cancel()
+        p.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        err.seek(0)
+        return (p.returncode, out.read().decode(errors="replace"), err.read().decode(errors="replace"),
+                usage.ru_utime + usage.ru_stime)
 
 
 def cpu_seconds():
@@ -410,9 +548,11 @@ def main():
             commands.append((where, cmd))
     if pattern:
         commands = [c for c in commands if pattern.search(c[1])]
+    deps = waits_for(commands)
     if listing:
-        for where, cmd in commands:
-            print(f"{kind(cmd):<9} {where:<32} {cmd}")
+        for n, (where, cmd) in enumerate(commands):
+            after = ",".join(str(j) for j in deps[n][-3:])
+            print(f"{n:>3} {kind(cmd):<9} {where:<32} {cmd}" + (f"   [after {after}]" if after else ""))
         return 0
     if not commands:
         raise SystemExit("FAIL: no command found (the extraction is broken)")
@@ -421,18 +561,22 @@ def main():
         tree.demo()
     services = Services(tree)
     failed = 0
+
+    def report(n, result):
+        nonlocal failed
+        ok, note = result
+        failed += not ok
+        print(f"{'ok  ' if ok else 'FAIL'} [{commands[n][0]}] {commands[n][1]}: {note}", flush=True)
+
     try:
-        for n, (where, cmd) in enumerate(commands):
-            ok, note = run(tree, services, where, cmd, n)
-            failed += not ok
-            print(f"{'ok  ' if ok else 'FAIL'} [{where}] {cmd}: {note}", flush=True)
+        schedule(commands, deps, lambda n: run(tree, services, commands[n][0], commands[n][1], n), report)
         for cmd, ok, note in services.finish_watches():
             failed += not ok
             print(f"{'ok  ' if ok else 'FAIL'} [watch] {cmd}: {note}", flush=True)
     finally:
         services.stop()
     print(f"{len(commands) - failed} passed, {failed} failed; {time.time() - START:.0f} s wall, "
-          f"{cpu_seconds():.0f} s CPU of the commands waited for")
+          f"{cpu_seconds():.0f} s CPU of the fixture and the commands, {WORKERS} at a time")
     if failed == 0 and not os.environ.get("PUSHGRASP_COMMANDS_TREE"):
         shutil.rmtree(tree.dir, ignore_errors=True)
     return 1 if failed else 0
