@@ -88,11 +88,11 @@ TEST_CASE("plan solve: invalid goal or start exits 2 (bad input) with status inv
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["status"] == "invalid_goal");
   CHECK(j["reason"].get<std::string>().find("goal") != std::string::npos);
-  CHECK(r.err.rfind("error: --goal 0.5,0.1,0: ", 0) == 0);
+  CHECK(r.err.rfind("error: --goal '0.5,0.1,0': ", 0) == 0);
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   const auto s = run("solve" + kBuiltIn + "--start 0.1,-0.2,0 --goal 0.1,0.1,0");
   CHECK(s.code == 2);
-  CHECK(s.err.rfind("error: --start 0.1,-0.2,0: ", 0) == 0);
+  CHECK(s.err.rfind("error: --start '0.1,-0.2,0': ", 0) == 0);
 }
 
 TEST_CASE("plan solve: the default is mixed mode with our rule, --rule as the executor reads a task's rule",
