@@ -314,6 +314,28 @@ TEST_CASE("a plan request with absurd parameters is refused with a reason", "[li
   r = request();
   r.mode = "teleport";
   refused(r, "mode");
+  // refused actions: a count unlike its arrays or beyond 216, a kind other than push or grasp,
+  // a part the object does not have
+  r = request();
+  r.num_refused = 3;  // claims more refused actions than it carries
+  refused(r, "num_refused");
+  r = request();
+  r.num_refused = 217;
+  r.refused_kind.assign(217, 0);
+  r.refused_part.assign(217, 0);
+  refused(r, "num_refused");
+  r = request();
+  r.num_refused = 1;
+  r.refused_kind = {2};
+  r.refused_part = {0};
+  refused(r, "refused_kind");
+  r.refused_kind = {0};
+  r.refused_part = {-1};
+  refused(r, "refused_part");
+  r.refused_part = {30};  // the SSL box has 22 parts
+  refused(r, "part 30");
+  r.refused_part = {3};  // a part it has: planned without it
+  CHECK(service().answer(r).reason.find("refused") == std::string::npos);
   // a sane request still plans (and fast: the service's own limits apply)
   const pushgrasp::plan_t ok = service().answer(request());
   CHECK(ok.request_id == 7);

@@ -9,6 +9,7 @@
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -136,6 +137,7 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   if (r.has("search_retries")) s.search_retries = r.integer("search_retries", 0, 1000);
   if (r.has("plan_max_targets")) s.plan_max_targets = r.integer("plan_max_targets", 0, 1000000);
   if (r.has("max_actions")) s.max_actions = r.integer("max_actions", 1, 10000);
+  if (r.has("max_refusals")) s.max_refusals = r.integer("max_refusals", 0, planning::kMaxRefusedActions);
   if (r.has("plan_timeout_s")) s.plan_timeout_s = r.number("plan_timeout_s", 0.01, 3600);
   if (r.has("plan_retries")) s.plan_retries = r.integer("plan_retries", 1, 100);
   if (r.has("goal_threshold_m")) s.goal_threshold_m = r.number("goal_threshold_m", 1e-6, 1);
@@ -146,7 +148,7 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
 }
 
 pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,
-                                      int max_targets) {
+                                      int max_targets, const std::vector<planning::RefusedAction>& refused) {
   pushgrasp::plan_request_t r{};
   r.utime = messaging::nowUtime();
   // wraps (not UB) for a task id beyond 9.2e15: any 64-bit task id is valid on the wire
@@ -162,6 +164,11 @@ pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPo
   r.time_limit = 0;
   r.max_targets = max_targets;
   r.num_obstacles = 0;
+  for (const planning::RefusedAction& a : refused) {
+    r.refused_kind.push_back(static_cast<int8_t>(a.kind == planning::ActionKind::Push ? 0 : 1));
+    r.refused_part.push_back(static_cast<int16_t>(a.part));
+  }
+  r.num_refused = static_cast<int32_t>(r.refused_kind.size());
   return r;
 }
 
@@ -214,9 +221,10 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
 
   // plan (or replan) from what the robot sees now
   planning::Plan plan;
-  // the mode asked of the planner: the task's, or push after a grasp the arm could not make here
-  // (until the next action was executed)
-  std::string mode_now = task.mode;
+  // the actions the arm could not make from the current observation, named in every request
+  // until an action was executed (the planner leaves them out)
+  std::vector<planning::RefusedAction> refused_here;
+  int refusals_here = 0;  // refusals since the last executed action (a planner may offer one again)
   std::string replan_why = "the object drifted: replanning";
   const auto requestPlan = [&](const std::string& state) -> std::optional<std::string> {
     report(state,
@@ -225,8 +233,9 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
                                  : replan_why,
            0, seen.pose);
     std::string why;
-    pushgrasp::plan_request_t request = makeRequest(task, seen.pose, result.replans, settings.plan_max_targets);
-    request.mode = mode_now;
+    // one id and seed per request of the task: replans and refusals both ask anew
+    pushgrasp::plan_request_t request = makeRequest(task, seen.pose, result.replans + result.refused_actions,
+                                                    settings.plan_max_targets, refused_here);
     std::optional<planning::Plan> p = planner.plan(request, why);
     if (!p) return why.empty() ? std::string("no plan") : why;
     // whatever a plan says, every motion derived from it stays at the table (bounded work)
@@ -380,29 +389,30 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       }
     }
     if (!refused.empty()) {
-      // never run a motion the checks found infeasible: nothing moved; plan again from here
-      // without it (a refused grasp: pushes only until the next action was executed)
+      // never run a motion the checks found infeasible: nothing moved; plan again from here,
+      // telling the planner which actions the arm cannot make from this observation (not a
+      // replan: the object did not drift)
       ++result.refused_actions;
       const std::string why = "action " + std::to_string(result.actions + 1) + " refused: no feasible arm motion for " + refused;
-      if (planner.perState() || !task.replanning || result.replans >= settings.max_replans) return finish(false, why);
-      // in mixed mode the next plan is made of the other kind of action (until one was executed)
-      if (task.mode == "mixed") mode_now = a.kind == planning::ActionKind::Push ? "grasp" : "push";
-      replan_why = why + ": replanning" + (mode_now != task.mode ? " with " + mode_now + " actions only" : "");
-      ++result.replans;
+      if (planner.perState() || !task.replanning) return finish(false, why);
+      const planning::RefusedAction r{a.kind == planning::ActionKind::Push ? planning::ActionKind::Push
+                                                                           : planning::ActionKind::Grasp,
+                                      a.part};
+      if (std::find(refused_here.begin(), refused_here.end(), r) == refused_here.end()) refused_here.push_back(r);
+      if (++refusals_here > settings.max_refusals)
+        return finish(false, why + "; " + std::to_string(refusals_here) +
+                                 " actions refused from this observation (max_refusals " +
+                                 std::to_string(settings.max_refusals) + ")");
+      replan_why = why + ": planning again without it";
       std::optional<std::string> err = planWithRetries("replanning");
-      if (err && mode_now != task.mode && result.replans < settings.max_replans) {
-        // no plan of the other kind from here: the task's own mode again (a new seed)
-        mode_now = task.mode;
-        replan_why = why + ": replanning";
-        ++result.replans;
-        err = planWithRetries("replanning");
-      }
       replan_why = "the object drifted: replanning";
       if (err) return finish(false, why + "; " + *err);
       next = 0;
       continue;
     }
-    mode_now = task.mode;
+    // the arm moved: what it could not make before may be possible now
+    refused_here.clear();
+    refusals_here = 0;
     if (done.status != WorldStatus::Done) return worldFailed(done.reason);
     result.arm_contact = result.arm_contact || done.arm_contact;
     result.table_contact = result.table_contact || done.table_contact;

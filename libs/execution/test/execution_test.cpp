@@ -184,20 +184,37 @@ class RefusingMotions : public execution::MotionPlanner {
   int infeasible_;
 };
 
-/// ScriptedPlans that records the mode of every request.
-class ModeRecordingPlans : public ScriptedPlans {
+/// One push per plan, of the lowest part the request does not name as refused (all refused:
+/// no plan); records every request. `obey = false`: part 0 whatever the request says.
+class RefusalAwarePlans : public execution::PlanSource {
  public:
-  ModeRecordingPlans() : ScriptedPlans(0, 1) {}
+  explicit RefusalAwarePlans(bool obey = true) : obey_(obey) {}
   std::optional<planning::Plan> plan(const pushgrasp::plan_request_t& request, std::string& why) override {
-    modes.push_back(request.mode);
-    if (request.mode == no_plan_in) {
-      why = "no plan in " + no_plan_in + " mode";
+    requests.push_back(request);
+    const planning::PlanRequest r = messaging::fromMsg(request);
+    int part = 0;
+    while (obey_ && std::find(r.refused.begin(), r.refused.end(),
+                              planning::RefusedAction{planning::ActionKind::Push, part}) != r.refused.end())
+      ++part;
+    if (part >= 2) {
+      why = "every part refused";
       return std::nullopt;
     }
-    return ScriptedPlans::plan(request, why);
+    planning::Plan p;
+    p.request_id = request.request_id;
+    p.status = planning::PlanStatus::Approximate;
+    p.success_probability = 0.5;
+    planning::PlanAction a;
+    a.kind = planning::ActionKind::Push;
+    a.part = part;
+    a.expected = messaging::fromMsg(request.goal);
+    p.actions.push_back(a);
+    return p;
   }
-  std::vector<std::string> modes;
-  std::string no_plan_in;  // requests of this mode get no plan
+  std::vector<pushgrasp::plan_request_t> requests;
+
+ private:
+  bool obey_;
 };
 
 }  // namespace
@@ -228,41 +245,61 @@ TEST_CASE("an arm motion found infeasible is never executed: another roll of the
     CHECK(r.refused_actions == 1);
     CHECK(r.message == "action 1 refused: no feasible arm motion for push part 0: approach (no collision-free path)");
   }
-  SECTION("every roll infeasible, replanning in mixed mode: the next plan is asked with grasps only") {
-    RefusingMotions motions(1000);
-    ModeRecordingPlans plans;
+  SECTION("every roll infeasible, replanning: the next request names the refused push, in the task's mode, not as a replan") {
+    RefusingMotions motions(4);  // the first push's four rolls
+    RefusalAwarePlans plans;
     execution::TaskSpec t = f.task();
     t.replanning = true;
     execution::ExecSettings s = f.settings;
-    s.max_replans = 2;
+    s.max_replans = 0;  // a refusal needs no replan left
     std::vector<std::string> messages;
     execution::ExecEvents ev;
     ev.status = [&](const pushgrasp::exec_status_t& st) { messages.push_back(st.message); };
     const execution::TaskResult r = execution::runTask(t, s, w, plans, ev, nullptr, &motions);
-    CHECK(w.executed.empty());
-    CHECK(r.refused_actions == 3);  // the first plan and two replans
-    REQUIRE(plans.modes.size() == 3);
-    CHECK(plans.modes[0] == "mixed");
-    CHECK(plans.modes[1] == "grasp");
+    CHECK(r.refused_actions == 1);
+    CHECK(r.replans == 0);
+    REQUIRE(plans.requests.size() >= 2);
+    CHECK(plans.requests[0].num_refused == 0);
+    REQUIRE(plans.requests[1].num_refused == 1);
+    CHECK(plans.requests[1].refused_kind[0] == 0);
+    CHECK(plans.requests[1].refused_part[0] == 0);
+    CHECK(plans.requests[1].mode == "mixed");
+    CHECK(plans.requests[1].request_id != plans.requests[0].request_id);
+    CHECK(plans.requests[1].seed != plans.requests[0].seed);
+    REQUIRE_FALSE(w.executed.empty());
+    CHECK(w.executed[0].part == 1);  // the part the planner chose instead
     CHECK(std::find_if(messages.begin(), messages.end(), [](const std::string& m) {
-            return m.find("refused") != std::string::npos && m.find("grasp actions only") != std::string::npos;
+            return m.find("refused") != std::string::npos && m.find("planning again without it") != std::string::npos;
           }) != messages.end());
   }
-  SECTION("every roll infeasible, no plan of grasps from there: the task's own mode again") {
+  SECTION("every part refused: the planner finds nothing and the task fails with both reasons") {
     RefusingMotions motions(1000);
-    ModeRecordingPlans plans;
-    plans.no_plan_in = "grasp";
+    RefusalAwarePlans plans;
     execution::TaskSpec t = f.task();
     t.replanning = true;
     execution::ExecSettings s = f.settings;
-    s.max_replans = 2;
+    s.search_retries = 0;
     const execution::TaskResult r = execution::runTask(t, s, w, plans, {}, nullptr, &motions);
     CHECK(w.executed.empty());
-    REQUIRE(plans.modes.size() == 3);
-    CHECK(plans.modes[1] == "grasp");
-    CHECK(plans.modes[2] == "mixed");
     CHECK(r.refused_actions == 2);
-    CHECK(r.replans == 2);
+    CHECK(r.replans == 0);
+    REQUIRE(plans.requests.size() == 3);
+    CHECK(plans.requests[2].num_refused == 2);
+    CHECK(r.message == "action 1 refused: no feasible arm motion for push part 1: approach (no collision-free path); "
+                       "every part refused");
+  }
+  SECTION("a planner that offers a refused action again: the task ends after max_refusals") {
+    RefusingMotions motions(1000);
+    RefusalAwarePlans plans(false);
+    execution::TaskSpec t = f.task();
+    t.replanning = true;
+    execution::ExecSettings s = f.settings;
+    s.max_refusals = 3;
+    const execution::TaskResult r = execution::runTask(t, s, w, plans, {}, nullptr, &motions);
+    CHECK(w.executed.empty());
     CHECK_FALSE(r.reached);
+    CHECK(r.refused_actions == 4);
+    CHECK(plans.requests.size() == 4);
+    CHECK(r.message.find("max_refusals 3") != std::string::npos);
   }
 }

@@ -419,6 +419,17 @@ planning::PlanRequest fromMsg(const pushgrasp::plan_request_t& m) {
     ob.height_m = o.height;
     r.obstacles.push_back(ob);
   }
+  requireRange(t, "num_refused", m.num_refused, 0, planning::kMaxRefusedActions);
+  if (static_cast<std::size_t>(m.num_refused) != m.refused_kind.size() ||
+      static_cast<std::size_t>(m.num_refused) != m.refused_part.size())
+    bad(t, "num_refused", std::to_string(m.num_refused) + " is unlike refused_kind / refused_part");
+  for (int i = 0; i < m.num_refused; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    requireRange(t, "refused_kind", m.refused_kind[k], 0, 1);
+    requireRange(t, "refused_part", m.refused_part[k], 0, planning::kMaxObjectParts - 1);
+    r.refused.push_back({m.refused_kind[k] == 0 ? planning::ActionKind::Push : planning::ActionKind::Grasp,
+                         m.refused_part[k]});
+  }
   return r;
 }
 

@@ -378,12 +378,18 @@ std::optional<GraspChoice> Planner::graspAt(const core::ObjectPose& s, int part,
 
 std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s) const { return bestGrasp(s, params_.rule); }
 
-std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s, ActionRule rule) const {
+bool Planner::refusedAt(const Scratch& w, const core::ObjectPose& at, ActionKind kind, int part) const {
+  if (w.refused.empty() || at.x != w.start.x || at.y != w.start.y || at.ori != w.start.ori) return false;
+  return std::find(w.refused.begin(), w.refused.end(), RefusedAction{kind, part}) != w.refused.end();
+}
+
+std::optional<GraspChoice> Planner::bestGrasp(const core::ObjectPose& s, ActionRule rule, const Scratch* w) const {
   std::optional<GraspChoice> best;
   if (s.ori < 0 || s.ori >= 72) return best;
   double best_p = 0;  // algorithm 6: bestGraspSuccess starts at 0
   for (int p = 0; p < parts_; ++p)
     for (int r = 0; r < 4; ++r) {
+      if (w && refusedAt(*w, s, ActionKind::Grasp, p)) break;
       const auto c = graspAt(s, p, r);
       // beyond the paper: its rule takes a grasp that never lifted the object in the trials
       // (the prior's mass) when nothing better is graspable; the other rules never do
@@ -448,7 +454,20 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
 
 Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
                     std::uint64_t seed, const PlannerParams& search, const Termination& stop) const {
+  return solve(start, goal, mode, seed, search, {}, stop);
+}
+
+Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
+                    std::uint64_t seed, const PlannerParams& search, const std::vector<RefusedAction>& refused,
+                    const Termination& stop) const {
   const auto t0 = Termination::Clock::now();
+  if (refused.size() > static_cast<std::size_t>(kMaxRefusedActions))
+    throw std::invalid_argument("planner: " + std::to_string(refused.size()) + " refused actions: at most " +
+                                std::to_string(kMaxRefusedActions));
+  for (const RefusedAction& r : refused)
+    if ((r.kind != ActionKind::Push && r.kind != ActionKind::Grasp) || r.part < 0 || r.part >= parts_)
+      throw std::invalid_argument("planner: a refused action must be a push or grasp on a part 0.." +
+                                  std::to_string(parts_ - 1) + " (part " + std::to_string(r.part) + ")");
   if (&search != &params_) {
     search.validate();
     const std::string differs = modelParameterDifference(params_, search);
@@ -459,6 +478,8 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   const Termination until = stop || Termination::after(search.time_limit_s);
   std::mt19937_64 rng(seed);
   Scratch w(gx_ * gy_, parts_);
+  w.start = start;
+  w.refused = refused;
   const Search s{search, until, rng, seed, actionSelector(search.rule), w};
   Plan plan;
   plan.start = start;

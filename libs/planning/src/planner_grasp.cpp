@@ -31,7 +31,7 @@ Plan Planner::solveGrasp(const Search& s, const core::ObjectPose& start, const c
   plan.goal = goal;
   plan.tree.push_back({start, -1});
   plan.path_nodes.push_back(0);
-  const auto g = bestGrasp(start, s.p.rule);
+  const auto g = bestGrasp(start, s.p.rule, &s.w);
   if (!g) {
     plan.status = PlanStatus::Failed;
     plan.reason = "no graspable, grippable grasp at the start";

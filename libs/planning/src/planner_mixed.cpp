@@ -43,18 +43,18 @@ Plan Planner::solveMixed(const Search& s, const core::ObjectPose& start, const c
   Plan pre;
   bool have_pre = false;
   core::ObjectPose hold = start;
-  std::optional<GraspChoice> grasp = bestGrasp(start, s.p.rule);
+  std::optional<GraspChoice> grasp = bestGrasp(start, s.p.rule, &s.w);
   double pre_cost = 0;
   if (!grasp) {
     double best = kInf;
     for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
       const int ori = uniform01(rng) < 0.5 ? start.ori : uniformInt(rng, 72);
       const core::ObjectPose c = around(start, ori);
-      if (!stateValid(c) || !bestGrasp(c, s.p.rule)) continue;
+      if (!stateValid(c) || !bestGrasp(c, s.p.rule, &s.w)) continue;
       Plan p = solvePush(s, start, c, s.p.mixed_targets);
       targets += p.targets;
       if (p.status != PlanStatus::Solved) continue;
-      const auto g = bestGrasp(p.final_pose, s.p.rule);
+      const auto g = bestGrasp(p.final_pose, s.p.rule, &s.w);
       if (!g) continue;
       const double cost = p.cost + (1.0 - g->probability);
       if (cost < best) best = cost, pre = std::move(p), grasp = g, have_pre = true;
@@ -182,7 +182,7 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
       for (int part = 0; part < parts_ && best_node != static_cast<int>(k); ++part)
         for (int roll = 0; roll < 4; ++roll) {
           const auto g = graspAt(n.pose, part, roll);
-          if (g && g->observed && placeable(goal, part, roll)) {
+          if (g && g->observed && !refusedAt(s.w, n.pose, ActionKind::Grasp, part) && placeable(goal, part, roll)) {
             best_node = static_cast<int>(k), best_node_p = pk;
             break;
           }
@@ -208,7 +208,7 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
     const double r = s.p.mixed_radius_m * std::sqrt(uniform01(rng));
     const double a = 2 * kPi * uniform01(rng);
     const core::ObjectPose c{start.x + r * std::cos(a), start.y + r * std::sin(a), ori};
-    if (!stateValid(c) || !bestGrasp(c, s.p.rule)) continue;
+    if (!stateValid(c) || !bestGrasp(c, s.p.rule, &s.w)) continue;
     Plan p = solvePush(s, start, c, s.p.mixed_targets);
     targets += p.targets;
     if (p.status != PlanStatus::Solved || !(p.success_probability > 0)) continue;
@@ -228,12 +228,14 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
     for (int part = 0; part < parts_; ++part)
       for (int roll = 0; roll < 4; ++roll) {
         const auto g = graspAt(h.pose, part, roll);
-        if (!g || !g->observed || !(h.p * g->probability > best_p) || !placeable(goal, part, roll)) continue;
+        if (!g || !g->observed || refusedAt(s.w, h.pose, ActionKind::Grasp, part) || !(h.p * g->probability > best_p) ||
+            !placeable(goal, part, roll))
+          continue;
         best_p = h.p * g->probability, best_hold = &h, best_grasp = *g, best_place = goal, best_post.reset();
       }
   }
   for (const Hold& h : holds) {
-    const auto g = bestGrasp(h.pose, s.p.rule);
+    const auto g = bestGrasp(h.pose, s.p.rule, &s.w);
     if (!g || !(h.p * g->probability > best_p)) continue;  // cannot beat the best so far
     const int family = core::canonicalOf(h.pose.ori);
     for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {

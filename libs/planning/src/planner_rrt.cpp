@@ -209,7 +209,7 @@ void Planner::selectGraspPlace(const Search& s, const core::ObjectPose& cur, con
   for (int part = 0; part < parts_; ++part)
     for (int roll = 0; roll < 4; ++roll) {
       const auto g = graspAt(cur, part, roll);
-      if (!g || !g->observed) continue;
+      if (!g || !g->observed || refusedAt(s.w, cur, ActionKind::Grasp, part)) continue;
       const double score = s.p.rule == ActionRule::Progress ? g->probability * (best - d) : g->probability;
       if (score <= step.score + 1e-12 || !placeable(q, part, roll)) continue;
       step.score = score, step.d = d, step.part = part, step.state = q, step.p = g->probability, step.grasp = g;
@@ -230,7 +230,7 @@ bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose
   while (new_dist > s.p.eps_m && n_iter < s.p.max_iter && n_fail < s.p.max_fail && !s.stop.stop()) {
     const auto& cand = candidates_[cur.ori];
     if (cand.empty()) break;  // nothing pushable in this orientation
-    for (int p : cand) s.w.allowed[p] = pushRoll(cur, p);
+    for (int p : cand) s.w.allowed[p] = refusedAt(s.w, cur, ActionKind::Push, p) ? -1 : pushRoll(cur, p);
     Step step;
     switch (s.select) {
       case ActionSelector::Sampled: selectSampled(s, cur, target, best, step); break;

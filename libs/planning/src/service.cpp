@@ -88,7 +88,7 @@ Plan PlanningService::plan(const PlanRequest& request, const Termination& stop) 
     own = std::make_unique<Planner>(std::move(problem), config_.params);
   }
   Planner& planner = own ? *own : cached;
-  Plan plan = planner.solve(request.start, request.goal, request.mode, request.seed, search, stop);
+  Plan plan = planner.solve(request.start, request.goal, request.mode, request.seed, search, request.refused, stop);
   plan.request_id = request.request_id;
   return plan;
 }

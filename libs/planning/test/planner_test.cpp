@@ -858,3 +858,62 @@ TEST_CASE("one parameter table: planner.yaml, --set and requests refuse the same
   CHECK_THROWS_WITH(planning::paramsForRequest(defaults, "", 0, 100000001), Catch::Contains("max_targets"));
   CHECK(planning::paramsForRequest(defaults, "", 0, 100000000).max_targets == 100000000);
 }
+
+TEST_CASE("an action the robot refused at the start never begins the plan", "[planning][refused]") {
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  learning::GraspModel gm(ssl(), 0.03, 1.0, 1.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      for (int r = 0; r < 4; ++r) gm.add(12 * c, p, r, true, 18);  // 0.95
+  const ObjectPose start{0.05, 0.05, 0};
+  for (auto rule : {planning::ActionRule::Paper, planning::ActionRule::Progress}) {
+    planning::PlannerParams params;
+    params.rule = rule;
+    params.goal_bias = 1.0;
+    params.goal_threshold_m = 0.01;
+    Planner planner(problem(pm, map, &gm), params);
+    // push: the goal one push away; refusing the push the plan takes gives another first push
+    const ObjectPose near = core::applyLocalOutcome(start, 5, 0, 0.03);
+    const auto first = planner.solve(start, near, PlanMode::Push, 5);
+    REQUIRE(first.status == PlanStatus::Solved);
+    REQUIRE(first.actions.size() == 1);
+    std::vector<planning::RefusedAction> refused{{ActionKind::Push, first.actions[0].part}};
+    const auto other = planner.solve(start, near, PlanMode::Push, 5, params, refused);
+    REQUIRE_FALSE(other.actions.empty());
+    CHECK(other.actions[0].part != first.actions[0].part);
+    checkPlan(other, pm, map);
+    // every push of the start refused: nothing to push there
+    refused.clear();
+    for (int p = 0; p < pm.parts(); ++p) refused.push_back({ActionKind::Push, p});
+    const auto none = planner.solve(start, near, PlanMode::Push, 5, params, refused);
+    CHECK(none.actions.empty());
+    CHECK(none.status == PlanStatus::Failed);
+    // grasp: the best grasp refused, the plan grasps another part
+    const ObjectPose goal{0.25, 0.05, 3};
+    const auto grasp = planner.solve(start, goal, PlanMode::Grasp, 1);
+    REQUIRE(grasp.actions.size() == 2);
+    const auto regrasp = planner.solve(start, goal, PlanMode::Grasp, 1, params, {{ActionKind::Grasp, grasp.actions[0].part}});
+    REQUIRE(regrasp.actions.size() == 2);
+    CHECK(regrasp.actions[0].kind == ActionKind::Grasp);
+    CHECK(regrasp.actions[0].part != grasp.actions[0].part);
+    checkPlan(regrasp, pm, map);
+    // mixed, far goal: the grasp path wins; every grasp at the start refused, the plan begins
+    // with a push (a grasp may follow elsewhere)
+    const ObjectPose far{0.25, 0.25, 0};
+    const auto mixed = planner.solve(start, far, PlanMode::Mixed, 1);
+    REQUIRE_FALSE(mixed.actions.empty());
+    CHECK(mixed.actions[0].kind == ActionKind::Grasp);
+    refused.clear();
+    for (int p = 0; p < pm.parts(); ++p) refused.push_back({ActionKind::Grasp, p});
+    const auto pushed = planner.solve(start, far, PlanMode::Mixed, 1, params, refused);
+    REQUIRE_FALSE(pushed.actions.empty());
+    CHECK(pushed.actions[0].kind == ActionKind::Push);
+    checkPlan(pushed, pm, map);
+    // a refused action that is no action of this object is bad input
+    CHECK_THROWS_AS(planner.solve(start, far, PlanMode::Mixed, 1, params, {{ActionKind::Push, pm.parts()}}),
+                    std::invalid_argument);
+    CHECK_THROWS_AS(planner.solve(start, far, PlanMode::Mixed, 1, params, {{ActionKind::Place, 0}}),
+                    std::invalid_argument);
+  }
+}

@@ -28,6 +28,9 @@ struct ExecSettings {
   int plan_max_targets = 0;  // the RRT's target budget asked of the planner (0: the planner's own)
   int search_retries = 3;  // searches with new seeds after one that found nothing (each counts as a replan)
   int max_actions = 80;
+  // actions refused in a row from one observation (their arm motions infeasible; each named to
+  // the planner, which then leaves it out) before the task fails; a refusal is not a replan
+  int max_refusals = 10;
   double plan_timeout_s = 10;       // wait this long for each plan request ...
   int plan_retries = 3;             // ... and send it this many times in all
   double goal_threshold_m = 0.03;   // pose distance that counts as reached
@@ -80,7 +83,8 @@ struct TaskResult {
   double sim_time_s = 0;          // simulated time of all actions
   double wall_time_s = 0;         // wall-clock time the world took for them
   // actions not executed because the arm's motions for them (every roll of the part) were found
-  // infeasible: IK missed a pose or no collision-free approach was found (the task replanned)
+  // infeasible: IK missed a pose or no collision-free approach was found (the task planned
+  // again from the same observation without them; not counted in `replans`)
   int refused_actions = 0;
 };
 
@@ -119,10 +123,11 @@ class ArmSolver {
 void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int part, Eigen::Vector3d& contact_W,
                   Eigen::Vector3d& dir_W);
 
-/// The request the executor sends for a task and a replan count (ids and seeds are derived
-/// from the task so that a replayed log gives the same requests).
+/// The request the executor sends for a task and its request count (replans and refusals so
+/// far: ids and seeds are derived from the task so that a replayed log gives the same
+/// requests), with the actions the robot found it cannot make at `from`.
 pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPose& from, int replans,
-                                      int max_targets = 0);
+                                      int max_targets = 0, const std::vector<planning::RefusedAction>& refused = {});
 
 class MotionPlanner;
 

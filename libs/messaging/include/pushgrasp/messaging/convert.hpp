@@ -64,8 +64,10 @@ pushgrasp::policy_t toMsg(const planning::Policy& policy);
 /// Throws for inconsistent sizes, values that are not probabilities, unknown action codes or
 /// mode, and places out of range (planning::Policy::validate).
 planning::Policy fromMsg(const pushgrasp::policy_t& m);
-/// A plan request in domain types. Throws for a bad object, pose or mode, or num_obstacles
-/// outside 0..1000 or unlike the array; the rule, time limit, budget and obstacle fields are
+/// A plan request in domain types. Throws for a bad object, pose or mode, num_obstacles
+/// outside 0..1000 or unlike the array, num_refused outside 0..216 or unlike its arrays, a
+/// refused kind other than 0 (push) or 1 (grasp) or a refused part outside 0..53 (the object's
+/// own part count is checked by the planner); the rule, time limit, budget and obstacle fields are
 /// checked by PlanningService::plan, which every planner answers through.
 planning::PlanRequest fromMsg(const pushgrasp::plan_request_t& m);
 

@@ -33,6 +33,19 @@ PlanMode parseMode(const std::string& name);
 
 enum class ActionKind { Push = 0, Grasp = 1, Place = 2 };
 
+/// An action the robot cannot make with the object at a pose (the executor found its arm
+/// motions infeasible there, every roll tried): a push, or a grasp with its carry and place, on
+/// `part`. A plan from that pose does not begin with it.
+struct RefusedAction {
+  ActionKind kind = ActionKind::Push;  // Push or Grasp
+  int part = 0;                        // table I order
+  bool operator==(const RefusedAction&) const = default;
+};
+/// The most parts an object has: six facets of at most 3 x 3 parts (table I's largest is 54).
+inline constexpr int kMaxObjectParts = 54;
+/// At most this many refused actions in one request (2 kinds x 54 parts, each at most twice).
+inline constexpr int kMaxRefusedActions = 4 * kMaxObjectParts;
+
 /// One action of a plan.
 struct PlanAction {
   ActionKind kind = ActionKind::Push;

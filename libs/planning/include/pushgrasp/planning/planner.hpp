@@ -101,6 +101,13 @@ class Planner {
   /// approach): those need a planner of their own.
   Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
              std::uint64_t seed, const PlannerParams& search, const Termination& stop = {}) const;
+  /// The same, leaving out actions the robot cannot make at `start` (`refused`: no plan begins
+  /// with one of them; the push RRT's root, every grasp at the start and the mixed planners'
+  /// holds at the start skip them). Throws std::invalid_argument for a refused action that is
+  /// not a push or grasp, or whose part is not one of the object's.
+  Plan solve(const core::ObjectPose& start, const core::ObjectPose& goal, PlanMode mode,
+             std::uint64_t seed, const PlannerParams& search, const std::vector<RefusedAction>& refused,
+             const Termination& stop = {}) const;
 
   /// Pose distance of ARCHITECTURE.md with the configured orientation weight.
   double distance(const core::ObjectPose& a, const core::ObjectPose& b) const;
@@ -179,6 +186,8 @@ class Planner {
     std::vector<int> bucket_count;  // nodes per orientation
     std::vector<std::vector<int>> ori_nodes;  // the nodes of each orientation
     std::vector<int> allowed;  // per part: roll or -1 (current local planner state)
+    core::ObjectPose start;                // the request's start, where `refused` applies
+    std::vector<RefusedAction> refused;    // actions the robot cannot make at `start`
   };
   // one search: its parameters, its termination (the request's, handed down), its RNG, its
   // action selector, its data
@@ -206,6 +215,8 @@ class Planner {
   };
 
   const Geom& geom(int ori, int part) const { return geom_[ori * parts_ + part]; }
+  // the robot cannot make this action with the object at `at` (the request's start only)
+  bool refusedAt(const Scratch& w, const core::ObjectPose& at, ActionKind kind, int part) const;
   bool computeGrippable(int ori, int part, int roll) const;
   // core::applyLocalOutcome(cur, cell, ori, L_) from the precomputed displacements
   core::ObjectPose outcomeState(const core::ObjectPose& cur, int cell, int ori) const;
@@ -242,8 +253,9 @@ class Planner {
   Plan solveMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const;
   Plan solveMixedByProbability(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal) const;
   std::string stopText(const Search& s, StopReason why, int targets) const;
-  // algorithm 6 under a rule (the paper's takes grasps the trials never saw succeed)
-  std::optional<GraspChoice> bestGrasp(const core::ObjectPose& s, ActionRule rule) const;
+  // algorithm 6 under a rule (the paper's takes grasps the trials never saw succeed), without
+  // the grasps the search's request refused at its start (`w`)
+  std::optional<GraspChoice> bestGrasp(const core::ObjectPose& s, ActionRule rule, const Scratch* w = nullptr) const;
   // the push-only plan as the mixed planner's answer / a grasp path assembled from its stages
   Plan pushOnly(Plan push, double push_cost, double grasp_cost, int targets) const;
   Plan assembleMixed(const Search& s, const core::ObjectPose& start, const core::ObjectPose& goal,

@@ -33,6 +33,7 @@ struct PlanRequest {
   double time_limit_s = 0;        // 0: the configured time_limit_s
   long long max_targets = 0;      // 0: the configured max_targets
   std::vector<Obstacle> obstacles;  // on the table besides the configured ones
+  std::vector<RefusedAction> refused;  // actions the robot cannot make at `start`
 };
 
 /// config/planner.yaml: the parameters and the obstacles standing on the table.
