@@ -66,6 +66,16 @@ Eigen::Isometry3d translated(const Eigen::Isometry3d& X, const Eigen::Vector3d& 
   return Y;
 }
 
+/// A motion that only leaves the object (a push's retreat, a grasp's release): where IK misses
+/// one of its waypoints it ends at the last one solved (when at least one was).
+void keepSolvedPrefix(JointPath& p) {
+  if (p.feasible || p.first_missed <= 1) return;
+  p.q.resize(static_cast<std::size_t>(p.first_missed));
+  p.time_s.resize(static_cast<std::size_t>(p.first_missed));
+  p.feasible = true;
+  p.why.clear();
+}
+
 }  // namespace
 
 std::string transitMethodName(TransitMethod m) {
@@ -171,6 +181,24 @@ bool ArmMotionPlanner::segmentFree(const Eigen::VectorXd& a, const Eigen::Vector
   const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.check_step_rad)));
   for (int k = 0; k <= n; ++k)
     if (!collisionFree(a + (b - a) * (static_cast<double>(k) / n), object)) return false;
+  return true;
+}
+
+bool ArmMotionPlanner::carryFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::Isometry3d& X_GO,
+                                 const Eigen::Vector3d& half_extents) {
+  const double span = (b - a).cwiseAbs().maxCoeff();
+  const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.check_step_rad)));
+  for (int k = 0; k <= n; ++k) {
+    const Eigen::VectorXd q = a + (b - a) * (static_cast<double>(k) / n);
+    if (!collisionFree(q, nullptr)) return false;  // the arm: the table and itself
+    // the held box: its lowest corner at least the object margin above the table top
+    const Eigen::Isometry3d X_WO = toolPose(q) * X_GO;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner((c & 1 ? 1 : -1) * half_extents.x(), (c & 2 ? 1 : -1) * half_extents.y(),
+                                   (c & 4 ? 1 : -1) * half_extents.z());
+      if ((X_WO * corner).z() < settings_.object_margin_m) return false;
+    }
+  }
   return true;
 }
 
@@ -399,14 +427,7 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   const Eigen::Isometry3d X_back =
       translated(X_end, -settings_.retreat_m * cmd.direction_W + Eigen::Vector3d(0, 0, settings_.retreat_m));
   out.push_back(cartesian(JointPath::Kind::Retreat, out.back().q.back(), {X_back}, settings_.push_closed));
-  // the retreat only leaves the object: where IK misses its pose it ends at the last waypoint solved
-  JointPath& back = out.back();
-  if (!back.feasible && back.first_missed > 1) {
-    back.q.resize(static_cast<std::size_t>(back.first_missed));
-    back.time_s.resize(static_cast<std::size_t>(back.first_missed));
-    back.feasible = true;
-    back.why.clear();
-  }
+  keepSolvedPrefix(out.back());
   return out;
 }
 
@@ -446,11 +467,23 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   out.push_back(cartesian(JointPath::Kind::Lift, out.back().q.back(), {translated(X_grasp, up)}, true));
   const Eigen::Isometry3d X_WO_place = core::objectInWorld(cmd.place, object.dims);
   const Eigen::Isometry3d X_place = X_WO_place * obstacle.X_WO.inverse() * X_grasp;
-  out.push_back(cartesian(JointPath::Kind::Carry, out.back().q.back(), {translated(X_place, up)}, true));
+  const Eigen::VectorXd q_lifted = out.back().q.back();
+  out.push_back(cartesian(JointPath::Kind::Carry, q_lifted, {translated(X_place, up)}, true));
+  if (!out.back().feasible && out[out.size() - 2].feasible) {
+    // the straight tool line leaves the arm's reach or flips a joint: a joint-space carry to the
+    // lifted place pose instead, the arm free of the table and itself, the held box above the table
+    // the box as held: closing the finger moved it against the thumb (grasp_clearance_m along X_G)
+    Eigen::VectorXd q_over;
+    const Eigen::Isometry3d X_GO =
+        toolPose(out[out.size() - 3].q.back()).inverse() * translated(obstacle.X_WO, settings_.grasp_clearance_m * x_W);
+    if (solve(translated(X_place, up), q_lifted, nullptr, q_over) && carryFree(q_lifted, q_over, X_GO, obstacle.half_extents))
+      out.back() = jointLine(JointPath::Kind::Carry, {q_lifted, q_over}, true);
+  }
   out.push_back(cartesian(JointPath::Kind::Place, out.back().q.back(), {X_place}, true));
-  // open, back off the facet and up
+  // open, back off the facet and up (it only leaves the object, as a push's retreat)
   out.push_back(cartesian(JointPath::Kind::Release, out.back().q.back(),
                           {translated(X_place, settings_.retreat_m * X_place.linear().col(1) + up)}, false));
+  keepSolvedPrefix(out.back());
   return out;
 }
 

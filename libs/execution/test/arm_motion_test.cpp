@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <set>
 
 using namespace pushgrasp;
@@ -147,4 +148,65 @@ TEST_CASE("a push's motions: approach, contact along the push, retreat", "[execu
   CHECK((m[1].q.front() - m[0].q.back()).norm() < 1e-12);
   CHECK((m[2].q.front() - m[1].q.back()).norm() < 1e-12);
   CHECK(planner.toolPose(m[2].q.back()).translation().z() > end.z() + 0.02);
+}
+
+TEST_CASE("a held box is carried only where the arm is free and the box stays above the table", "[execution][arm][carry]") {
+  ArmFixture f;
+  execution::ArmMotionPlanner planner(f.robot, {}, 11);
+  const Eigen::VectorXd q = planner.home();
+  REQUIRE(planner.collisionFree(q, nullptr));
+  const double z_tool = planner.toolPose(q).translation().z();
+  REQUIRE(z_tool > 0.02);
+  const Eigen::Vector3d half(0.005, 0.005, 0.005);
+  // a box at the tool origin is above the table; the same box hung below the table top is not
+  CHECK(planner.carryFree(q, q, Eigen::Isometry3d::Identity(), half));
+  Eigen::Isometry3d below = Eigen::Isometry3d::Identity();
+  below.translation() = planner.toolPose(q).linear().transpose() * Eigen::Vector3d(0, 0, -z_tool);
+  CHECK_FALSE(planner.carryFree(q, q, below, half));
+
+  // grasps of the lying box placed around the table: a carry is the straight tool line or, where
+  // that leaves the arm's reach, a joint line to the lifted place pose with the held box above the
+  // table (checked again four times finer)
+  execution::MotionSettings fine;
+  fine.check_step_rad = 0.005;
+  execution::ArmMotionPlanner checker(f.robot, fine, 11);
+  const std::vector<core::Part> parts = core::objectParts(f.object.dims);
+  const execution::ObjectObstacle ob = f.obstacle();
+  int carries = 0, joint_carries = 0;
+  const int family = core::canonicalOf(f.pose.ori);
+  for (std::size_t p = 0; p < parts.size() && joint_carries < 2; ++p) {
+    if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;
+    const int g = core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)[0];
+    for (int k = 0; k < 12 * 4 && joint_carries < 2; ++k) {
+      // the four corners of the table, the yaw turned by 0, 30, 60 ... 330 degrees
+      const Eigen::Vector2d xy((k & 1) ? 0.25 : 0.05, (k & 2) ? 0.25 : 0.05);
+      execution::GraspCommand cmd;
+      cmd.part = static_cast<int>(p);
+      cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
+      cmd.contact_W = cmd.X_WG.translation();
+      cmd.place = {xy.x(), xy.y(), family + (core::yawStep(f.pose.ori) + k / 4) % 12};
+      const std::vector<execution::JointPath> m = planner.graspAndPlace(q, f.seen(), f.object, cmd);
+      const auto carry = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
+        return j.kind == execution::JointPath::Kind::Carry;
+      });
+      REQUIRE(carry != m.end());
+      if (!carry->feasible || !(carry - 1)->feasible || !(carry - 2)->feasible) continue;
+      ++carries;
+      CHECK((carry->q.front() - (carry - 1)->q.back()).norm() < 1e-12);
+      const Eigen::Isometry3d X_place =
+          core::objectInWorld(cmd.place, f.object.dims) * ob.X_WO.inverse() * cmd.X_WG;
+      CHECK((planner.toolPose(carry->q.back()).translation() - X_place.translation() -
+             Eigen::Vector3d(0, 0, planner.settings().lift_m)).norm() < 2e-3);
+      if (carry->q.size() != 2) continue;  // the straight tool line, every 5 mm
+      ++joint_carries;
+      const Eigen::Vector3d x_W = cmd.X_WG.linear().col(0);
+      Eigen::Isometry3d held = ob.X_WO;
+      held.translation() += planner.settings().grasp_clearance_m * x_W;
+      const Eigen::Isometry3d X_GO = planner.toolPose((carry - 2)->q.back()).inverse() * held;
+      CHECK(checker.carryFree(carry->q.front(), carry->q.back(), X_GO, ob.half_extents));
+    }
+  }
+  WARN(carries << " carries, " << joint_carries << " of them joint lines");
+  CHECK(carries > 0);
+  CHECK(joint_carries > 0);
 }

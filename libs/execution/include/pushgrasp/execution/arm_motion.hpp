@@ -12,7 +12,9 @@
 //  - grasp: approach to `standoff_m` behind the part along the tool's tip (the open pads straddle
 //    the object as the hand moves in tip first), in to the part, close,
 //    the map's lift straight up, carry at that height to the place pose (the tool keeps its pose
-//    on the object), down, open, back off and up.
+//    on the object; where that straight line leaves the arm's reach, a joint-space line to the
+//    lifted place pose with the held box above the table), down, open, back off and up (a
+//    release, like a push's retreat, ends at its last solved waypoint where IK misses one).
 // Cartesian segments are solved every `step_m` by IK seeded with the previous point (a point
 // whose IK fails, or a joint jump above the path limit, marks the segment infeasible).
 //
@@ -81,6 +83,11 @@ class ArmMotionPlanner : public MotionPlanner {
   bool collisionFree(const Eigen::VectorXd& q, const ObjectObstacle* object);
   /// Whether the straight joint-space line is collision-free, checked every check_step_rad.
   bool segmentFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object);
+  /// Whether the joint line a -> b carries a held box (half extents, at X_GO in the tool frame)
+  /// with the arm free of the table and itself and the box's lowest corner at least
+  /// object_margin_m above the table, checked every check_step_rad.
+  bool carryFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::Isometry3d& X_GO,
+                 const Eigen::Vector3d& half_extents);
   /// IK of tool pose X_WG seeded by `seed` (then the robot's home seeds and random restarts);
   /// when `object` is given the posture must also be collision-free. False when none was found.
   bool solve(const Eigen::Isometry3d& X_WG, const Eigen::VectorXd& seed, const ObjectObstacle* object,
