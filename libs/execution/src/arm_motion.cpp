@@ -461,6 +461,45 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
     out.back().feasible = false;
     out.back().why = "no collision-free IK at the pre-grasp pose";
   }
+  if (!out.back().feasible && settings_.push_closed) {
+    // travelling open failed (the open finger's pad reaches open_width_m beside the hand): with
+    // the pads closed, as a push has them, to a pose behind the object along the tip's reverse
+    // (+Y_G: the pads' front past the object's far end), open there, then in along -Y_G to the
+    // pre-grasp pose with the pads open, every waypoint free of the object
+    std::vector<JointPath> alt;
+    Eigen::VectorXd a_start = q0;
+    padsClosed(true);
+    const bool escaped = collisionFree(q0, &obstacle) || escapeUp(q0, obstacle, true, true, alt, a_start);
+    double back = 0;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner((k & 1 ? 1 : -1) * obstacle.half_extents.x(), (k & 2 ? 1 : -1) * obstacle.half_extents.y(),
+                                   (k & 4 ? 1 : -1) * obstacle.half_extents.z());
+      back = std::max(back, (obstacle.X_WO * corner - X_in.translation()).dot(y_W));
+    }
+    const Eigen::Isometry3d X_open =
+        translated(X_in, std::max(settings_.standoff_m, back + 2 * settings_.object_margin_m) * y_W);
+    padsClosed(false);
+    Eigen::VectorXd q_open;
+    bool ok = escaped && solve(X_open, a_start, &obstacle, q_open);
+    padsClosed(true);
+    if (ok) {
+      TransitMethod m = TransitMethod::None;
+      alt.push_back(approach(a_start, q_open, &obstacle, m));
+      alt.back().gripper_closed = true;
+      ok = alt.back().feasible;
+    }
+    padsClosed(false);
+    if (ok) {
+      JointPath in = cartesian(JointPath::Kind::Approach, q_open, {X_pre}, false);
+      ok = in.feasible;
+      for (std::size_t i = 1; ok && i < in.q.size(); ++i) ok = segmentFree(in.q[i - 1], in.q[i], &obstacle);
+      if (ok) {
+        q_pre = in.q.back();
+        alt.push_back(std::move(in));  // the world opens the pads before it, at q_open
+        out = std::move(alt);
+      }
+    }
+  }
   out.push_back(cartesian(JointPath::Kind::Contact, q_pre, {X_in}, false));
   // closed from here: lift, carry (the tool keeps its pose on the object), place
   const Eigen::Vector3d up(0, 0, settings_.lift_m);

@@ -210,3 +210,47 @@ TEST_CASE("a held box is carried only where the arm is free and the box stays ab
   CHECK(carries > 0);
   CHECK(joint_carries > 0);
 }
+
+TEST_CASE("a grasp's approach is free with the pads as each of its paths has them", "[execution][arm][grasp]") {
+  // the box standing on its end (table IV case 1): travelling with the pads open may find no
+  // path; the hand then travels closed to a pose behind the box, opens, and moves in
+  ArmFixture f;
+  f.pose = {0.20, 0.10, core::parseOrientation("180:0:60")};
+  execution::MotionSettings s;
+  s.push_closed = true;
+  execution::ArmMotionPlanner planner(f.robot, s, 13);
+  execution::MotionSettings fine = s;
+  fine.check_step_rad = 0.005;
+  execution::ArmMotionPlanner checker(f.robot, fine, 13);
+  const std::vector<core::Part> parts = core::objectParts(f.object.dims);
+  const execution::ObjectObstacle ob = f.obstacle();
+  int feasible = 0, closed_travels = 0;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;
+    for (int g : core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)) {
+      execution::GraspCommand cmd;
+      cmd.part = static_cast<int>(p);
+      cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
+      cmd.contact_W = cmd.X_WG.translation();
+      cmd.place = f.pose;
+      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), f.seen(), f.object, cmd);
+      const auto contact = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
+        return j.kind == execution::JointPath::Kind::Contact;
+      });
+      REQUIRE(contact != m.end());
+      bool ok = true;
+      for (auto it = m.begin(); it != contact; ++it) ok = ok && it->feasible;
+      if (!ok) continue;
+      ++feasible;
+      if (contact - m.begin() >= 2 && (contact - 2)->gripper_closed && !(contact - 1)->gripper_closed) ++closed_travels;
+      for (auto it = m.begin(); it != contact; ++it) {
+        checker.padsClosed(it->gripper_closed);
+        CHECK((it == m.begin() ? planner.home() : (it - 1)->q.back()).isApprox(it->q.front(), 1e-12));
+        for (std::size_t k = 1; k < it->q.size(); ++k) CHECK(checker.segmentFree(it->q[k - 1], it->q[k], &ob));
+      }
+    }
+  }
+  WARN(feasible << " feasible grasp approaches, " << closed_travels << " with the pads closed on the way");
+  CHECK(feasible > 0);
+  CHECK(closed_travels > 0);  // travelling open, none of this box's grasps had a free approach
+}

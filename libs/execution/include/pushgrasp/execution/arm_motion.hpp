@@ -94,6 +94,9 @@ class ArmMotionPlanner : public MotionPlanner {
              Eigen::VectorXd& q);
   /// The tool pose in W at q.
   Eigen::Isometry3d toolPose(const Eigen::VectorXd& q);
+  /// The finger's pad capsule in the checks from here on: open (the approach of a grasp) or
+  /// closed (a push with the pads closed).
+  void padsClosed(bool closed);
 
   const kinematics::Robot& robot() const { return robot_; }
   const MotionSettings& settings() const { return settings_; }
@@ -114,8 +117,7 @@ class ArmMotionPlanner : public MotionPlanner {
   /// path to `out` and sets q_end when it is free; false (nothing appended) when not.
   bool escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle& object, bool closed, bool closed_after,
                 std::vector<JointPath>& out, Eigen::VectorXd& q_end);
-  /// The finger's pad capsule open (the approach of a grasp) or closed (a push with the pads closed).
-  void padsClosed(bool closed);
+
   /// The tool height for a transfer from height z: at least z, safe_height_m and above_object_m over the object's top.
   double transferHeight(const ObjectObstacle* object, double z) const;
 
