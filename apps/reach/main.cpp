@@ -298,6 +298,7 @@ int main(int argc, char** argv) {
       j["origin_W"] = {map.origin_W.x(), map.origin_W.y(), map.origin_W.z()};
       j["provenance"] = {{"robot", map.provenance.robot}, {"urdf_hash", map.provenance.urdf_hash},
                          {"config_hash", map.provenance.config_hash},
+                         {"fingerprint", map.provenance.fingerprint},
                          {"created_utime", map.provenance.created_utime},
                          {"created", timeText(map.provenance.created_utime)},
                          {"shard", std::to_string(map.provenance.shard_k) + "/" + std::to_string(map.provenance.shard_n)}};
@@ -315,7 +316,8 @@ int main(int argc, char** argv) {
       std::printf("%s\n  grid %d x %d x %d cells of %.3f m from (%.3f, %.3f, %.3f), %d orientations, %ld/%d cells computed\n",
                   map_file.c_str(), map.nx, map.ny, map.nz, map.cell_size_m, map.origin_W.x(), map.origin_W.y(),
                   map.origin_W.z(), map.orientations, static_cast<long>(j["cells_done"]), map.cells());
-      std::printf("  robot %s, URDF %s, config %s, created %s, shard %d/%d\n", map.provenance.robot.c_str(),
+      std::printf("  robot %s (fingerprint %s), URDF %s, config %s, created %s, shard %d/%d\n",
+                  map.provenance.robot.c_str(), map.provenance.fingerprint.empty() ? "none" : map.provenance.fingerprint.c_str(),
                   map.provenance.urdf_hash.c_str(), map.provenance.config_hash.c_str(),
                   timeText(map.provenance.created_utime).c_str(), map.provenance.shard_k, map.provenance.shard_n);
       std::printf("  level  z [m]  cells  push entries  grasp entries  cells with a push\n");

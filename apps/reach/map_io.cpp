@@ -1,6 +1,6 @@
 // Temporary .pgmap format used until libs/messaging exists (see map_io.hpp):
 // "PGMAPTMP" | u32 version | i32 nx ny nz orientations | f64 cell_size origin[3] |
-// strings robot urdf_hash config_hash (u32 length + bytes) | i64 utime | i32 shard_k shard_n |
+// strings robot urdf_hash config_hash fingerprint (u32 length + bytes) | i64 utime | i32 shard_k shard_n |
 // u8 push[cells*72] | u8 grasp[cells*72] | u8 done[cells] | u64 FNV-1a of all bytes before.
 #include "map_io.hpp"
 
@@ -17,7 +17,7 @@ namespace pushgrasp::reach_app {
 namespace {
 
 constexpr char kMagic[8] = {'P', 'G', 'M', 'A', 'P', 'T', 'M', 'P'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::uint64_t fnv1a(const char* data, std::size_t n) {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -83,6 +83,7 @@ void saveReachMap(const std::filesystem::path& file, const reachability::ReachMa
   putString(out, m.provenance.robot);
   putString(out, m.provenance.urdf_hash);
   putString(out, m.provenance.config_hash);
+  putString(out, m.provenance.fingerprint);
   put(out, static_cast<std::int64_t>(m.provenance.created_utime));
   put(out, static_cast<std::int32_t>(m.provenance.shard_k));
   put(out, static_cast<std::int32_t>(m.provenance.shard_n));
@@ -113,6 +114,7 @@ reachability::ReachMap loadReachMap(const std::filesystem::path& file) {
   m.provenance.robot = r.getString();
   m.provenance.urdf_hash = r.getString();
   m.provenance.config_hash = r.getString();
+  m.provenance.fingerprint = r.getString();
   m.provenance.created_utime = r.get<std::int64_t>();
   m.provenance.shard_k = r.get<std::int32_t>();
   m.provenance.shard_n = r.get<std::int32_t>();

@@ -13,4 +13,10 @@ if(TARGET pushgrasp-reach)
     target_compile_definitions(reach_cli_test PRIVATE PUSHGRASP_HAVE_MESSAGING=0)
   endif()
   add_dependencies(reach_cli_test pushgrasp-reach)
+  if(TARGET pushgrasp-exec)
+    add_dependencies(reach_cli_test pushgrasp-exec)  # exec's refusal of a map of another robot
+  endif()
+  if(TARGET pushgrasp-plan)
+    add_dependencies(reach_cli_test pushgrasp-plan)  # and plan's
+  endif()
 endif()

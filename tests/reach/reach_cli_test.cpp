@@ -37,11 +37,11 @@ struct Run {
   std::string out, err;
 };
 
-// runs pushgrasp-reach with `args` (a shell fragment), capturing stdout and stderr
-Run reach(const std::string& args, const std::string& tag) {
+// runs pushgrasp-<app> with `args` (a shell fragment), capturing stdout and stderr
+Run runApp(const std::string& app, const std::string& args, const std::string& tag) {
   fs::create_directories(kTmp);
   const fs::path err = kTmp / (tag + ".stderr");
-  const std::string cmd = "'" + (kBin / "pushgrasp-reach").string() + "' " + args + " 2>'" + err.string() + "'";
+  const std::string cmd = "'" + (kBin / ("pushgrasp-" + app)).string() + "' " + args + " 2>'" + err.string() + "'";
   Run r;
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
@@ -53,6 +53,8 @@ Run reach(const std::string& args, const std::string& tag) {
   r.err = core::readFile(err);
   return r;
 }
+
+Run reach(const std::string& args, const std::string& tag) { return runApp("reach", args, tag); }
 
 void writeText(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -305,4 +307,48 @@ TEST_CASE("reach bench-ik, bench-build and verify print the JSON keys scripts us
   CHECK(vj["checked"] == 200);
   CHECK(vj["agreement"].get<double>() >= 0.9);
   CHECK(v.code == (vj["agreement"].get<double>() >= 0.995 ? 0 : 1));
+}
+
+TEST_CASE("a map built for another robot is refused by exec unless --allow-map-mismatch", "[reach][cli][errors][fingerprint]") {
+  const fs::path cfg = armConfig("fingerprint_a");
+  const fs::path map = kTmp / "fingerprint_a" / "arm.pgmap";
+  REQUIRE(reach("build --config " + q(cfg) + " --no-progress --threads 2 --out " + q(map), "fp_build").code == 0);
+  const json info = json::parse(reach("info --config " + q(cfg) + " " + q(map) + " --json", "fp_info").out);
+  const std::string recorded = info["provenance"]["fingerprint"];
+  CHECK(recorded.size() == 16);
+  // the same robot: the map passes (the run stops later, at the missing model)
+  const std::string task = " run --local --map " + q(map) + " --start 0.03,0.03,0 --goal 0.06,0.06,0";
+  const Run same = runApp("exec", "--config " + q(cfg) + task, "fp_same");
+  requireError(same, "no model at");
+  // another robot (its base moved by 1 cm) on the same table: refused, named, the way out told
+  const fs::path other = armConfig("fingerprint_b");
+  const fs::path robot_file = other.parent_path() / "robot.yaml";
+  std::string robot = core::readFile(robot_file);
+  const auto at = robot.find("xyz: [0.045, -0.25, -0.30]");
+  REQUIRE(at != std::string::npos);
+  robot.replace(at, 26, "xyz: [0.045, -0.26, -0.30]");
+  writeText(robot_file, robot);
+  const Run refused = runApp("exec", "--config " + q(other) + task, "fp_other");
+  requireError(refused, "was built for robot 'test_arm' (fingerprint " + recorded + ")");
+  CHECK(refused.err.find("--allow-map-mismatch") != std::string::npos);
+  const Run allowed = runApp("exec", "--config " + q(other) + task + " --allow-map-mismatch", "fp_allowed");
+  CHECK(allowed.code == 2);
+  CHECK(allowed.err.find("warning: ") != std::string::npos);
+  CHECK(allowed.err.find("no model at") != std::string::npos);
+  // pushgrasp-plan solve the same (the kinematic model: the plan itself runs)
+  const std::string solve = " solve --map " + q(map) + " --kinematic-model --start 0.03,0.03,0 --goal 0.06,0.06,0";
+  CHECK(runApp("plan", "--config " + q(cfg) + solve, "fp_plan_same").code != 2);
+  const Run plan_refused = runApp("plan", solve + " --config " + q(other), "fp_plan_other");
+  requireError(plan_refused, "was built for robot 'test_arm' (fingerprint " + recorded + ")");
+  const Run plan_allowed = runApp("plan", solve + " --config " + q(other) + " --allow-map-mismatch", "fp_plan_allowed");
+  CHECK(plan_allowed.code != 2);
+  CHECK(plan_allowed.err.find("warning: ") != std::string::npos);
+  // a typo in robot.yaml (reach settings do not change the fingerprint) is refused by plan too
+  const fs::path typo = armConfig("fingerprint_c");
+  std::string typo_robot = core::readFile(typo.parent_path() / "robot.yaml");
+  const auto r_at = typo_robot.find("restarts: 2,");
+  REQUIRE(r_at != std::string::npos);
+  typo_robot.replace(r_at, 8, "restrats");
+  writeText(typo.parent_path() / "robot.yaml", typo_robot);
+  requireError(runApp("plan", solve + " --config " + q(typo), "fp_plan_typo"), "robot.reach.restrats: unknown key");
 }

@@ -27,6 +27,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       ->check(CLI::IsMember({"point"}));
   b->add_option("--prior", a.prior, "the model the robot starts with (default: <model_dir>/SSL.pgmodel)");
   b->add_option("--map", a.map, "reach map (default: config's map_file)");
+  b->add_flag("--allow-map-mismatch", a.allow_map_mismatch,
+              "use a map built for another robot (another URDF, robot section or table) with a warning");
   b->add_option("--world-model", a.world_model,
                 "the world's own model to measure the distance to (default: learned now in --world and --engine "
                 "with the executor's own pushes, learner.push.trials_per_part per row, --seed)");
@@ -122,6 +124,8 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   const fs::path map_file = a.map.empty() ? cfg.map_file : fs::path(a.map);
   if (!fs::exists(map_file)) throw std::invalid_argument(core::missingMapMessage(map_file));
   const reachability::ReachMap map = messaging::loadReachMap(map_file);
+  if (const std::string w = reachability::checkMapRobot(map, cfg, map_file.string(), a.allow_map_mismatch); !w.empty())
+    std::fprintf(stderr, "warning: %s (used anyway: --allow-map-mismatch)\n", w.c_str());
   const fs::path prior_file = a.prior.empty() ? core::modelFile(cfg, object.cls) : fs::path(a.prior);
   if (!fs::exists(prior_file))
     throw std::invalid_argument("prior: " + core::missingModelMessage(prior_file, object.cls));

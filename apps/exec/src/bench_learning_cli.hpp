@@ -15,7 +15,7 @@ struct BenchLearningArgs {
   std::uint64_t seed = 1;
   double push_weight = -1, grasp_weight = -1;  // < 0: learner.yaml's
   double world_yaw_spread_deg = 15;            // the world model's starts: anywhere in their yaw bin
-  bool no_control = false, json = false;
+  bool no_control = false, json = false, allow_map_mismatch = false;
 };
 
 /// Declares the subcommand on `app`.

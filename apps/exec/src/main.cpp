@@ -106,13 +106,15 @@ struct LocalModels {
 };
 
 LocalModels loadLocal(const core::Config& cfg, const std::string& map_file, const std::string& model_file,
-                      core::ObjectClass cls) {
+                      core::ObjectClass cls, bool allow_map_mismatch) {
   LocalModels m;
   const fs::path mp = map_file.empty() ? cfg.map_file : fs::path(map_file);
   if (!fs::exists(mp)) throw std::invalid_argument(core::missingMapMessage(mp));
   m.map = messaging::loadReachMap(mp);
   if (const std::string bad = reachability::gridMismatch(m.map, cfg.table); !bad.empty())
     throw std::invalid_argument(mp.string() + ": " + bad);
+  if (const std::string w = reachability::checkMapRobot(m.map, cfg, mp.string(), allow_map_mismatch); !w.empty())
+    std::fprintf(stderr, "warning: %s (used anyway: --allow-map-mismatch)\n", w.c_str());
   const fs::path mf = model_file.empty() ? core::modelFile(cfg, cls) : fs::path(model_file);
   if (!fs::exists(mf)) throw std::invalid_argument(core::missingModelMessage(mf, cls));
   m.push.emplace(cls, messaging::loadPushModel(mf));
@@ -129,7 +131,7 @@ LocalModels loadAllLocal(const core::Config& cfg) {
   LocalModels m;
   for (const core::ObjectSpec& o : cfg.objects) {
     if (!fs::exists(core::modelFile(cfg, o.cls))) continue;
-    LocalModels one = loadLocal(cfg, cfg.map_file.string(), "", o.cls);
+    LocalModels one = loadLocal(cfg, cfg.map_file.string(), "", o.cls, false);
     if (m.push.empty()) m.map = std::move(one.map);
     m.push.insert(one.push.begin(), one.push.end());
     m.grasp.insert(one.grasp.begin(), one.grasp.end());
@@ -344,7 +346,7 @@ struct RunArgs {
   std::string start, goal, object = "SSL", dims, mode = "mixed", rule = "ours", map, model, experience, planner = "rrt",
       policy;
   std::uint64_t seed = 1;
-  bool no_replan = false, local = false, json = false, arm = true;
+  bool no_replan = false, local = false, json = false, arm = true, allow_map_mismatch = false;
 };
 
 core::ObjectSpec objectFor(const core::Config& cfg, const std::string& cls, const std::string& dims) {
@@ -397,7 +399,7 @@ int run(const Common& c, const RunArgs& a) {
   if (kind == exec::PlannerKind::Policy) {  // solved (or loaded) here, from the map and models
     if (a.no_replan)
       throw std::invalid_argument("--no-replan: the policy takes the action of every observed state, it has no open-loop run");
-    local = loadLocal(cfg, a.map, a.model, t.object.cls);
+    local = loadLocal(cfg, a.map, a.model, t.object.cls, a.allow_map_mismatch);
     auto ps = makePolicySource(cfg, local, {});
     if (!a.policy.empty()) {
       planning::Policy pol = messaging::loadPolicy(a.policy);
@@ -417,7 +419,7 @@ int run(const Common& c, const RunArgs& a) {
     }
     source = std::move(ps);
   } else if (a.local) {
-    local = loadLocal(cfg, a.map, a.model, t.object.cls);
+    local = loadLocal(cfg, a.map, a.model, t.object.cls, a.allow_map_mismatch);
     source = std::make_unique<exec::LocalPlanSource>(cfg, local.map, local.push, local.grasp);
   } else {
     bus = std::make_unique<messaging::Bus>(c.lcm_url);
@@ -455,7 +457,7 @@ int run(const Common& c, const RunArgs& a) {
 
 struct BenchArgs {
   int runs = 20, random = 50;
-  bool json = false, failures = false;
+  bool json = false, failures = false, allow_map_mismatch = false;
   std::string map, model, modes = "push,mixed", planners = "rrt", rules = "paper,ours", replanning = "yes,no", shard = "0/1", out;
   std::uint64_t seed = 1;
 };
@@ -485,7 +487,7 @@ int bench(const Common& c, const BenchArgs& a) {
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   const core::ObjectSpec ssl = cfg.object(core::ObjectClass::SSL);
-  LocalModels local = loadLocal(cfg, a.map, a.model, ssl.cls);
+  LocalModels local = loadLocal(cfg, a.map, a.model, ssl.cls, a.allow_map_mismatch);
   const learning::ModelProvenance& mp = local.push.at(ssl.cls).provenance;
   p.inputs = {{"config_hash", exec_app::configFolderHash(cfg.file)},
               {"map", {{"robot", local.map.provenance.robot}, {"urdf_hash", local.map.provenance.urdf_hash},
@@ -583,6 +585,8 @@ int main(int argc, char** argv) {
     r->add_flag("--no-replan", ra.no_replan, "execute the first plan open-loop");
     r->add_flag("--local", ra.local, "plan in this process (map and model files) instead of over LCM");
     r->add_option("--map", ra.map, "reach map for --local (default: config's map_file)");
+    r->add_flag("--allow-map-mismatch", ra.allow_map_mismatch,
+                "use a --local map built for another robot (another URDF, robot section or table) with a warning");
     r->add_option("--model", ra.model, "model file for --local (default: <model_dir>/<CLASS>.pgmodel)");
     r->add_option("--experience", ra.experience, "append outcomes to this LCM log");
     r->add_option("--planner", ra.planner,
@@ -601,6 +605,8 @@ int main(int argc, char** argv) {
     b->add_option("--runs", ba.runs, "runs per table IV case")->capture_default_str()->check(CLI::Range(1, 100000));
     b->add_option("--random", ba.random, "random lying-box tasks")->capture_default_str()->check(CLI::Range(0, 100000));
     b->add_option("--map", ba.map, "reach map (default: config's map_file)");
+    b->add_flag("--allow-map-mismatch", ba.allow_map_mismatch,
+                "use a map built for another robot (another URDF, robot section or table) with a warning");
     b->add_option("--model", ba.model, "SSL model (default: <model_dir>/SSL.pgmodel)");
     b->add_option("--mode", ba.modes, "planner modes to compare, comma-separated: push, grasp, mixed")->capture_default_str();
     b->add_option("--planner", ba.planners, "planners to compare, comma-separated: rrt (both rules, replanning on and "

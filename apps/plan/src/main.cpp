@@ -22,6 +22,8 @@ namespace {
 
 void addSources(CLI::App* cmd, app::Sources& s, std::string& dims) {
   cmd->add_option("--map", s.map, "reach map file (.pgmap); default: the config's map_file");
+  cmd->add_flag("--allow-map-mismatch", s.allow_map_mismatch,
+                "use a map built for another robot (another URDF, robot section or table) with a warning");
   cmd->add_flag("--ubiquitous", s.ubiquitous,
                 "use the ubiquitous map (every push and grasp reachable, paper fig. 10(b))");
   cmd->add_option("--model", s.model,
@@ -126,6 +128,10 @@ int main(int argc, char** argv) {
     auto* serve = cli.add_subcommand("serve", "answer PUSHGRASP_PLAN_REQUEST with PUSHGRASP_PLAN over LCM; maps "
                                               "and models arriving on LCM replace the loaded ones");
     serve->add_option("--map", serve_map, "reach map (default: the config's map_file)");
+    bool serve_allow_mismatch = false;
+    serve->add_flag("--allow-map-mismatch", serve_allow_mismatch,
+                    "accept maps (file or LCM) built for another robot (another URDF, robot section or table), "
+                    "with a warning; without it such a map is refused and requests get a failed plan saying why");
     serve->add_option("--model", serve_models, "model files, one per class (default: every <model_dir>/<CLASS>.pgmodel)");
     serve->footer("Example: pushgrasp-plan serve --map build/data/iCubLisboa01.pgmap --model build/data/models/SSL.pgmodel\n" +
                   app::globalOptionsHelp(false));
@@ -171,7 +177,7 @@ int main(int argc, char** argv) {
           if (std::filesystem::exists(f)) models.push_back(f);
         }
       return plan::servePlans(cfg, params, obstacles, serve_map.empty() ? cfg.map_file : std::filesystem::path(serve_map),
-                              models, globals.lcmUrl());
+                              models, globals.lcmUrl(), serve_allow_mismatch);
     }
     if (bench->parsed()) {
       finishSources(bs, bdims);

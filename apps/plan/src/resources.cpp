@@ -9,6 +9,7 @@
 #include "pushgrasp/messaging/files.hpp"
 #endif
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace pushgrasp::app {
@@ -114,6 +115,8 @@ Resources loadResources(const Sources& s) {
     r.map = std::make_shared<reachability::ReachMap>(loadMapFile(file));
     if (const std::string bad = reachability::gridMismatch(*r.map, r.config.table); !bad.empty())
       throw std::invalid_argument(file.string() + ": " + bad);
+    if (const std::string w = reachability::checkMapRobot(*r.map, r.config, file.string(), s.allow_map_mismatch); !w.empty())
+      std::fprintf(stderr, "warning: %s (used anyway: --allow-map-mismatch)\n", w.c_str());
     r.map_name = file.string();
   }
   // the models

@@ -40,6 +40,7 @@ struct Sources {
   std::string object = "SSL"; // class name (config objects), unless dims given
   std::vector<double> dims;   // 3 sides, m (any order)
   std::vector<std::string> set;  // planner parameter overrides "name=value"
+  bool allow_map_mismatch = false;  // use a map built for another robot (with a warning)
 };
 
 /// Everything loaded; reused by every solve (and by a future serve loop, which can swap the map

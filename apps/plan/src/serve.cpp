@@ -1,6 +1,7 @@
 #include "serve.hpp"
 
 #include "pushgrasp/heartbeat_t.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 #include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -20,11 +21,29 @@ namespace fs = std::filesystem;
 constexpr std::size_t kMaxQueue = 1000;  // requests waiting; more are refused with a reason
 
 PlanService::PlanService(const core::Config& config, planning::PlannerParams params,
-                         std::vector<planning::Obstacle> obstacles)
-    : service_(config.table, planning::PlannerConfig{params, std::move(obstacles)}) {}
+                         std::vector<planning::Obstacle> obstacles, bool allow_map_mismatch)
+    : service_(config.table, planning::PlannerConfig{params, std::move(obstacles)}),
+      robot_file_(config.robot_file),
+      table_(config.table),
+      allow_map_mismatch_(allow_map_mismatch) {}
 
 void PlanService::setMap(reachability::ReachMap map) {
+  if (map.provenance.robot != "ubiquitous" && fingerprint_.empty()) {
+    // the configured robot, loaded once the first robot map arrives (a ubiquitous map needs no
+    // robot); loading it also refuses a typo in robot.yaml
+    const kinematics::Robot robot = kinematics::loadRobot(robot_file_, table_);
+    robot_name_ = robot.name;
+    fingerprint_ = robot.fingerprint;
+  }
+  if (const std::string bad = reachability::robotMismatch(map, robot_name_, fingerprint_); !bad.empty()) {
+    if (!allow_map_mismatch_) {
+      refused_ = bad;
+      throw std::invalid_argument(bad);  // the old map is kept
+    }
+    spdlog::warn("{} (used anyway: --allow-map-mismatch)", bad);
+  }
   service_.setMap(std::make_shared<const reachability::ReachMap>(std::move(map)));
+  refused_.clear();
 }
 
 void PlanService::setModels(learning::PushModel push, std::optional<learning::GraspModel> grasp) {
@@ -49,6 +68,7 @@ pushgrasp::plan_t failedPlan(const pushgrasp::plan_request_t& request, const std
 }
 
 pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) {
+  if (!service_.hasMap() && !refused_.empty()) return failedPlan(request, "no reach map: the one received was refused: " + refused_);
   try {
     const planning::PlanRequest req = messaging::fromMsg(request);
     pushgrasp::plan_t msg = messaging::toMsg(service_.plan(req));
@@ -64,8 +84,8 @@ pushgrasp::plan_t PlanService::answer(const pushgrasp::plan_request_t& request) 
 
 int servePlans(const core::Config& config, const planning::PlannerParams& params,
                const std::vector<planning::Obstacle>& obstacles, const fs::path& map_file,
-               const std::vector<fs::path>& model_files, const std::string& lcm_url) {
-  PlanService service(config, params, obstacles);
+               const std::vector<fs::path>& model_files, const std::string& lcm_url, bool allow_map_mismatch) {
+  PlanService service(config, params, obstacles, allow_map_mismatch);
   // files first (LCM has no latched topics), updates over LCM later replace them
   if (!map_file.empty()) {
     if (!fs::exists(map_file))

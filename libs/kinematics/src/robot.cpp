@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <yaml-cpp/yaml.h>
+
 namespace pushgrasp::kinematics {
 namespace fs = std::filesystem;
 namespace {
@@ -89,6 +91,13 @@ int integerOr(const core::ConfigReader& r, const std::string& key, int def, int 
 }
 bool booleanOr(const core::ConfigReader& r, const std::string& key, bool def) {
   return r.has(key) ? r.boolean(key) : def;
+}
+std::string tableText(const core::TableConfig& table) {
+  std::ostringstream tab;
+  tab.precision(17);
+  tab << table.size_x_m << ' ' << table.size_y_m << ' ' << table.thickness_m << ' ' << table.max_height_m
+      << ' ' << table.cell_size_m << ' ' << table.push_length_m;
+  return tab.str();
 }
 core::ConfigReader childOrEmpty(const core::ConfigReader& r, const std::string& key) {
   if (r.has(key)) return r.child(key);
@@ -250,12 +259,56 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
     }
   }
 
-  std::ostringstream tab;
-  tab.precision(17);
-  tab << table.size_x_m << ' ' << table.size_y_m << ' ' << table.thickness_m << ' ' << table.max_height_m
-      << ' ' << table.cell_size_m << ' ' << table.push_length_m;
-  robot.config_hash = core::hashHex(robot.urdf_hash + "\n" + tab.str());
+  robot.config_hash = core::hashHex(robot.urdf_hash + "\n" + tableText(table));
   return robot;
+}
+
+namespace {
+// one line per node, independent of the file's layout (block or flow style, comments, quoting)
+void canonical(const YAML::Node& n, std::string& out, const char* skip) {
+  if (n.IsMap()) {
+    out += '{';
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      if (skip && k == skip) continue;
+      out += std::to_string(k.size()) + ':' + k + '=';
+      canonical(kv.second, out, nullptr);
+      out += ';';
+    }
+    out += '}';
+  } else if (n.IsSequence()) {
+    out += '[';
+    for (const auto& e : n) {
+      canonical(e, out, nullptr);
+      out += ';';
+    }
+    out += ']';
+  } else if (n.IsScalar()) {
+    out += std::to_string(n.Scalar().size()) + '"' + n.Scalar();
+  } else {
+    out += '~';
+  }
+}
+}  // namespace
+
+std::string robotFingerprint(const std::string& robot_yaml, const std::string& urdf_text, const core::TableConfig& table) {
+  YAML::Node robot;
+  try {
+    robot = YAML::Load(robot_yaml)["robot"];
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("robot.yaml: not YAML (") + e.what() + ")");
+  }
+  if (!robot.IsMap()) throw std::invalid_argument("robot.yaml: no `robot` map");
+  std::string section;
+  canonical(robot, section, "reach");  // reach: how a map is searched, not which robot it is for
+  return core::hashHex("urdf " + core::hashHex(urdf_text) + "\nrobot " + section + "\ntable " + tableText(table));
+}
+
+std::string robotFingerprint(const fs::path& robot_file, const core::TableConfig& table) {
+  const core::ConfigReader top = core::ConfigReader::load(robot_file);  // the checked reader's refusals first
+  const core::ConfigReader r = top.child("robot");
+  const fs::path urdf = resolveUrdf(r.string("urdf"), robot_file.parent_path());
+  return robotFingerprint(core::readFile(robot_file), core::readFile(urdf), table);
 }
 
 Robot loadRobot(const fs::path& robot_file, const core::TableConfig& table) {
@@ -264,7 +317,9 @@ Robot loadRobot(const fs::path& robot_file, const core::TableConfig& table) {
   const fs::path urdf = resolveUrdf(r.string("urdf"), robot_file.parent_path());
   Robot robot = makeRobot(r, core::readFile(urdf), urdf.string(), table);
   robot.urdf_file = urdf;
-  robot.config_hash = core::hashHex(core::readFile(robot_file) + "\n" + robot.config_hash);
+  const std::string yaml = core::readFile(robot_file);
+  robot.config_hash = core::hashHex(yaml + "\n" + robot.config_hash);
+  robot.fingerprint = robotFingerprint(yaml, core::readFile(urdf), table);
   top.checkAllRead();  // a key no loader read (a typo such as restrats:) is refused with its path
   return robot;
 }

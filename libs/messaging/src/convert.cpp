@@ -169,6 +169,7 @@ pushgrasp::reach_map_t toMsg(const reachability::ReachMap& map) {
   m.robot = map.provenance.robot;
   m.urdf_hash = map.provenance.urdf_hash;
   m.config_hash = map.provenance.config_hash;
+  m.robot_fingerprint = map.provenance.fingerprint;
   m.shard_k = map.provenance.shard_k;
   m.shard_n = map.provenance.shard_n;
   m.nx = map.nx;
@@ -221,6 +222,7 @@ reachability::ReachMap fromMsg(const pushgrasp::reach_map_t& m) {
   map.provenance.robot = m.robot;
   map.provenance.urdf_hash = m.urdf_hash;
   map.provenance.config_hash = m.config_hash;
+  map.provenance.fingerprint = m.robot_fingerprint;
   map.provenance.created_utime = m.utime;
   map.provenance.shard_k = m.shard_k;
   map.provenance.shard_n = m.shard_n;

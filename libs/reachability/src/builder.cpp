@@ -265,6 +265,7 @@ ReachMap buildReachMap(const kin::Robot& robot, const core::TableConfig& table, 
   map.provenance.robot = robot.name;
   map.provenance.urdf_hash = robot.urdf_hash;
   map.provenance.config_hash = robot.config_hash;
+  map.provenance.fingerprint = robot.fingerprint;
   map.provenance.shard_k = options.shard_k;
   map.provenance.shard_n = options.shard_n;
   map.provenance.created_utime = options.created_utime ? options.created_utime : core::creationUtime();
@@ -325,7 +326,7 @@ ReachMap mergeMaps(const std::vector<ReachMap>& shards) {
         m.cell_size_m != a.cell_size_m || m.origin_W != a.origin_W)
       throw std::invalid_argument(name + " has a different grid than map 1");
     if (m.provenance.robot != a.provenance.robot || m.provenance.urdf_hash != a.provenance.urdf_hash ||
-        m.provenance.config_hash != a.provenance.config_hash)
+        m.provenance.config_hash != a.provenance.config_hash || m.provenance.fingerprint != a.provenance.fingerprint)
       throw std::invalid_argument(name + " comes from a different robot/URDF/config than map 1");
     out.provenance.created_utime = std::max(out.provenance.created_utime, m.provenance.created_utime);
     for (int c = 0; c < m.cells(); ++c) {
@@ -451,6 +452,15 @@ VerifyResult verifyMap(const ReachMap& map, const kin::Robot& robot, int samples
   }
   v.agreement = n ? static_cast<double>(v.agree) / n : 1.0;
   return v;
+}
+
+std::string checkMapRobot(const ReachMap& map, const core::Config& config, const std::string& source, bool allow) {
+  if (map.provenance.robot == "ubiquitous") return "";
+  const kin::Robot robot = kin::loadRobot(config.robot_file, config.table);  // also refuses a typo in robot.yaml
+  const std::string bad = robotMismatch(map, robot.name, robot.fingerprint);
+  if (bad.empty()) return "";
+  if (!allow) throw std::invalid_argument(source + ": " + bad);
+  return source + ": " + bad;
 }
 
 }  // namespace pushgrasp::reachability

@@ -68,4 +68,12 @@ std::string gridMismatch(const ReachMap& map, const core::TableConfig& table) {
   return buf;
 }
 
+std::string robotMismatch(const ReachMap& map, const std::string& robot_name, const std::string& fingerprint) {
+  if (map.provenance.robot == "ubiquitous" || map.provenance.fingerprint == fingerprint) return "";
+  const std::string recorded = map.provenance.fingerprint.empty() ? "none" : map.provenance.fingerprint;
+  return "the map was built for robot '" + map.provenance.robot + "' (fingerprint " + recorded +
+         "), not for the configured robot '" + robot_name + "' (fingerprint " + fingerprint +
+         "; URDF, robot section and table): rebuild it with pushgrasp-reach build, or pass --allow-map-mismatch";
+}
+
 }  // namespace pushgrasp::reachability

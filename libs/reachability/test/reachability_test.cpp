@@ -184,3 +184,51 @@ TEST_CASE("iCub: the map with the URDF's geometry stays within a few percent of 
   CHECK(std::abs(push_a / push_b - 1) < 0.05);
   CHECK(std::abs(grasp_a / grasp_b - 1) < 0.05);
 }
+
+TEST_CASE("a map records its robot's fingerprint: URDF bytes, robot section, table", "[reachability][fingerprint]") {
+  const core::TableConfig table = smallTable();
+  const std::string urdf = core::readFile(kSource / "tests/data/test_arm.urdf");
+  const std::string yaml = core::readFile(kSource / "tests/data/test_arm_robot.yaml");
+  auto fingerprint = [&](const std::string& y, const std::string& u, const core::TableConfig& t) {
+    return kinematics::robotFingerprint(y, u, t);
+  };
+  const std::string base = fingerprint(yaml, urdf, table);
+  CHECK(base.size() == 16);
+  CHECK(base == kinematics::robotFingerprint(kSource / "tests/data/test_arm_robot.yaml", table));
+  CHECK(base == kinematics::loadRobot(kSource / "tests/data/test_arm_robot.yaml", table).fingerprint);
+  // comments, layout and the reach settings (how a map is searched) do not change the robot
+  CHECK(fingerprint("# a comment\n" + yaml + "\n# another\n", urdf, table) == base);
+  {
+    std::string y = yaml;
+    const auto at = y.find("probe_restarts: 10");
+    REQUIRE(at != std::string::npos);
+    y.replace(at, 18, "probe_restarts: 11");
+    CHECK(fingerprint(y, urdf, table) == base);
+  }
+  // the URDF's bytes, a key of the robot section and the table do
+  CHECK(fingerprint(yaml, urdf + "\n<!-- edited -->\n", table) != base);
+  {
+    std::string y = yaml;
+    const auto at = y.find("name: test_arm");
+    REQUIRE(at != std::string::npos);
+    y.insert(at + 14, "_2");
+    CHECK(fingerprint(y, urdf, table) != base);
+  }
+  core::TableConfig wider = table;
+  wider.size_x_m = 0.12;
+  CHECK(fingerprint(yaml, urdf, wider) != base);
+
+  // robotMismatch: a map of the configured robot fits, another robot's is named, ubiquitous fits all
+  ReachMap map = emptyMapFor(table);
+  map.provenance.robot = "test_arm";
+  map.provenance.fingerprint = base;
+  CHECK(robotMismatch(map, "test_arm", base).empty());
+  map.provenance.fingerprint = fingerprint(yaml, urdf, wider);
+  const std::string why = robotMismatch(map, "test_arm", base);
+  CHECK(why.find("--allow-map-mismatch") != std::string::npos);
+  CHECK(why.find(base) != std::string::npos);
+  map.provenance.fingerprint.clear();
+  CHECK_FALSE(robotMismatch(map, "test_arm", base).empty());
+  const ReachMap all = ReachMap::ubiquitous(table.nx(), table.ny(), table.nz(), table.cell_size_m, Eigen::Vector3d::Zero());
+  CHECK(robotMismatch(all, "test_arm", base).empty());
+}

@@ -42,6 +42,7 @@ struct Robot {
   std::filesystem::path srdf_file;     // robot.srdf when given (its disable_collisions pairs are honoured)
   std::string urdf_hash;               // core::hashHex of the URDF text
   std::string config_hash;             // hash of robot.yaml text and the table dimensions
+  std::string fingerprint;             // robotFingerprint: the robot a map is for (maps record it; set by loadRobot)
   ChainModel chain;                    // includes the tool transform X_tip_tool
   CollisionModel collision;            // includes X_W_B and the table box
   Eigen::Isometry3d X_W_B = Eigen::Isometry3d::Identity();  // chain base in W
@@ -65,6 +66,17 @@ Robot loadRobot(const std::filesystem::path& robot_file, const core::TableConfig
 /// As loadRobot, from an already parsed reader and URDF text (tests use inline URDFs).
 Robot makeRobot(const core::ConfigReader& robot_section, const std::string& urdf_text,
                 const std::string& urdf_source, const core::TableConfig& table);
+
+/// The robot's fingerprint, hex: a hash of the URDF bytes, the robot section (its keys and values,
+/// not its comments or layout; without `reach`, which says how a map is searched, not which
+/// robot it is for) and the table (size, thickness, grid, push length). A reach map records its
+/// robot's; pushgrasp-plan and pushgrasp-exec refuse a map whose fingerprint is not the
+/// configured robot's. Reads robot.yaml and the URDF only (no robot is built).
+std::string robotFingerprint(const std::filesystem::path& robot_file, const core::TableConfig& table);
+/// The same from robot.yaml's text (its top-level `robot` section is used) and the URDF's.
+/// Throws std::invalid_argument when the text is not YAML with a `robot` map.
+std::string robotFingerprint(const std::string& robot_yaml, const std::string& urdf_text,
+                             const core::TableConfig& table);
 
 /// Rotation from "rpy_deg: [r, p, y]" (fixed XYZ, R = Rz(y) Ry(p) Rx(r)) and "xyz: [x, y, z]".
 Eigen::Isometry3d readPose(const core::ConfigReader& r, const std::string& key);

@@ -18,6 +18,7 @@ struct MapProvenance {
   std::string robot;        // e.g. "iCubLisboa01", or "ubiquitous"
   std::string urdf_hash;    // core::hashHex of the URDF text
   std::string config_hash;  // hash of the robot + table config
+  std::string fingerprint;  // kinematics::robotFingerprint of the robot it was built for ("" ubiquitous)
   std::int64_t created_utime = 0;  // microseconds since the epoch
   int shard_k = 0, shard_n = 1;    // a shard covers cells with cell % n == k
 };
@@ -69,5 +70,16 @@ struct ReachMap {
 /// Why `map` does not cover `table`'s grid ("" when it does): the cell counts, the cell size and
 /// the origin (the table corner) must be the table's. A map built for another table is refused.
 std::string gridMismatch(const ReachMap& map, const core::TableConfig& table);
+
+/// Why `map` is not a map of the configured robot ("" when it is): its recorded fingerprint
+/// (kinematics::robotFingerprint) differs from `fingerprint`, the configured robot's. An
+/// ubiquitous map (robot "ubiquitous") fits every robot. The message names both robots and
+/// fingerprints and the way out (rebuild, or --allow-map-mismatch).
+std::string robotMismatch(const ReachMap& map, const std::string& robot_name, const std::string& fingerprint);
+/// robotMismatch against the configured robot (config.robot_file loaded with config.table, which
+/// also refuses a typo in robot.yaml with its path; an ubiquitous map loads no robot).
+/// Throws std::invalid_argument "`source`: <why>" for a map of another robot; with `allow`
+/// (--allow-map-mismatch) returns that text instead, for the caller to warn with; "" when it fits.
+std::string checkMapRobot(const ReachMap& map, const core::Config& config, const std::string& source, bool allow);
 
 }  // namespace pushgrasp::reachability
