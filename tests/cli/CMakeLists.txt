@@ -6,9 +6,10 @@
 # what it would run and what each waits for.
 add_test(NAME documented_commands
   COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/documented_commands_test.py)
+# The demo's SSL model is the system tests' fixture's (tests/system): learned once.
 set_tests_properties(documented_commands PROPERTIES
-  LABELS integration TIMEOUT 900 RUN_SERIAL TRUE
-  ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+  LABELS integration TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED system_data
+  ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python;PUSHGRASP_TEST_DATA=${CMAKE_BINARY_DIR}/test-data/system")
 
 # The one command-line convention of apps/common (global options on either side of the
 # subcommand, unknown subcommands named, strict numbers, errors named by flag or file).

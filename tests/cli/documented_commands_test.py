@@ -36,6 +36,7 @@ import select
 import shlex
 import shutil
 import fnmatch
+import hashlib
 import signal
 import subprocess
 import sys
@@ -233,13 +234,38 @@ class Tree:
         for name in ("bin", "python", "share", "java"):
             os.symlink(os.path.join(BUILD, name), os.path.join(self.dir, "build", name))
 
+    def share_model(self):
+        """The SSL model the system tests' fixture learned ($PUSHGRASP_TEST_DATA) is the one
+        tools/demo learns (learn all --class SSL, Bullet, the same seed): placed in the demo's data
+        with the cache key tools/demo computes for it (its inputs hashed: learner, objects and table
+        config and the learner's binary), the demo uses it instead of learning it again. With
+        another key the demo learns it, as it would anyway."""
+        shared = os.path.join(os.environ.get("PUSHGRASP_TEST_DATA", ""), "SSL.pgmodel")
+        if not os.environ.get("PUSHGRASP_TEST_DATA") or not os.path.exists(shared):
+            return False
+        inputs = [os.path.join(ROOT, "config", f) for f in ("learner.yaml", "objects.yaml", "table.yaml")]
+        digest = hashlib.sha256()
+        for f in inputs + [os.path.join(BIN, "pushgrasp-learn")]:
+            with open(f, "rb") as fh:
+                digest.update(fh.read())
+        models = os.path.join(self.data, "models")
+        os.makedirs(models, exist_ok=True)
+        shutil.copyfile(shared, os.path.join(models, "SSL.pgmodel"))
+        with open(os.path.join(models, "SSL.pgmodel.key"), "w") as f:
+            f.write(digest.hexdigest()[:16] + "-bullet\n")
+        return True
+
     def demo(self):
         t0 = time.time()
+        shared = self.share_model()
         r = subprocess.run(["tools/demo", "--no-build"], cwd=self.dir, env=self.env, capture_output=True,
                            text=True, timeout=900)
         if r.returncode != 0 or "outcome: REACHED" not in r.stdout:
             raise SystemExit(f"FAIL fixture tools/demo --no-build: exit {r.returncode}\n{r.stdout}\n{r.stderr}")
-        print(f"fixture: tools/demo --no-build: {time.time() - t0:.0f} s, the goal reached", flush=True)
+        reused = "cached: " in r.stdout.split("== SSL", 1)[-1].split("==", 1)[0]
+        print(f"fixture: tools/demo --no-build: {time.time() - t0:.0f} s, the goal reached"
+              + (", the system tests' SSL model reused" if shared and reused else
+                 ", the SSL model learned" + (" (the system tests' one had another key)" if shared else "")), flush=True)
 
 
 def heartbeat_of(proc, name, seconds, url=URL):
