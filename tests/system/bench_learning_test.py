@@ -78,7 +78,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # the default yardstick: a model learned now with the executor's own pushes in that world
     i = args.index("--world-model")
-    own = args[:i] + args[i + 2:] + ["--world-trials", "2", "--no-control"]
+    own = args[:i] + args[i + 2:] + ["--world-trials", "2", "--world-grasp-trials", "1", "--no-control"]
     r = subprocess.run(own, capture_output=True, text=True, timeout=900)
     check(r.returncode == 0, f"bench-learning (own world model) failed: {r.stderr[-2000:]}")
     res_own = json.loads(r.stdout)
@@ -88,6 +88,12 @@ with tempfile.TemporaryDirectory() as tmp:
     check(strip(res_own["windows"]) == strip(res["windows"]), "another yardstick changed the run")
     check(res_own["final"]["tv_to_trials_model"] == fin["tv_to_trials_model"], "the trial model reading moved")
     check(0 <= res_own["final"]["tv_to_world"] <= 1, f"distance {res_own['final']}")
+    # the grasp rows' yardstick: learned with the executor's grasps when no world model is given
+    # (a push-only --world-model has none)
+    check(fin["grasp_error_to_world"] is None and fin["prior_grasp_error_to_world"] is None, f"grasp yardstick: {fin}")
+    g = res_own["final"]
+    check(g["executed_grasps"] > 0 and 0 <= g["prior_grasp_error_to_world"] <= 1 and 0 <= g["grasp_error_to_world"] <= 1,
+          f"grasp rows: {g}")
 
     result = os.path.join(tmp, "result.json")
     with open(result, "w") as f:

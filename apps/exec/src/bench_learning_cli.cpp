@@ -35,6 +35,10 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->add_option("--world-trials", a.world_trials,
                 "executor pushes per row for the world's own model (default: learner.push.trials_per_part)")
       ->check(CLI::Range(1, 100000));
+  b->add_option("--world-grasp-trials", a.world_grasp_trials,
+                "executor grasps per grasp row (orientation, part, roll) for the world's own grasp model (default: "
+                "learner.grasp.trials_per_roll; with --world-model, that file's grasp section is used if it has one)")
+      ->check(CLI::Range(1, 100000));
   b->add_option("--world-yaw-spread", a.world_yaw_spread_deg,
                 "the world's own model starts each push turned by a uniform yaw within +-this many degrees of its "
                 "row's orientation (15: anywhere in the orientation's 30 deg bin, as the executor meets the box after "
@@ -57,8 +61,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   b->footer(
       "Global options (before or after the subcommand): --engine: the world's physics engine, bullet or ode "
       "(default ode); --seed: the task sequence, planning, sensing and the world's model (default 1); --json: "
-      "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world}], failures [{task, case, end}], control, "
-      "final.\n"
+      "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world, grasp_error_to_world}], failures [{task, "
+      "case, end}], control, final.\n"
       "Examples:\n"
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
@@ -70,11 +74,16 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "learned with the executor's pushes (facet centre of the seen box, straight in, outcome between two noisy\n"
       "observations; the box turned anywhere within its orientation's 30 deg yaw bin, --world-yaw-spread), as the\n"
       "experience the run learns from: the learner's trials (random offsets, a 15 deg tilt cone, the box known\n"
-      "exactly at its bin's yaw) give another distribution (reported as tv_to_trials_model).");
+      "exactly at its bin's yaw) give another distribution (reported as tv_to_trials_model).\n"
+      "grasp_error_to_world: mean |p - p_world| of the grasp rows' success probability, each row weighted by the\n"
+      "grasps the learning run executed in it; the world's grasp model is learned with the executor's grasps\n"
+      "(--world-grasp-trials per orientation, part and roll; null when --world-model has no grasp section).");
   return b;
 }
 
 namespace {
+
+nlohmann::json orNull(double v) { return v < 0 ? nlohmann::json() : nlohmann::json(v); }
 
 std::string yawSpreadText(double deg) {
   char buf[64];
@@ -86,7 +95,8 @@ nlohmann::json windowsJson(const std::vector<LearningWindow>& ws) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& w : ws)
     out.push_back({{"first_task", w.first_task}, {"tasks", w.tasks}, {"success_rate", w.success_rate},
-                   {"mean_actions", w.mean_actions}, {"tv_to_world", w.tv_to_world}, {"tv_all_rows", w.tv_all_rows}});
+                   {"mean_actions", w.mean_actions}, {"tv_to_world", w.tv_to_world}, {"tv_all_rows", w.tv_all_rows},
+                   {"grasp_error_to_world", orNull(w.grasp_error_to_world)}});
   return out;
 }
 
@@ -142,9 +152,15 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   // the learner's trial model of that engine beside it
   learning::PushModel world, trials_model;
   const int per_row = a.world_trials > 0 ? a.world_trials : learner.push.trials_per_part;
+  std::optional<learning::GraspModel> world_grasp;
   if (!a.world_model.empty()) {
     world = messaging::loadPushModel(a.world_model);
     learning::checkModelObject(world, object.dims, "--world-model " + a.world_model);
+    try {
+      world_grasp = messaging::loadGraspModel(a.world_model);
+    } catch (const std::invalid_argument&) {
+      // a push-only world model: no grasp yardstick
+    }
   } else {
     PointWorld point(cfg.table, learner, settings.noise);
     core::Progress progress("world model (" + a.world + ", " + a.engine + ", executor pushes)",
@@ -153,6 +169,14 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                                   a.world_yaw_spread_deg * M_PI / 180, learner.prior.push_alpha, a.seed,
                                   [&] { progress.advance(); });
     progress.finish();
+    if (prior_grasp) {
+      const int grasps = a.world_grasp_trials > 0 ? a.world_grasp_trials : learner.grasp.trials_per_roll;
+      core::Progress gp("world grasp model (" + a.world + ", " + a.engine + ", executor grasps)",
+                        worldModelGraspCount(object, cfg.table, grasps), !a.json);
+      world_grasp = learnGraspModelInWorld(point, object, cfg.table, engine, grasps, learner.prior.grasp_a,
+                                           learner.prior.grasp_b, a.seed, [&] { gp.advance(); });
+      gp.finish();
+    }
   }
   if (!a.trials_model.empty()) {
     trials_model = messaging::loadPushModel(a.trials_model);
@@ -169,7 +193,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
 
   core::Progress progress("tasks (" + a.world + ", " + a.engine + ")", static_cast<std::int64_t>(a.tasks) * (opt.control ? 2 : 1), !a.json);
   const LearningBenchResult r = runLearningBench(cfg, settings, learner, map, object, prior, prior_grasp ? &*prior_grasp : nullptr,
-                                                 world, planning::loadPlannerConfig(cfg.planner_file), opt,
+                                                 world, world_grasp ? &*world_grasp : nullptr, planning::loadPlannerConfig(cfg.planner_file), opt,
                                                  [&] { progress.advance(); });
   progress.finish();
 
@@ -205,7 +229,10 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                   {"tv_all_rows", r.final_tv_all_rows},
                   {"prior_tv_to_trials_model", weightedTv(prior, trials_model, r.visits)},
                   {"tv_to_trials_model", weightedTv(r.final_push, trials_model, r.visits)},
+                  {"prior_grasp_error_to_world", orNull(r.prior_grasp_error)},
+                  {"grasp_error_to_world", orNull(r.final_grasp_error)},
                   {"executed_pushes", r.executed_pushes},
+                  {"executed_grasps", r.executed_grasps},
                   {"outcomes_learned", r.learning.outcomes.learned},
                   {"outcomes_refused", r.learning.outcomes.refused}};
     std::cout << j.dump(2) << "\n";
@@ -228,6 +255,9 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   std::printf("; tv_to_world %.3f -> %.3f (all rows %.3f -> %.3f); %ld outcomes learned, %ld refused\n", r.prior_tv_to_world,
               r.final_tv_to_world, r.prior_tv_all_rows, r.final_tv_all_rows, r.learning.outcomes.learned,
               r.learning.outcomes.refused);
+  if (r.prior_grasp_error >= 0)
+    std::printf("grasp rows: mean |p - world| %.3f -> %.3f over %ld executed grasps\n", r.prior_grasp_error,
+                r.final_grasp_error, r.executed_grasps);
   std::printf("tv_to_trials_model (the learner's own trials in %s) %.3f -> %.3f\n", a.engine.c_str(),
               weightedTv(prior, trials_model, r.visits), weightedTv(r.final_push, trials_model, r.visits));
   return 0;

@@ -12,6 +12,7 @@ namespace pushgrasp::exec_app {
 struct BenchLearningArgs {
   std::string world = "point", engine = "ode", prior, map, world_model, trials_model, mode = "mixed", rule = "ours";
   int tasks = 200, window = 25, threads = 2, world_trials = 0;  // 0: learner.push.trials_per_part
+  int world_grasp_trials = 0;                                   // 0: learner.grasp.trials_per_roll
   std::uint64_t seed = 1;
   double push_weight = -1, grasp_weight = -1;  // < 0: learner.yaml's
   double world_yaw_spread_deg = 15;            // the world model's starts: anywhere in their yaw bin

@@ -5,6 +5,7 @@
 #include "pushgrasp/learning/compare.hpp"
 #include "pushgrasp/messaging/convert.hpp"
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -59,6 +60,20 @@ double weightedTv(const learning::PushModel& m, const learning::PushModel& world
   return weight > 0 ? sum / weight : 0.0;
 }
 
+double weightedGraspError(const learning::GraspModel& m, const learning::GraspModel& world,
+                          const std::vector<double>& visits) {
+  double sum = 0, weight = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < m.parts(); ++p)
+      for (int roll = 0; roll < 4; ++roll) {
+        const double w = visits[(static_cast<std::size_t>(c) * m.parts() + p) * 4 + roll];
+        if (w <= 0) continue;
+        sum += w * std::abs(m.probability(12 * c, p, roll) - world.probability(12 * c, p, roll));
+        weight += w;
+      }
+  return weight > 0 ? sum / weight : -1.0;
+}
+
 int learningTaskCase(int i) { return i % 4 == 0 ? 1 + (i / 4) % 2 : 0; }
 
 std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed) {
@@ -86,18 +101,22 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
                                      const physics::LearnerConfig& learner, const reachability::ReachMap& map,
                                      const core::ObjectSpec& object, const learning::PushModel& prior_push,
                                      const learning::GraspModel* prior_grasp, const learning::PushModel& world,
-                                     const planning::PlannerConfig& planner, const LearningBenchOptions& options,
+                                     const learning::GraspModel* world_grasp, const planning::PlannerConfig& planner, const LearningBenchOptions& options,
                                      const std::function<void()>& progress) {
   if (options.tasks < 1) throw std::invalid_argument("bench-learning: --tasks must be at least 1");
   if (options.window < 1) throw std::invalid_argument("bench-learning: the window must be at least 1 task");
   learning::checkModelObject(prior_push, object.dims, "--prior");
   learning::checkModelObject(world, object.dims, "the world's model");
+  if (world_grasp && prior_grasp && world_grasp->parts() != prior_grasp->parts())
+    throw std::invalid_argument("the world's grasp model is of another object than the prior's");
   const std::vector<BenchCase> sequence = learningTaskSequence(options.tasks, options.seed);
   const std::size_t rows = static_cast<std::size_t>(learning::kCanonical) * prior_push.parts();
 
   LearningBenchResult result;
   std::vector<double> visits(rows, 0.0);  // executed pushes per row in the learning run
+  std::vector<double> grasp_visits(rows * 4, 0.0);  // executed grasps per grasp row in the learning run
   std::vector<learning::PushModel> snapshots;  // the learning run's push model after each window
+  std::vector<learning::GraspModel> grasp_snapshots;
 
   const auto runSequence = [&](bool learn) {
     LearningRun run;
@@ -111,6 +130,11 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
           o.part < push.parts()) {
         visits[rowOf(push, o.ori, o.part)] += 1;
         ++result.executed_pushes;
+      }
+      if (learn && o.kind == 1 && o.ori >= 0 && o.ori < core::kNumOrientations && o.part >= 0 &&
+          o.part < push.parts() && o.gripper_roll >= 0 && o.gripper_roll < 4) {
+        grasp_visits[rowOf(push, o.ori, o.part) * 4 + static_cast<std::size_t>(o.gripper_roll)] += 1;
+        ++result.executed_grasps;
       }
       if (!learn) return;
       learning::ExperienceResult r;
@@ -149,6 +173,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
         w.mean_actions = static_cast<double>(actions) / in_window;
         run.windows.push_back(w);
         if (learn) snapshots.push_back(push);
+        if (learn && grasp) grasp_snapshots.push_back(*grasp);
         in_window = actions = reached = 0;
       }
     }
@@ -165,14 +190,24 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
     result.learning.windows[k].tv_to_world = weightedTv(snapshots[k], world, visits);
     result.learning.windows[k].tv_all_rows = learning::comparePushModels(snapshots[k], world).mean_tv;
   }
+  const bool grasps = world_grasp && prior_grasp && grasp_snapshots.size() == snapshots.size();
+  if (grasps) {
+    result.prior_grasp_error = weightedGraspError(*prior_grasp, *world_grasp, grasp_visits);
+    for (std::size_t k = 0; k < grasp_snapshots.size(); ++k)
+      result.learning.windows[k].grasp_error_to_world = weightedGraspError(grasp_snapshots[k], *world_grasp, grasp_visits);
+    result.final_grasp_error =
+        grasp_snapshots.empty() ? result.prior_grasp_error : result.learning.windows.back().grasp_error_to_world;
+  }
   if (result.control)
     for (LearningWindow& w : result.control->windows) {
       w.tv_to_world = result.prior_tv_to_world;
       w.tv_all_rows = result.prior_tv_all_rows;
+      w.grasp_error_to_world = result.prior_grasp_error;
     }
   result.final_tv_to_world = snapshots.empty() ? result.prior_tv_to_world : result.learning.windows.back().tv_to_world;
   result.final_tv_all_rows = snapshots.empty() ? result.prior_tv_all_rows : result.learning.windows.back().tv_all_rows;
   result.visits = std::move(visits);
+  result.grasp_visits = std::move(grasp_visits);
   result.final_push = snapshots.empty() ? prior_push : snapshots.back();
   return result;
 }

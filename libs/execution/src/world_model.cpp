@@ -16,7 +16,60 @@ namespace {
 // canonical orientation c is orientation 12 c (yaw 0), as the learner's rows
 constexpr int kOrisPerCanonical = 12;
 
+PointWorld& pointWorldFor(World& world) {
+  if (world.needsArmMotions())
+    throw std::invalid_argument("the " + world.name() +
+                                " world needs arm motions: a model learned in it is not supported yet (use the point world)");
+  auto* point = dynamic_cast<PointWorld*>(&world);
+  if (!point)
+    throw std::invalid_argument("world model: only the point world can place the object for it (the " + world.name() +
+                                " world cannot)");
+  return *point;
+}
+
 }  // namespace
+
+long worldModelGraspCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row) {
+  const learning::GraspModel shape(object.dims, table.D_m, 1, 1);
+  return static_cast<long>(learning::kCanonical) * shape.parts() * 4 * trials_per_row;
+}
+
+learning::GraspModel learnGraspModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
+                                            physics::Engine engine, int trials_per_row, double prior_a, double prior_b,
+                                            std::uint64_t seed, const std::function<void()>& progress) {
+  PointWorld& point = pointWorldFor(world);
+  if (trials_per_row < 1) throw std::invalid_argument("world model: trials per row must be at least 1");
+  learning::GraspModel model(object.dims, table.D_m, prior_a, prior_b);
+  model.provenance.engine = physics::engineName(engine);
+  std::int64_t trial = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int part = 0; part < model.parts(); ++part)
+      for (int roll = 0; roll < 4; ++roll)
+        for (int k = 0; k < trials_per_row; ++k, ++trial) {
+          TaskSpec t;
+          t.task_id = trial + 1;
+          t.seed = seed + 6151u * static_cast<std::uint64_t>(trial);
+          t.object = object;
+          t.start = core::ObjectPose{0.5 * table.size_x_m, 0.5 * table.size_y_m, kOrisPerCanonical * c};
+          t.goal = t.start;
+          t.engine = engine;
+          std::string why;
+          Observation before;
+          if (point.reset(t, why) != WorldStatus::Done || point.observe(before, why) != WorldStatus::Done)
+            throw std::runtime_error("world model: the point world did not answer: " + why);
+          GraspCommand cmd;
+          cmd.part = part;
+          cmd.roll = roll;
+          cmd.place = t.start;
+          const ActionReport done = point.graspAndPlace(before, cmd);
+          if (done.status != WorldStatus::Done)
+            throw std::runtime_error("world model: the point world did not answer: " + done.reason);
+          if (progress) progress();
+          // as the executor reports it: the observed orientation before the grasp names the row
+          model.add(before.pose.ori, part, roll, done.grasped);
+        }
+  return model;
+}
 
 long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row) {
   const learning::PushModel shape(object.dims, table.D_m, 0.0);
@@ -31,13 +84,7 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,
                                           double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
                                           const std::function<void()>& progress, WorldModelStats* stats) {
-  if (world.needsArmMotions())
-    throw std::invalid_argument("the " + world.name() +
-                                " world needs arm motions: a model learned in it is not supported yet (use the point world)");
-  auto* point = dynamic_cast<PointWorld*>(&world);
-  if (!point)
-    throw std::invalid_argument("world model: only the point world can place the object for it (the " + world.name() +
-                                " world cannot)");
+  PointWorld* point = &pointWorldFor(world);
   if (trials_per_row < 1) throw std::invalid_argument("world model: trials per row must be at least 1");
   if (!(start_yaw_spread_rad >= 0 && start_yaw_spread_rad <= M_PI / 12 + 1e-12))
     throw std::invalid_argument("world model: the start yaw spread must be 0..15 deg, got " +

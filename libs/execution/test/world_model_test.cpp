@@ -148,6 +148,36 @@ TEST_CASE("the point world starts turned within its yaw bin, and the world model
   CHECK(differ > 0);
 }
 
+TEST_CASE("a grasp model learned with the executor's grasps: every row grasped, the same for a seed", "[execution]") {
+  Setup s;
+  execution::PointWorld w1(s.cfg.table, s.learner, s.settings.noise), w2(s.cfg.table, s.learner, s.settings.noise);
+  long calls = 0;
+  const learning::GraspModel a = execution::learnGraspModelInWorld(w1, s.object, s.cfg.table, physics::Engine::Bullet, 1,
+                                                                   1, 1, 5, [&] { ++calls; });
+  const learning::GraspModel b =
+      execution::learnGraspModelInWorld(w2, s.object, s.cfg.table, physics::Engine::Bullet, 1, 1, 1, 5);
+  CHECK(calls == execution::worldModelGraspCount(s.object, s.cfg.table, 1));
+  double successes = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < a.parts(); ++p)
+      for (int roll = 0; roll < 4; ++roll) {
+        CHECK(a.trials(12 * c, p, roll) == 1.0);
+        REQUIRE(a.successes(c, p, roll) == b.successes(c, p, roll));
+        successes += a.successes(c, p, roll);
+      }
+  // the point world lifts the lying box by its side facets and not by the facet on the table
+  CHECK(successes > 0);
+  CHECK(successes < calls);
+  ArmLikeWorld arm(s.cfg.table, s.learner, s.settings.noise);
+  CHECK_THROWS_AS(execution::learnGraspModelInWorld(arm, s.object, s.cfg.table, physics::Engine::Bullet, 1, 1, 1, 1),
+                  std::invalid_argument);
+  OtherWorld other;
+  CHECK_THROWS_AS(execution::learnGraspModelInWorld(other, s.object, s.cfg.table, physics::Engine::Bullet, 1, 1, 1, 1),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(execution::learnGraspModelInWorld(w1, s.object, s.cfg.table, physics::Engine::Bullet, 0, 1, 1, 1),
+                  std::invalid_argument);
+}
+
 TEST_CASE("a model in a world that needs arm motions, or with no trials, is refused", "[execution]") {
   Setup s;
   ArmLikeWorld arm(s.cfg.table, s.learner, s.settings.noise);

@@ -44,6 +44,9 @@ struct LearningWindow {
   double mean_actions = 0;
   double tv_to_world = 0;  // push rows, weighted by how often the run's executed pushes used them
   double tv_all_rows = 0;  // mean over every pushable row observed in both models
+  // grasp rows: mean |model - world| of the success probability, weighted by the run's executed
+  // grasps per row (-1 without the world's grasp model or executed grasps)
+  double grasp_error_to_world = -1;
 };
 
 struct LearningRun {
@@ -59,8 +62,10 @@ struct LearningBenchResult {
   std::optional<LearningRun> control;
   double prior_tv_to_world = 0, prior_tv_all_rows = 0;  // the prior before any task
   double final_tv_to_world = 0, final_tv_all_rows = 0;
-  long executed_pushes = 0;
+  long executed_pushes = 0, executed_grasps = 0;
+  double prior_grasp_error = -1, final_grasp_error = -1;  // as LearningWindow::grasp_error_to_world
   std::vector<double> visits;     // executed pushes per push row (canonical * parts + part) in the learning run
+  std::vector<double> grasp_visits;  // executed grasps per grasp row ((canonical * parts + part) * 4 + roll)
   learning::PushModel final_push;  // the learning run's push model at the end
 };
 
@@ -68,14 +73,20 @@ struct LearningBenchResult {
 /// canonical * parts + part); 0 when no row was visited.
 double weightedTv(const learning::PushModel& m, const learning::PushModel& world, const std::vector<double>& visits);
 
+/// Mean |m - world| of the grasp rows' posterior success probability, each row weighted by
+/// `visits` (indexed (canonical * parts + part) * 4 + roll); -1 when no row was visited.
+double weightedGraspError(const learning::GraspModel& m, const learning::GraspModel& world,
+                          const std::vector<double>& visits);
+
 /// Runs the bench. `prior_push` / `prior_grasp` must be of `object` (the caller checks with
-/// learning::checkModelObject); `world` is the push model learned in options.engine.
+/// learning::checkModelObject); `world` is the push model learned in options.engine, `world_grasp`
+/// (may be null) its grasp model.
 /// `progress` is called once per finished task.
 LearningBenchResult runLearningBench(const core::Config& config, const ExecSettings& settings,
                                      const physics::LearnerConfig& learner, const reachability::ReachMap& map,
                                      const core::ObjectSpec& object, const learning::PushModel& prior_push,
                                      const learning::GraspModel* prior_grasp, const learning::PushModel& world,
-                                     const planning::PlannerConfig& planner, const LearningBenchOptions& options,
+                                     const learning::GraspModel* world_grasp, const planning::PlannerConfig& planner, const LearningBenchOptions& options,
                                      const std::function<void()>& progress = {});
 
 }  // namespace pushgrasp::execution

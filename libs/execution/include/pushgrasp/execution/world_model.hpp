@@ -38,4 +38,16 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
 /// Pushes learnPushModelInWorld makes for this object and trial count.
 long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row);
 
+/// The grasp rows' yardstick: every (canonical orientation, part, roll) grasped `trials_per_row`
+/// times as the executor grasps in that world (the object at the table's centre, the thumb where
+/// the noisy observation puts the part, placed back where it was), success as the world reports
+/// it. Beta(prior_a, prior_b) prior. The same refusals as learnPushModelInWorld; `progress` gets
+/// one call a grasp.
+learning::GraspModel learnGraspModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
+                                            physics::Engine engine, int trials_per_row, double prior_a, double prior_b,
+                                            std::uint64_t seed, const std::function<void()>& progress = {});
+
+/// Grasps learnGraspModelInWorld makes for this object and trial count.
+long worldModelGraspCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row);
+
 }  // namespace pushgrasp::execution
