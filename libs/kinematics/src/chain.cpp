@@ -206,13 +206,34 @@ ChainData::ChainData(const ChainModel& model)
   J.setZero();
 }
 
+namespace {
+// k when `a` is +-e_k within 1e-12 (URDF joint axes mostly are), else -1
+int coordinateAxis(const Eigen::Vector3d& a) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(std::abs(a[k]) - 1.0) < 1e-12 && std::abs(a[(k + 1) % 3]) < 1e-12 && std::abs(a[(k + 2) % 3]) < 1e-12)
+      return k;
+  return -1;
+}
+}  // namespace
+
 void forwardKinematics(const ChainModel& model, ChainData& data, const Eigen::Ref<const Eigen::VectorXd>& q) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   for (int i = 0; i < model.dof(); ++i) {
     const Joint& j = model.joints[i];
     X = X * j.X_prev_joint;
     if (j.type == JointType::Revolute) {
-      X.linear() = X.linear() * axisRotation(j.axis, q[i]);
+      if (const int k = coordinateAxis(j.axis); k >= 0) {
+        // about a coordinate axis only two columns turn: R * Rot(e_k, q) without the 3x3 product
+        // (the builder's hottest path: FK runs twice per IK iteration)
+        const double angle = j.axis[k] > 0 ? q[i] : -q[i];
+        const double s = std::sin(angle), c = std::cos(angle);
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const Eigen::Vector3d ca = X.linear().col(a), cb = X.linear().col(b);
+        X.linear().col(a) = c * ca + s * cb;
+        X.linear().col(b) = c * cb - s * ca;
+      } else {
+        X.linear() = X.linear() * axisRotation(j.axis, q[i]);
+      }
     } else {
       X.translation() += X.linear() * (j.axis * q[i]);
     }
