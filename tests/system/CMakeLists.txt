@@ -10,11 +10,11 @@ add_test(NAME system_fixture_model
 set_tests_properties(system_fixture_map system_fixture_model PROPERTIES
   FIXTURES_SETUP system_data LABELS integration TIMEOUT 600)
 
-foreach(case IN ITEMS task client objects watch learning experience unsaved replay kill silent garbage policy)
+foreach(case IN ITEMS task client objects watch learning experience unsaved replay kill silent garbage policy mismatch)
   add_test(NAME system_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py ${case})
   set_tests_properties(system_${case} PROPERTIES
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
-    ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data};PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+    ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data};PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python;PUSHGRASP_VENV=${PUSHGRASP_VENV}")
 endforeach()
 
 # pushgrasp-exec bench-learning and pushgrasp-report learning on the fixture

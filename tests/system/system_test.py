@@ -589,6 +589,45 @@ def case_watch(s):
             check(a.read() == b.read(), f"{f}: the live page differs from the log's")
 
 
+def case_mismatch(s):
+    """a map built for another robot is refused: at start (exit 2, one line) and over LCM (the
+    old map kept, the reason logged, requests still answered)."""
+    log = lcm.EventLog(MAP, "r")
+    event = next(iter(log))
+    log.close()
+    other = pushgrasp.reach_map_t.decode(event.data)
+    other.robot, other.robot_fingerprint = "iCubLisboa01", "0123456789abcdef"
+    other_file = os.path.join(s.dir, "other.pgmap")
+    out = lcm.EventLog(other_file, "w", overwrite=True)
+    out.write_event(event.timestamp, event.channel, other.encode())
+    out.close()
+    why = "was built for robot 'iCubLisboa01' (fingerprint 0123456789abcdef)"
+    r = subprocess.run([f"{BIN}/pushgrasp-plan", "serve", "--config", s.config, "--map", other_file, "--model", MODEL],
+                       env=s.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=60)
+    check(r.returncode == 2 and r.stderr.startswith("error: ") and r.stderr.count("\n") == 1 and why in r.stderr
+          and "--allow-map-mismatch" in r.stderr, f"serve with another robot's map: {r.returncode} {r.stderr!r}")
+    s.plan()
+    s.wait_beats("pushgrasp-plan")
+    s.lc.publish("PUSHGRASP_REACH_MAP", other.encode())
+    deadline = time.time() + 20
+    while time.time() < deadline and why not in s.log("plan"):
+        s.handle(0.1)
+    check(why in s.log("plan"), f"the refused map was not logged:\n{s.log('plan')}")
+    check("reach map swapped in" not in s.log("plan"), "a map of another robot was swapped in")
+    req = pushgrasp.plan_request_t()
+    req.request_id = 515151
+    req.object.class_name = "XYZ"
+    answered = []
+    for _ in range(5):
+        s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
+        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 515151 for p in g))
+        answered = [p for p in plans if p.request_id == 515151]
+        if answered:
+            break
+    check(answered and answered[0].reason, "after the refused map, a request got no answer")
+    check(s.procs["plan"].poll() is None, f"plan died:\n{s.log('plan')}")
+
+
 CASES = {n[5:]: f for n, f in globals().items() if n.startswith("case_")}
 
 if __name__ == "__main__":

@@ -77,6 +77,42 @@ TEST_CASE("test arm: FK equals the analytic FK", "[kinematics]") {
   }
 }
 
+TEST_CASE("FK about coordinate axes (the two-column path) equals the product of joint transforms", "[kinematics]") {
+  // a chain of joints about +-x, +-y, +-z (exact and within 1e-12, as URDF rpy conversions leave
+  // them), a generic axis and a prismatic joint, each behind a turned and shifted origin
+  const std::vector<Eigen::Vector3d> axes = {{1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {-1, 0, 0},
+                                             {0, 1, 6.12323e-17}, {0, 0, -1}, Eigen::Vector3d(1, 2, 3).normalized()};
+  ChainModel m;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (std::size_t i = 0; i <= axes.size(); ++i) {
+    Joint j;
+    j.name = "j";
+    j.name += std::to_string(i);
+    j.type = i < axes.size() ? JointType::Revolute : JointType::Prismatic;
+    j.axis = i < axes.size() ? axes[i] : Eigen::Vector3d(0, 0, 1);
+    j.lower = -3, j.upper = 3;
+    j.X_prev_joint.linear() = axisRotation(Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(), u(rng));
+    j.X_prev_joint.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1;
+    m.joints.push_back(j);
+  }
+  ChainData d(m);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q(m.dof());
+    for (int i = 0; i < m.dof(); ++i) q[i] = u(rng) * 2;
+    forwardKinematics(m, d, q);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < m.dof(); ++i) {
+      const Joint& j = m.joints[static_cast<std::size_t>(i)];
+      Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+      if (j.type == JointType::Revolute) M.linear() = axisRotation(j.axis, q[i]);
+      else M.translation() = j.axis * q[i];
+      X = X * j.X_prev_joint * M;
+      CHECK((d.X_B_J[static_cast<std::size_t>(i)].matrix() - X.matrix()).cwiseAbs().maxCoeff() < 1e-12);
+    }
+  }
+}
+
 TEST_CASE("iCub chain: torso + right arm in the URDF's order, torso lock", "[kinematics]") {
   const ChainModel m = icubChain();
   CHECK(m.jointNames() == std::vector<std::string>{"torso_pitch", "torso_roll", "torso_yaw",
