@@ -304,22 +304,16 @@ std::string robotFingerprint(const std::string& robot_yaml, const std::string& u
   return core::hashHex("urdf " + core::hashHex(urdf_text) + "\nrobot " + section + "\ntable " + tableText(table));
 }
 
-std::string robotFingerprint(const fs::path& robot_file, const core::TableConfig& table) {
-  const core::ConfigReader top = core::ConfigReader::load(robot_file);  // the checked reader's refusals first
-  const core::ConfigReader r = top.child("robot");
-  const fs::path urdf = resolveUrdf(r.string("urdf"), robot_file.parent_path());
-  return robotFingerprint(core::readFile(robot_file), core::readFile(urdf), table);
-}
-
 Robot loadRobot(const fs::path& robot_file, const core::TableConfig& table) {
   const core::ConfigReader top = core::ConfigReader::load(robot_file);
   const core::ConfigReader r = top.child("robot");
   const fs::path urdf = resolveUrdf(r.string("urdf"), robot_file.parent_path());
-  Robot robot = makeRobot(r, core::readFile(urdf), urdf.string(), table);
+  const std::string urdf_text = core::readFile(urdf);
+  Robot robot = makeRobot(r, urdf_text, urdf.string(), table);
   robot.urdf_file = urdf;
   const std::string yaml = core::readFile(robot_file);
   robot.config_hash = core::hashHex(yaml + "\n" + robot.config_hash);
-  robot.fingerprint = robotFingerprint(yaml, core::readFile(urdf), table);
+  robot.fingerprint = robotFingerprint(yaml, urdf_text, table);
   top.checkAllRead();  // a key no loader read (a typo such as restrats:) is refused with its path
   return robot;
 }

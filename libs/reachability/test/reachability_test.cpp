@@ -194,7 +194,6 @@ TEST_CASE("a map records its robot's fingerprint: URDF bytes, robot section, tab
   };
   const std::string base = fingerprint(yaml, urdf, table);
   CHECK(base.size() == 16);
-  CHECK(base == kinematics::robotFingerprint(kSource / "tests/data/test_arm_robot.yaml", table));
   CHECK(base == kinematics::loadRobot(kSource / "tests/data/test_arm_robot.yaml", table).fingerprint);
   // comments, layout and the reach settings (how a map is searched) do not change the robot
   CHECK(fingerprint("# a comment\n" + yaml + "\n# another\n", urdf, table) == base);

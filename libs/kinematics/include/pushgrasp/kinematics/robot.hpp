@@ -71,10 +71,8 @@ Robot makeRobot(const core::ConfigReader& robot_section, const std::string& urdf
 /// not its comments or layout; without `reach`, which says how a map is searched, not which
 /// robot it is for) and the table (size, thickness, grid, push length). A reach map records its
 /// robot's; pushgrasp-plan and pushgrasp-exec refuse a map whose fingerprint is not the
-/// configured robot's. Reads robot.yaml and the URDF only (no robot is built).
-std::string robotFingerprint(const std::filesystem::path& robot_file, const core::TableConfig& table);
-/// The same from robot.yaml's text (its top-level `robot` section is used) and the URDF's.
-/// Throws std::invalid_argument when the text is not YAML with a `robot` map.
+/// configured robot's (loadRobot sets Robot::fingerprint). From robot.yaml's text (its top-level
+/// `robot` section is used) and the URDF's. Throws std::invalid_argument when the text is not YAML with a `robot` map.
 std::string robotFingerprint(const std::string& robot_yaml, const std::string& urdf_text,
                              const core::TableConfig& table);
 
