@@ -10,8 +10,8 @@ copied here. They run from a folder laid out like the checkout after `tools/demo
 config/, build/bin and the demo's build/data, made by running tools/demo --no-build into it),
 with build/bin first on PATH and a private LCM port. A few kinds need more than a shell:
   serve             started, must send its heartbeat, then SIGTERM: must exit 0
-  watch             (the client's, pushgrasp-report's) started beside the client's tasks that
-                    follow, against the demo's services: must end by itself, exit 0
+  watch             (the client's, pushgrasp-report's) started just before the next client task,
+                    against the demo's services: must end by itself, exit 0
   tools/demo        is the fixture itself (run with --no-build: the suite must not rebuild)
   tools/test        the suite itself: not run from inside it
   tools/lcm-spy     needs a display: must refuse in one error line, exit 2
@@ -322,6 +322,7 @@ class Services:
         self.tree = tree
         self.procs = []
         self.watches = []
+        self.pending = []  # watches shown, started before the next task
 
     def start(self):
         if self.procs:
@@ -337,14 +338,23 @@ class Services:
                 raise SystemExit(f"FAIL services: no heartbeat from {name} (see {self.tree.dir}/services.log)")
 
     def watch(self, cmd):
+        """Started just before the next task (start_watches), so that its --timeout covers the
+        tasks, not the unrelated commands scheduled in between."""
+        self.pending.append(cmd)
+
+    def start_watches(self):
         self.start()
-        p = subprocess.Popen(["bash", "-c", cmd], cwd=self.tree.dir, env=self.tree.env, stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
-        self.watches.append((cmd, p, time.time()))
-        time.sleep(0.5)  # subscribed before the next task is sent
+        for cmd in self.pending:
+            p = subprocess.Popen(["bash", "-c", cmd], cwd=self.tree.dir, env=self.tree.env, stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)
+            self.watches.append((cmd, p, time.time()))
+        if self.pending:
+            time.sleep(0.5)  # subscribed before the task is sent
+        self.pending = []
 
     def finish_watches(self):
         """Each watch must end by itself, exit 0, having printed a status line."""
+        self.start_watches()  # a watch no task followed still runs, and fails at its timeout
         results = []
         for cmd, p, t0 in self.watches:
             try:
@@ -409,7 +419,7 @@ def run(tree, services, where, cmd, n):
         services.watch(cmd)
         return True, "started beside the tasks that follow (result below)"
     if k == "task" or (words0(cmd) == CLIENT and "wait" in cmd.split()):
-        services.start()
+        services.start_watches()
     code, out, err, cpu = shell(cmd, tree.dir, env, 900)
     if k == "display":
         lines = err.strip().splitlines()
