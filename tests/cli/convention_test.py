@@ -182,7 +182,7 @@ p1 = run("pushgrasp-report", "--json", "plan", plan, "--out", os.path.join(tmp, 
 p2 = run("pushgrasp-report", "plan", plan, "--out", os.path.join(tmp, "p2"), "--json")
 check("report --json plan FILE == plan FILE --json (files written, the same bytes)",
       p1.returncode == p2.returncode == 0 and '"files"' in p1.stdout
-      and p1.stdout.replace("p1", "p2") == p2.stdout
+      and p1.stdout.replace(os.path.join(tmp, "p1"), os.path.join(tmp, "p2")) == p2.stdout
       and open(os.path.join(tmp, "p1", "plan_0.png"), "rb").read() == open(os.path.join(tmp, "p2", "plan_0.png"), "rb").read(), p2)
 m1 = run("pushgrasp-report", "map", ubiq, "--out", os.path.join(tmp, "m1"), "--json", "--config",
          os.path.join(cfg, "pushgrasp.yaml"))
