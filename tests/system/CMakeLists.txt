@@ -10,7 +10,7 @@ add_test(NAME system_fixture_model
 set_tests_properties(system_fixture_map system_fixture_model PROPERTIES
   FIXTURES_SETUP system_data LABELS integration TIMEOUT 600)
 
-foreach(case IN ITEMS task client objects watch learning experience unsaved replay kill silent garbage policy mismatch)
+foreach(case IN ITEMS task client objects watch watch_burst learning experience unsaved replay kill silent garbage policy mismatch)
   add_test(NAME system_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py ${case})
   set_tests_properties(system_${case} PROPERTIES
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 600 RUN_SERIAL TRUE

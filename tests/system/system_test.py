@@ -3,7 +3,7 @@
 port per test), driven from Python with the generated types and PyPI's lcm.
 
   system_test.py CASE          CASE: task, learning, experience, unsaved, replay, kill, garbage, silent,
-                               client, objects, watch, policy
+                               client, objects, watch, watch_burst, policy
 
 Each case starts the services it needs, checks what it must, stops them and exits 0 on success.
 Maps and models come from the fixture directory ($PUSHGRASP_TEST_DATA) made by the setup test.
@@ -587,6 +587,44 @@ def case_watch(s):
     for f in pngs:
         with open(os.path.join(live, f), "rb") as a, open(os.path.join(after, f), "rb") as b:
             check(a.read() == b.read(), f"{f}: the live page differs from the log's")
+
+
+def case_watch_burst(s):
+    """pushgrasp-report watch sees a task's end that comes in a burst of statuses while it draws a
+    page: a plan for task 41, then 200 statuses and the end at once (liblcm's default queue of 30
+    messages per channel lost the end while the page was drawn; the watch then never ended)."""
+    plan_file = os.path.join(s.dir, "case1.pgplan")
+    r = subprocess.run([f"{BIN}/pushgrasp-plan", "--config", s.config, "solve", "--map", MAP, "--model", MODEL,
+                        "--start", CASE1[0], "--goal", CASE1[1], "--out", plan_file], env=s.env,
+                       capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, f"plan solve: {r.returncode} {r.stderr}")
+    log = lcm.EventLog(plan_file, "r")
+    plan = pushgrasp.plan_t.decode(next(iter(log)).data)
+    log.close()
+    plan.task_id = 41
+    live = os.path.join(s.dir, "live")
+    s.start("report", f"{BIN}/pushgrasp-report", "--config", s.config, "watch", "--out", live, "--tasks", "1",
+            "--timeout", "60")
+    s.wait_beats("pushgrasp-report")
+    status = pushgrasp.exec_status_t()
+    status.task_id = 41
+    status.actions_planned = plan.num_actions
+    s.lc.publish("PUSHGRASP_PLAN", plan.encode())
+    for i in range(200):
+        status.utime = int(time.time() * 1e6)
+        status.state, status.message, status.actions_done = "executing", f"step {i}", i % max(1, plan.num_actions)
+        s.lc.publish("PUSHGRASP_EXEC_STATUS", status.encode())
+    status.state, status.message = "reached", "reached the goal"
+    s.lc.publish("PUSHGRASP_EXEC_STATUS", status.encode())
+    try:
+        rc = s.procs["report"].wait(timeout=90)
+    except subprocess.TimeoutExpired:
+        raise AssertionError(f"the watch did not end:\n{s.log('report')}")
+    check(rc == 0, f"pushgrasp-report watch exited {rc}:\n{s.log('report')}")
+    check("1 of 1" not in s.log("report") and "ended before the watch stopped" not in s.log("report"),
+          f"the watch ran out its time instead of seeing the end:\n{s.log('report')}")
+    index = open(os.path.join(live, "index.html")).read()
+    check("Task 41" in index and "reached" in index, f"live index:\n{index}")
 
 
 def case_mismatch(s):

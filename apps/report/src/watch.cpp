@@ -15,6 +15,13 @@ namespace pushgrasp::report {
 
 namespace fs = std::filesystem;
 
+namespace {
+// A page takes a while to render, and a task's statuses come in bursts (29 in 0.4 s for case 1
+// in the point world): liblcm's default queue of 30 messages per channel dropped a task's last
+// status while a page was drawn, and the watch never saw the task end.
+constexpr int kWatchQueue = 100000;
+}  // namespace
+
 WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, const fs::path& out,
                      const std::string& lcm_url, int tasks, double timeout_s, int width, int height,
                      bool quiet) {
@@ -40,7 +47,7 @@ WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, 
         spdlog::warn("a {}-byte message on {} does not decode: skipped", size, channel);
       if (c == RunLogChange::NewPlan || c == RunLogChange::TaskEnded) dirty.insert(id);
       if (c == RunLogChange::TaskEnded) ++result.tasks_ended;
-    });
+    }, kWatchQueue);
   }
   const auto record = [&](const fs::path& f) {
     if (std::find(result.files.begin(), result.files.end(), f) == result.files.end()) result.files.push_back(f);
@@ -65,10 +72,10 @@ WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, 
   };
   while (!messaging::stopRequested() && !(tasks > 0 && result.tasks_ended >= tasks) && !timed_out()) {
     heartbeat.tick("watching");
-    bus.handle(100);
+    bus.drain(100);  // everything queued first: pages drawn once per burst, not once per plan
     flush();
   }
-  bus.handle(0);
+  bus.drain(0);
   flush();
   record(writer.writeIndex(builder.log()));
   heartbeat.tick("stopping", true);

@@ -7,6 +7,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <set>
@@ -111,9 +112,11 @@ Bus::Bus(const std::string& url) : url_(checkLcmUrl(url)) {
   if (!said.empty()) spdlog::warn("LCM on {}: {}", url_, said);
 }
 
-void Bus::subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler) {
+void Bus::subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler,
+                       int queue_capacity) {
   subs_.push_back(Sub{this, channel, std::move(handler)});
-  lcm_->subscribeFunction(channel, &Bus::dispatch, &subs_.back());
+  lcm::Subscription* sub = lcm_->subscribeFunction(channel, &Bus::dispatch, &subs_.back());
+  if (sub && queue_capacity != kDefaultQueueCapacity) sub->setQueueCapacity(std::max(1, queue_capacity));
 }
 
 void Bus::dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, Sub* sub) {
@@ -127,6 +130,15 @@ void Bus::dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel, S
 }
 
 bool Bus::handle(int timeout_ms) { return lcm_->handleTimeout(timeout_ms) >= 0; }
+
+int Bus::drain(int timeout_ms, int max_messages) {
+  int handled = 0;
+  for (int r = lcm_->handleTimeout(timeout_ms); r != 0 && handled < max_messages; r = lcm_->handleTimeout(0)) {
+    if (r < 0) return -1;
+    ++handled;
+  }
+  return handled;
+}
 
 Heartbeat::Heartbeat(Bus& bus, std::string process, std::chrono::milliseconds period)
     : bus_(bus), process_(std::move(process)), period_(period) {}

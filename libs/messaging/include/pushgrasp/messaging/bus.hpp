@@ -46,11 +46,19 @@ class Bus {
       handler(msg);
     });
   }
-  /// Raw subscription; exceptions from the handler count as rejections.
-  void subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler);
+  /// Raw subscription; exceptions from the handler count as rejections. `queue_capacity`: how
+  /// many received messages may wait for handle() before liblcm drops new ones (its default is
+  /// 30; a reader that is busy between handle() calls, such as one that renders, needs more).
+  void subscribeRaw(const std::string& channel, std::function<void(const void*, int)> handler,
+                    int queue_capacity = kDefaultQueueCapacity);
+  static constexpr int kDefaultQueueCapacity = 30;
 
-  /// Handles messages for up to timeout_ms (0: only what is queued). Returns false on an LCM error.
+  /// Handles at most one message, waiting for up to timeout_ms. Returns false on an LCM error.
   bool handle(int timeout_ms);
+  /// Waits up to timeout_ms for a message, then handles the messages already queued, at most
+  /// `max_messages` (a flood does not hold the caller). Returns how many were handled, or -1 on
+  /// an LCM error.
+  int drain(int timeout_ms, int max_messages = 1000);
 
   std::int64_t handled() const { return handled_; }
   std::int64_t rejected() const { return rejected_; }
