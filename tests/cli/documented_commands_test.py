@@ -1,18 +1,25 @@
 #!/usr/bin/env python3
-"""Every command the README shows (its ```sh blocks) and every example in any --help (each
-app and subcommand, the tools/ scripts, the Python client) is run on the demo's data, as printed,
-and must succeed.
+"""Every command the README shows (its ```sh blocks and the commands in its running text) and
+every example in any --help (each app and subcommand, the tools/ scripts, the Python client) is
+run on the demo's data, as printed, and must succeed.
 
   documented_commands_test.py [--list] [REGEX]
 
 The commands are read from the files and from the programs' own --help at run time; none is
-copied here. They run from a folder laid out like the checkout after `tools/demo` (tools/,
+copied here. In running text a command is a `...` span that starts with a script of tools/, or
+with a program taking a subcommand (an app, the client, tools/cluster/submit) and has words after
+the subcommand; a name in passing (`pushgrasp-report run`) or a synopsis (FILE, DIR, K/N, [..],
+a|b, ...) is not run. They run from a folder laid out like the checkout after `tools/demo` (tools/,
 config/, build/bin and the demo's build/data, made by running tools/demo --no-build into it),
 with build/bin first on PATH and a private LCM port. A few kinds need more than a shell:
   serve             started, must send its heartbeat, then SIGTERM: must exit 0
   watch             (the client's, pushgrasp-report's) started just before the next client task,
                     against the demo's services: must end by itself, exit 0
-  tools/demo        is the fixture itself (run with --no-build: the suite must not rebuild)
+  tools/demo        is the fixture itself (run with --no-build: the suite must not rebuild);
+                    with other options (--engine=ode, --world=lcm, ...) run again with --no-build,
+                    after every other command: must exit 0 and say its outcome
+  tools/fuzz SECONDS   builds a clang tree of its own: not run here (ctest fuzz_replay_* replays
+                    every target's corpus)
   tools/test        the suite itself: not run from inside it
   tools/lcm-spy     needs a display: must refuse in one error line, exit 2
   tools/cluster/submit   run with --dry-run --run-dir (a real submission: ctest cluster_slurm)
@@ -92,6 +99,57 @@ def readme_commands(small=False):
                 continue
             if block == "sh" and line.strip() and not line.lstrip().startswith("#") and in_small >= small:
                 out += [(f"README.md:{n}", c) for c in split_commands(line)]
+    return out
+
+
+def runnable(words):
+    """A command in running text: a script of tools/, or a program that takes a subcommand (an
+    app, the client, tools/cluster/submit) with words after its subcommand;
+    not an app or subcommand named in passing (`pushgrasp-plan`, `pushgrasp-report run`), a
+    synopsis (`pushgrasp-learn experience FILE --model BASE`) or a file (`tools/cmake/...`)."""
+    takes_subcommand = words[0].startswith("pushgrasp-") or words[0] in (CLIENT, "tools/cluster/submit")
+    if placeholder(words) or takes_subcommand and len(words) < 3:
+        return False  # `pushgrasp-report run`, `pushgrasp-plan serve`: a subcommand named in passing
+    if any(re.fullmatch(r"[A-Z][A-Z0-9_]*(\.\w+)?|\w*K/N\w*", w) for w in words[1:]):
+        return False  # FILE, DIR, RESULT.json, K/N: to be filled in
+    first = words[0]
+    if first.startswith("pushgrasp-"):
+        return os.path.exists(os.path.join(BIN, first))
+    path = os.path.join(ROOT, first)
+    return (first.startswith("tools/") and os.path.isfile(path) and os.access(path, os.X_OK)) or first == CLIENT
+
+
+def readme_inline_commands():
+    """The commands written in README.md's running text: `...` spans outside the code blocks (a
+    span may cross a line break), each where it starts."""
+    out, para = [], []  # para: (line number, text) of the current paragraph
+    fenced = False
+
+    def flush():
+        joined, starts = "", []
+        for n, text in para:
+            starts.append((len(joined), n))
+            joined += text + " "
+        for m in re.finditer(r"(?<!`)`([^`]+)`(?!`)", joined):
+            try:
+                words = shlex.split(m.group(1))
+            except ValueError:
+                continue
+            if runnable(words):
+                line = max(n for offset, n in starts if offset <= m.start())
+                out.append((f"README.md:{line}", " ".join(words)))
+        para.clear()
+
+    with open(os.path.join(ROOT, "README.md"), encoding="utf-8") as f:
+        for n, line in enumerate(f, 1):
+            if line.startswith("```"):
+                fenced = not fenced
+                flush()
+            elif not fenced and line.strip() and not line.lstrip().startswith("|"):
+                para.append((n, line.strip()))
+            elif not fenced:
+                flush()
+    flush()
     return out
 
 
@@ -296,7 +354,9 @@ def kind(cmd):
     if placeholder(words):
         return "synopsis"
     if words[0] == "tools/demo":
-        return "fixture"
+        return "fixture" if all(w == "--no-build" for w in words[1:]) else "demo"
+    if words[0] == "tools/fuzz" and not {"-h", "--help"} & set(words):
+        return "fuzz"
     if words[0] == "tools/test":
         return "suite"
     if words[0] == "tools/lcm-spy" and "--check" not in words:
@@ -387,11 +447,21 @@ def run(tree, services, where, cmd, n):
     env = tree.env
     if k == "unparsable":
         return False, "not a shell command (unbalanced quotes)"
-    if k in ("synopsis", "suite", "cluster"):
+    if k in ("synopsis", "suite", "cluster", "fuzz"):
         return True, {"synopsis": "a synopsis, not a command", "suite": "the suite itself",
-                      "cluster": "starts a Slurm cluster: ctest cluster_slurm"}[k]
+                      "cluster": "starts a Slurm cluster: ctest cluster_slurm",
+                      "fuzz": "builds a clang tree of its own: run by hand; ctest fuzz_replay_* replays "
+                              "every target's corpus"}[k]
     if k == "fixture":
         return True, "run as the fixture (--no-build)"
+    if k == "demo":  # the demo with other options: run again on the fixture's build, as shown
+        words = shlex.split(cmd)
+        cmd = shlex.join(words[:1] + ["--no-build"] + [w for w in words[1:] if w != "--no-build"])
+        code, out, err, cpu = shell(cmd, tree.dir, env, 900)
+        outcome = next((l for l in out.splitlines() if l.startswith("outcome:")), None)
+        if code != 0 or outcome is None:
+            return False, f"exit {code}\n{out[-3000:]}\n{err[-3000:]}"
+        return True, f"{outcome}; {time.time() - t0:.1f} s wall, {cpu:.1f} s CPU"
     if k == "submit":
         words = shlex.split(cmd)
         words[2:2] = ["--dry-run", "--run-dir", os.path.join(tree.dir, f"slurm-{n}")]
@@ -483,14 +553,31 @@ def files_of(cmd):
         reads.update(DEFAULT_READS)
     if not any(w in OUT_OPTIONS for w in words):
         if app == "pushgrasp-reach" and "build" in words:
-            writes.add(DEFAULT_READS[0])
+            writes.add(f"{DATA}/{robot_name(words)}.pgmap")
         if app == "pushgrasp-learn" and any(w in ("push", "grasp", "all") for w in words):
             writes.add(DEFAULT_READS[1])
     if k == "serve" and app == "pushgrasp-exec":
         writes.add(f"{DATA}/experience.lcmlog")  # serve's default --experience
-    if k == "fixture":
+    if k in ("fixture", "demo"):
         writes.add(DATA)
+    if words[0] == "tools/get-ur5":
+        writes.add("config/robots/ur5")  # what its robot.yaml needs
     return reads, writes
+
+
+def robot_name(words):
+    """The robot of a command's --config (its map is <data_dir>/<name>.pgmap)."""
+    import yaml
+    config = next((words[i + 1] for i, w in enumerate(words[:-1]) if w == "--config"), "config/pushgrasp.yaml")
+    try:
+        with open(os.path.join(ROOT, config)) as f:
+            robot = yaml.safe_load(f).get("robot", "robot.yaml")
+        if isinstance(robot, str):
+            with open(os.path.join(ROOT, os.path.dirname(config), robot)) as f:
+                robot = yaml.safe_load(f)
+        return robot.get("robot", robot)["name"]
+    except (OSError, KeyError, TypeError, AttributeError, yaml.YAMLError) as e:
+        raise SystemExit(f"FAIL {config}: no robot name ({e})")
 
 
 def related(a, b):
@@ -574,7 +661,9 @@ def main():
     pattern = re.compile(args[0]) if args else None
     # a subcommand's --help repeats its app's examples: each command runs once, where first shown
     subs = {}
-    documented = readme_commands() + help_commands(subs)
+    documented = readme_commands() + readme_inline_commands() + help_commands(subs)
+    # the demo's variants rewrite build/data (its models, runs and reports): after everything else
+    documented.sort(key=lambda c: kind(c[1]) == "demo")
     small = small_sizes(subs)
     seen, commands = set(), []
     for where, cmd in documented:
