@@ -55,6 +55,13 @@ foreach(case IN ITEMS track refuse reset garbage)
     ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
 endforeach()
 
+# pushgrasp-sim bench ends whatever the solver settings (10 solver iterations hung it: the joints
+# left their limits, every command was refused, the clock stood still); TIMEOUT bounds it
+add_test(NAME sim_bench_solver COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/sim_bench_test.py)
+set_tests_properties(sim_bench_solver PROPERTIES
+  LABELS integration TIMEOUT 300
+  ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_VENV=${PUSHGRASP_VENV}")
+
 # pushgrasp-exec with the arm over LCM: the same task and seed give the same run in process
 # (--world arm) and over LCM against pushgrasp-sim (--world lcm); a dead or silent pushgrasp-sim
 # ends the task failed with the reason.

@@ -36,7 +36,9 @@ nlohmann::json row(const std::string& scenario, const std::string& what, const p
           {"steps_per_s", cpu > 0 ? double(steps) / cpu : 0.0},
           {"step_us", steps > 0 ? 1e6 * cpu / double(steps) : 0.0},
           {"object_links", w.contacts().object_links},
-          {"table_links", w.contacts().table_links}};
+          {"table_links", w.contacts().table_links},
+          {"end_stops", w.endStopCount()},
+          {"max_limit_excess_rad", w.maxLimitExcess()}};
 }
 
 }  // namespace
@@ -75,7 +77,10 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
   }
 
   // track: random joint trajectories (10 waypoints, at most 1 rad/s per joint) across the middle
-  // 80 % of each joint's range
+  // 80 % of each joint's range. Every pass of the loop advances the clock: a refused command (none
+  // is expected: the start is the measured posture, inside the limits) is counted, its reason
+  // kept, and the arm holds for 0.1 s, so the scenario ends after its simulated seconds whatever
+  // the solver does.
   {
     physics::ArmWorld w(robot, config.table, object, settings, o.seed);
     w.runUntilIdle(1.0);
@@ -85,9 +90,11 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
     const double t0 = w.time_s();
     std::int64_t id = 0;
     double err_sum = 0;
-    int commands = 0;
+    int commands = 0, refused = 0;
+    double measured_excess = 0;  // of the measured posture past a limit, after every command
+    std::string refusal;
     while (w.time_s() - t0 < o.seconds) {
-      const Eigen::VectorXd q0 = w.armState().q;
+      const Eigen::VectorXd q0 = w.armState().q.cwiseMax(lo).cwiseMin(hi);
       Eigen::VectorXd q1(w.dof());
       for (int j = 0; j < w.dof(); ++j) q1[j] = lo[j] + (0.1 + 0.8 * physics::uniform01(rng)) * (hi[j] - lo[j]);
       const double duration = std::max(0.2, (q1 - q0).cwiseAbs().maxCoeff() / 1.0);
@@ -97,14 +104,25 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
         c.time_s.push_back(duration * k / 10);
         c.positions.push_back(q0 + (q1 - q0) * (k / 10.0));
       }
-      if (!w.commandTrajectory(c).accepted()) continue;
+      if (const physics::CommandResult r = w.commandTrajectory(c); !r.accepted()) {
+        if (refused++ == 0) refusal = r.reason;
+        w.advance(0.1);
+        continue;
+      }
+      const double before = w.time_s();
       w.runUntilIdle(duration + 2.0);
+      if (w.time_s() == before) w.step();
+      const Eigen::VectorXd q = w.armState().q;
+      measured_excess = std::max({measured_excess, (lo - q).maxCoeff(), (q - hi).maxCoeff()});
       err_sum += w.armState().mean_tool_error_m;
       ++commands;
     }
     nlohmann::json r = row("track", "random joint trajectories (<= 1 rad/s), contacts with the table and the object included",
                            w, w.time_s() - t0, t, steps(w.time_s() - t0, w));
     r["commands"] = commands;
+    r["refused"] = refused;
+    r["first_refusal"] = refusal;
+    r["max_measured_excess_rad"] = measured_excess;
     r["mean_tool_error_m"] = commands > 0 ? err_sum / commands : 0.0;
     results.push_back(r);
   }
@@ -145,13 +163,16 @@ std::string benchTable(const nlohmann::json& j) {
       out << std::fixed << std::setprecision(2) << "  construct " << r["construct_ms"].get<double>() << " ms, reset "
           << r["reset_ms"].get<double>() << " ms\n";
   out << std::left << std::setw(10) << "scenario" << std::right << std::setw(9) << "sim s" << std::setw(9) << "cpu s"
-      << std::setw(10) << "step us" << std::setw(12) << "x real time" << "\n";
+      << std::setw(10) << "step us" << std::setw(12) << "x real time" << std::setw(11) << "end stops" << "\n";
   for (const auto& r : j["results"]) {
     if (r["scenario"] == "setup") continue;
     out << std::left << std::setw(10) << r["scenario"].get<std::string>() << std::right << std::fixed
         << std::setprecision(1) << std::setw(9) << r["sim_s"].get<double>() << std::setprecision(2) << std::setw(9)
         << r["cpu_s"].get<double>() << std::setprecision(1) << std::setw(10) << r["step_us"].get<double>()
-        << std::setprecision(0) << std::setw(12) << r["real_time_factor"].get<double>() << "\n";
+        << std::setprecision(0) << std::setw(12) << r["real_time_factor"].get<double>() << std::setw(11)
+        << r["end_stops"].get<std::int64_t>() << "\n";
+    if (r.value("refused", 0) > 0)
+      out << "  " << r["refused"].get<int>() << " commands refused, the first: " << r["first_refusal"].get<std::string>() << "\n";
   }
   return out.str();
 }

@@ -247,6 +247,28 @@ TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends w
   CHECK((s.q - cmd.positions.back()).cwiseAbs().maxCoeff() <= w.settings().drive.goal_tolerance_rad);
 }
 
+TEST_CASE("a trajectory the arm cannot follow ends by the clock, with the joint and how far off as the reason", "[physics][arm]") {
+  const core::Config c = projectConfig();
+  physics::ArmWorldSettings weak = defaultSettings(c);
+  weak.drive.effort_scale = 1e-4;  // the motors cannot hold the arm up against gravity
+  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), weak, 1);
+  const physics::ArmCommand cmd = icubMove(w, 4, 0.2, 0.5);
+  REQUIRE(w.commandTrajectory(cmd).accepted());
+  w.runUntilIdle(0.5 + weak.drive.settle_timeout_s + 0.1);
+  const physics::ArmState s = w.armState();
+  CHECK(s.status == physics::ArmStatus::Done);
+  CHECK(s.time_from_start_s == Approx(0.5 + weak.drive.settle_timeout_s).margin(2 * w.timestep()));
+  CHECK(s.reason.rfind("settle timeout: ", 0) == 0);
+  INFO(s.reason);
+  CHECK((s.q - cmd.positions.back()).cwiseAbs().maxCoeff() > weak.drive.goal_tolerance_rad);
+  // the next command tracked to its goal clears the reason
+  physics::ArmWorld ok(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);
+  REQUIRE(ok.commandTrajectory(icubMove(ok, 5, 0.1, 0.5)).accepted());
+  ok.runUntilIdle(3);
+  CHECK(ok.armState().status == physics::ArmStatus::Done);
+  CHECK(ok.armState().reason.empty());
+}
+
 TEST_CASE("commands outside the limits, too fast, with NaN or off the measured posture are refused and nothing moves", "[physics][arm]") {
   const core::Config c = projectConfig();
   physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);

@@ -75,6 +75,7 @@ Eigen::Isometry3d eig(const btTransform& T) {
 }
 
 constexpr int kGroupTable = 1, kGroupObject = 2, kGroupArm = 4;
+constexpr double kEndStopSlackRad = 0.002;  // what Bullet's joint limit constraint may leave past a limit
 
 std::string readText(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -221,6 +222,9 @@ struct ArmWorld::Impl {
   bool fallen = false;
   std::uint64_t object_mask = 0, table_mask = 0;
   bool thumb_on = false, finger_on = false;
+  // end stops (endStops): steps that put a joint back on a limit, the largest excess seen
+  std::int64_t end_stops = 0;
+  double max_limit_excess = 0;
   // camera
   std::int64_t frame = 0;
   ObjectObservation seen;
@@ -651,6 +655,8 @@ struct ArmWorld::Impl {
     grip_slow_s = 0;
     gripping = false;
     fallen = false;
+    end_stops = 0;
+    max_limit_excess = 0;
     object_mask = table_mask = 0;
     thumb_on = finger_on = false;
     buildWorld(pose, q);
@@ -759,11 +765,35 @@ struct ArmWorld::Impl {
     return r;
   }
 
+  // the joints' end stops: Bullet's iterative solver can lose a joint limit to the contacts when
+  // the arm is driven into the table (iCub r_shoulder_yaw 1.3 rad past its limit with 10 solver
+  // iterations, 15 mrad with 30); a joint more than kEndStopSlackRad past a limit is put back on
+  // it and its velocity past the limit removed, as a mechanical stop would. Returns the largest
+  // excess found.
+  double endStops() {
+    double worst = 0;
+    bool moved = false;
+    for (int j = 0; j < n; ++j) {
+      const double q = double(w->mb->getJointPos(j)), v = double(w->mb->getJointVel(j));
+      const double over = std::max(lower[j] - q, q - upper[j]);
+      worst = std::max(worst, over);
+      if (over <= kEndStopSlackRad) continue;
+      const bool below = q < lower[j];
+      w->mb->setJointPos(j, btScalar(below ? lower[j] : upper[j]));
+      if (below ? v < 0 : v > 0) w->mb->setJointVel(j, 0);
+      moved = true;
+      ++end_stops;
+    }
+    if (moved) updateTransforms();
+    return worst;
+  }
+
   void step() {
     applyTargets();
     w->world->stepSimulation(btScalar(dt), 0, btScalar(dt));
     ++steps;
     time = double(steps) * dt;
+    max_limit_excess = std::max(max_limit_excess, endStops());
     collectContacts();
     // the object fell below the table top: take it out (it would fall for ever)
     if (!fallen && objectPose().translation().z() < -0.05) {
@@ -784,10 +814,17 @@ struct ArmWorld::Impl {
       state.mean_tool_error_m = err_sum / double(err_count);
       state.max_joint_error_rad = (q - qd).cwiseAbs().maxCoeff();
       const double end = times.back();
-      if (tau >= end && ((q - points.back()).cwiseAbs().maxCoeff() <= settings.drive.goal_tolerance_rad ||
-                         tau >= end + settings.drive.settle_timeout_s)) {
+      int worst = 0;
+      const double off = (q - points.back()).cwiseAbs().maxCoeff(&worst);
+      if (tau >= end && (off <= settings.drive.goal_tolerance_rad || tau >= end + settings.drive.settle_timeout_s)) {
         tracking = false;
-        if (state.command_id == tracked_id) state.status = ArmStatus::Done;
+        if (state.command_id == tracked_id) {
+          state.status = ArmStatus::Done;
+          // done by the clock, not at the goal (the arm is blocked: the table, the object, a limit)
+          if (off > settings.drive.goal_tolerance_rad)
+            state.reason = "settle timeout: " + joint_names[static_cast<std::size_t>(worst)] + " " + std::to_string(off) +
+                           " rad from the last waypoint " + std::to_string(settings.drive.settle_timeout_s) + " s after its time";
+        }
         q_hold = points.back();
         times.clear();
         points.clear();
@@ -957,6 +994,8 @@ GripperState ArmWorld::gripperState() const {
 Eigen::Isometry3d ArmWorld::objectPose() const { return impl_->objectPose(); }
 bool ArmWorld::objectOnTable() const { return impl_->onTable(); }
 ObjectObservation ArmWorld::observation() const { return impl_->seen; }
+std::int64_t ArmWorld::endStopCount() const { return impl_->end_stops; }
+double ArmWorld::maxLimitExcess() const { return impl_->max_limit_excess; }
 ContactReport ArmWorld::contacts() const { return impl_->report(impl_->object_mask, impl_->table_mask); }
 void ArmWorld::clearContacts() { impl_->object_mask = impl_->table_mask = 0; }
 Eigen::Isometry3d ArmWorld::linkPose(int link) const {

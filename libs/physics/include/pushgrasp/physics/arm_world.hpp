@@ -181,7 +181,7 @@ struct ArmState {
   std::int64_t command_id = 0;           // last command received
   ArmStatus status = ArmStatus::Idle;
   ArmRefusal refusal = ArmRefusal::None;
-  std::string reason;
+  std::string reason;                    // of a refusal; of a Done by the clock (settle timeout: the joint and how far off)
   double time_from_start_s = 0;          // since acceptance
   double duration_s = 0;                 // last waypoint time
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // measured tool frame in W
@@ -297,6 +297,11 @@ class ArmWorld {
   bool objectOnTable() const;
   /// The latest camera frame (at or before time_s(); frame 0 is taken at reset).
   ObjectObservation observation() const;
+  /// End stops since the last reset: steps in which a joint the solver had left more than 2 mrad
+  /// past a URDF limit was put back on it (its velocity past the limit removed), and the largest
+  /// excess (rad) the solver left before that. The measured posture is never further out than 2 mrad.
+  std::int64_t endStopCount() const;
+  double maxLimitExcess() const;
   /// Contacts since the last reset or clearContacts().
   ContactReport contacts() const;
   void clearContacts();
