@@ -83,7 +83,7 @@ robot:
     pass_restarts: 2               # random restarts of that pass when the entry's IK failed
     probe_restarts: 20             # restarts at the 9 probe cells that provide the neighbour seeds
     lift_height_m: 0.03            # grasp check: lift 3 cm straight up (W z)
-    seed: 1                        # base of the per-cell random streams (same seed -> same map)
+    seed: 1                        # base of the per-cell random streams (same seed -> same map; 0 to 2^64 - 1, as --seed)
 
   # Collision geometry (libs/kinematics/README.md, "Collision"): every <collision> element of the
   # chain's links and of the links fixed below them is read from the URDF (the iCub's simple

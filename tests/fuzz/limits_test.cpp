@@ -487,6 +487,11 @@ TEST_CASE("every shipped config file has no unknown key; a typo in any of them i
   // a typo of a required key is named as the unknown key it is
   CHECK(error([&] { kinematics::loadRobot(typo("robot.yaml", "    restarts: 1 ", "    restrats: 1 "), cfg.table); }) ==
         robot.string() + ": robot.reach.restrats: unknown key (did you mean 'restarts'?)");
+  // reach.seed takes what --seed takes: any 64-bit unsigned integer, nothing else
+  CHECK(kinematics::loadRobot(typo("robot.yaml", "    seed: 1 ", "    seed: 18446744073709551615 "), cfg.table).reach.seed ==
+        18446744073709551615ull);
+  CHECK_THAT(error([&] { kinematics::loadRobot(typo("robot.yaml", "    seed: 1 ", "    seed: -1 "), cfg.table); }),
+             Catch::Contains("robot.reach.seed: expected a seed, an integer in [0, 18446744073709551615], got '-1'"));
   CHECK(error([&] { planning::loadPlannerParams(typo("planner.yaml", "  max_fail:", "  max_fial:")); }) ==
         (dir / "planner.yaml").string() + ": planner.max_fial: unknown key (did you mean 'max_fail'?)");
   CHECK(error([&] { physics::loadLearnerConfig(typo("learner.yaml", "    settle_steps:", "    settle_step:")); }) ==

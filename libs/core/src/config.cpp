@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -296,6 +297,17 @@ int ConfigReader::integer(const std::string& key, int min, int max) const {
   }
   if (v < min || v > max) fail(key, what);
   return static_cast<int>(v);
+}
+
+std::uint64_t ConfigReader::seed(const std::string& key) const {
+  const YAML::Node n = get(key);
+  const std::string what = "expected a seed, an integer in [0, 18446744073709551615]";
+  if (!n.IsScalar()) fail(key, what);
+  const std::string& text = n.Scalar();
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) fail(key, what);
+  return v;
 }
 
 bool ConfigReader::boolean(const std::string& key) const {

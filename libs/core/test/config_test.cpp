@@ -204,6 +204,18 @@ TEST_CASE("ConfigReader accessors", "[config]") {
   CHECK(errorOf([&] { a.number("n", 3, 4); }) == "/cfg/top.yaml: a.n: expected a number in [3, 4], got '2.5'");
   CHECK(errorOf([&] { a.integer("f", 0, 10); }) == "/cfg/top.yaml: a.f: expected an integer in [0, 10], got '3.5'");
   CHECK(errorOf([&] { a.integer("i", 0, 5); }) == "/cfg/top.yaml: a.i: expected an integer in [0, 5], got '7'");
+  CHECK(a.seed("i") == 7);
+  const ConfigReader seeds = ConfigReader::parse(
+      "top: 18446744073709551615\nover: 18446744073709551616\nneg: -1\nfrac: 1.5\nplus: +3\nhex: 0x10\nlist: [1]\n",
+      "/cfg/seeds.yaml");
+  CHECK(seeds.seed("top") == 18446744073709551615ull);
+  const std::string why = "expected a seed, an integer in [0, 18446744073709551615], got ";
+  CHECK(errorOf([&] { seeds.seed("over"); }) == "/cfg/seeds.yaml: over: " + why + "'18446744073709551616'");
+  CHECK(errorOf([&] { seeds.seed("neg"); }) == "/cfg/seeds.yaml: neg: " + why + "'-1'");
+  CHECK(errorOf([&] { seeds.seed("frac"); }) == "/cfg/seeds.yaml: frac: " + why + "'1.5'");
+  CHECK(errorOf([&] { seeds.seed("plus"); }) == "/cfg/seeds.yaml: plus: " + why + "'+3'");
+  CHECK(errorOf([&] { seeds.seed("hex"); }) == "/cfg/seeds.yaml: hex: " + why + "'0x10'");
+  CHECK(errorOf([&] { seeds.seed("list"); }) == "/cfg/seeds.yaml: list: " + why + "'[1]'");
   CHECK(errorOf([&] { a.boolean("s"); }) == "/cfg/top.yaml: a.s: expected true or false, got 'hello'");
   CHECK(errorOf([&] { a.string("v"); }) == "/cfg/top.yaml: a.v: expected a non-empty string, got '[1, 2, 3]'");
   CHECK(errorOf([&] { a.positive("neg"); }) == "/cfg/top.yaml: a.neg: expected a positive number, got '-1'");

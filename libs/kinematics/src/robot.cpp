@@ -241,7 +241,7 @@ Robot makeRobot(const core::ConfigReader& r, const std::string& urdf_text, const
   robot.reach.pass_restarts = integerOr(reach, "pass_restarts", 2, 0, 1000);
   robot.reach.reverse_paths = booleanOr(reach, "reverse_paths", true);
   robot.reach.orientation_pass = booleanOr(reach, "orientation_pass", true);
-  robot.reach.seed = static_cast<std::uint64_t>(integerOr(reach, "seed", 1, 0, 2147483647));
+  robot.reach.seed = reach.has("seed") ? reach.seed("seed") : 1;
   robot.reach.lift_height_m = numberOr(reach, "lift_height_m", 0.03, 1e-3, 1.0);
   robot.reach.push_length_m = table.push_length_m;
   robot.path.length_m = table.push_length_m;

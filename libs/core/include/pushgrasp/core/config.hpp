@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -48,6 +49,8 @@ class ConfigReader {
   double number(const std::string& key, double min, double max) const;  // inclusive range
   double positive(const std::string& key) const;                         // > 0
   int integer(const std::string& key, int min, int max) const;
+  /// A random seed: any integer in [0, 2^64 - 1], as the apps' --seed takes.
+  std::uint64_t seed(const std::string& key) const;
   bool boolean(const std::string& key) const;
   std::string string(const std::string& key) const;
   std::vector<double> numbers(const std::string& key, std::size_t count) const;  // fixed length
