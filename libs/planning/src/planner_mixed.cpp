@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -234,22 +235,44 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
         best_p = h.p * g->probability, best_hold = &h, best_grasp = *g, best_place = goal, best_post.reset();
       }
   }
-  for (const Hold& h : holds) {
-    const auto g = bestGrasp(h.pose, s.p.rule, &s.w);
-    if (!g || !(h.p * g->probability > best_p)) continue;  // cannot beat the best so far
-    const int family = core::canonicalOf(h.pose.ori);
+  // the places near the goal: one sample set per face family, drawn when the first hold of that
+  // family needs it and shared by every later one (the push path from a place to the goal does
+  // not depend on the hold), each place's RRT solved at most once
+  struct Place {
+    core::ObjectPose q;
+    int post = -1;  // its push path to the goal in posts, -1 while not solved
+  };
+  std::vector<Plan> posts;
+  auto drawPlaces = [&](int family, std::vector<Place>& set) {
     for (int i = 0; i < s.p.mixed_samples && !s.stop.stop(); ++i) {
       const int yaw = family == goal_family && uniform01(rng) < 0.5 ? core::yawStep(goal.ori) : uniformInt(rng, 12);
       const double r = s.p.mixed_radius_m * std::sqrt(uniform01(rng));
       const double a = 2 * kPi * uniform01(rng);
-      const core::ObjectPose q{goal.x + r * std::cos(a), goal.y + r * std::sin(a), family + yaw};
-      if (!placeable(q, g->part, g->roll)) continue;
-      Plan p = solvePush(s, q, goal, s.p.mixed_targets);
-      targets += p.targets;
-      const double score = h.p * g->probability * p.success_probability;
-      if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
-      best_p = score, best_hold = &h, best_grasp = *g, best_place = q, best_post = std::move(p);
+      set.push_back({{goal.x + r * std::cos(a), goal.y + r * std::sin(a), family + yaw}});
     }
+  };
+  auto tryPlaces = [&](const Hold& h, const GraspChoice& g, std::vector<Place>& set) {
+    for (Place& pl : set) {
+      if (s.stop.stop() || !(h.p * g.probability > best_p)) break;
+      if (!placeable(pl.q, g.part, g.roll)) continue;
+      if (pl.post < 0) {
+        posts.push_back(solvePush(s, pl.q, goal, s.p.mixed_targets));
+        pl.post = static_cast<int>(posts.size()) - 1;
+        targets += posts.back().targets;
+      }
+      const Plan& p = posts[static_cast<std::size_t>(pl.post)];
+      const double score = h.p * g.probability * p.success_probability;
+      if (p.status != PlanStatus::Solved || !(score > best_p)) continue;
+      best_p = score, best_hold = &h, best_grasp = g, best_place = pl.q, best_post = p;
+    }
+  };
+  std::map<int, std::vector<Place>> places;
+  for (const Hold& h : holds) {
+    const auto g = bestGrasp(h.pose, s.p.rule, &s.w);
+    if (!g || !(h.p * g->probability > best_p)) continue;  // cannot beat the best so far
+    auto [it, fresh] = places.try_emplace(core::canonicalOf(h.pose.ori));
+    if (fresh) drawPlaces(it->first, it->second);
+    tryPlaces(h, *g, it->second);
   }
   // the mixed RRT: grasp-and-place as one more action of the tree (chains such as grasp, place,
   // topple, grasp, place that the staged path above cannot express)
@@ -257,6 +280,16 @@ Plan Planner::solveMixedByProbability(const Search& s, const core::ObjectPose& s
   Plan tree_plan = solvePush(with_grasps, start, goal, s.p.max_targets);
   targets += tree_plan.targets;
   const double tree_p = tree_plan.status == PlanStatus::Solved ? tree_plan.success_probability : 0;
+  // nothing found at all (a hard start or goal): every hold draws places of its own, as many
+  // as each did before the places were shared, for more chances
+  if (!best_hold && !(push_p > 0) && !(tree_p > 0))
+    for (const Hold& h : holds) {
+      const auto g = bestGrasp(h.pose, s.p.rule, &s.w);
+      if (!g || !(h.p * g->probability > best_p)) continue;
+      std::vector<Place> own;
+      drawPlaces(core::canonicalOf(h.pose.ori), own);
+      tryPlaces(h, *g, own);
+    }
   if (tree_p > best_p && tree_p > push_p) {
     tree_plan.mode = PlanMode::Mixed;
     tree_plan.push_only_cost = push_cost;
