@@ -242,6 +242,9 @@ bool Planner::localPushPlanner(const Search& s, int near, const core::ObjectPose
     }
     if (step.part >= 0) best = step.d;
     if (step.part < 0) {
+      // the scored selectors draw nothing at random: from the same state towards the same
+      // target they fail again, so only the paper's sampled pushes try again (MaxFail)
+      if (s.select != ActionSelector::Sampled) break;
       ++n_fail;
       continue;
     }
