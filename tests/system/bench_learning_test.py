@@ -64,6 +64,10 @@ with tempfile.TemporaryDirectory() as tmp:
             check(0 <= x["task"] < 8 and x["case"] in ("random", "table IV case 1", "table IV case 2") and x["end"],
                   f"{name} failure {x}")
             check((x["case"] == "random") == (x["task"] % 4 != 0), f"{name} failure {x}: not the sequence's case")
+            for k in ("start", "goal"):  # the end pose may be off the table (a fall)
+                pose = x[k]
+                check(0 <= pose["x_m"] <= 0.3 and 0 <= pose["y_m"] <= 0.3 and 0 <= pose["ori"] < 72, f"{name} failure {x}: {k}")
+            check(set(x["end_pose"]) == {"x_m", "y_m", "ori"}, f"{name} failure {x}: end_pose")
     check(fin["outcomes_learned"] > 0 and fin["executed_pushes"] > 0, f"nothing learned: {fin}")
     check(fin["outcomes_refused"] == 0, f"refused outcomes: {fin}")
     # on this map mixed plans are mostly grasps: every executed action was learned (a push row that

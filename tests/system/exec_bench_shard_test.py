@@ -77,6 +77,8 @@ with tempfile.TemporaryDirectory() as tmp:
     check(prov["seed"] == 1 and prov["runs"] == 1 and prov["random_tasks"] == 3 and prov["modes"] == ["mixed"] and
           len(prov["inputs"]["config_hash"]) == 16 and prov["inputs"]["map"]["robot"] == "ubiquitous" and
           prov["inputs"]["model"]["engine"] in ("bullet", "ode"), f"provenance {prov}")
+    # the random tasks are drawn for the configured box and table (their footprints on the table)
+    check(prov["object_dims_m"] == [0.03, 0.03, 0.1] and prov["table_m"] == [0.3, 0.3], f"provenance {prov}")
     # the table, printed by a run and by merge
     table = run("merge", *shard_files).stdout
     check(table.splitlines()[0].split()[:4] == ["tasks", "planner", "mode", "rule"] and len(table.splitlines()) == 11,

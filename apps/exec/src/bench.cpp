@@ -22,11 +22,13 @@ using nlohmann::json;
 
 namespace {
 
-constexpr int kShardFormat = 3;
+constexpr int kShardFormat = 4;  // 4: the random tasks keep their footprints on the table
 
 json paramsJson(const BenchParams& p) {
   json j = {{"runs", p.runs}, {"random_tasks", p.random_tasks}, {"worlds", p.worlds}, {"modes", p.modes},
-            {"rules", p.rules}, {"replanning", p.replanning}, {"seed", p.seed}, {"engine", p.engine}, {"inputs", p.inputs}};
+            {"rules", p.rules}, {"replanning", p.replanning}, {"seed", p.seed}, {"engine", p.engine},
+            {"object_dims_m", {p.object_dims.x, p.object_dims.y, p.object_dims.z}},
+            {"table_m", {p.table.size_x_m, p.table.size_y_m}}, {"inputs", p.inputs}};
   if (p.planners != std::vector<std::string>{"rrt"}) j["planners"] = p.planners;  // older shard files: rrt only
   return j;
 }
@@ -41,6 +43,12 @@ BenchParams paramsFrom(const json& j) {
   p.replanning = j.at("replanning").get<std::vector<bool>>();
   p.seed = j.at("seed").get<std::uint64_t>();
   p.engine = j.at("engine").get<std::string>();
+  const auto dims = j.at("object_dims_m").get<std::vector<double>>();
+  const auto table = j.at("table_m").get<std::vector<double>>();
+  if (dims.size() != 3 || table.size() != 2) throw std::invalid_argument("object_dims_m is not [x, y, z] or table_m not [x, y]");
+  p.object_dims = {dims[0], dims[1], dims[2]};
+  p.table.size_x_m = table[0];
+  p.table.size_y_m = table[1];
   p.inputs = j.at("inputs");
   if (j.contains("planners")) p.planners = j.at("planners").get<std::vector<std::string>>();
   return p;
@@ -122,7 +130,7 @@ std::vector<BenchTask> benchTasks(const BenchParams& p) {
   // table IV's two cases, and random tasks from the seed (the rule in execution/bench_tasks.hpp)
   using Case = execution::BenchCase;
   const std::vector<Case> table4 = execution::table4Cases();
-  const std::vector<Case> random = execution::randomLyingBoxTasks(p.random_tasks, p.seed);
+  const std::vector<Case> random = execution::randomLyingBoxTasks(p.random_tasks, p.seed, p.object_dims, p.table);
 
   std::vector<BenchTask> tasks;
   const std::string random_name = "random" + std::to_string(p.random_tasks);

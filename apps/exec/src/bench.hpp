@@ -36,6 +36,8 @@ struct BenchParams {
   std::vector<std::string> planners{"rrt"};  // rrt (both rules, replanning on and off) and/or policy
   std::uint64_t seed = 1;          // seeds the random tasks and every task's simulation
   std::string engine = "bullet";
+  core::ObjectDims object_dims;    // the box the random tasks are drawn for (their footprints on the table)
+  core::TableConfig table;         // the table top (size_x_m, size_y_m are what the tasks read)
   nlohmann::json inputs;           // provenance of the config, map and model (compared by merge)
 };
 

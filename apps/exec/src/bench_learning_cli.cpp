@@ -62,7 +62,7 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "Global options (before or after the subcommand): --engine: the world's physics engine, bullet or ode "
       "(default ode); --seed: the task sequence, planning, sensing and the world's model (default 1); --json: "
       "windows [{first_task, tasks, success_rate, mean_actions, tv_to_world, grasp_error_to_world}], failures [{task, "
-      "case, end}], control, final.\n"
+      "case, start, goal, end, end_pose}] (poses {x_m, y_m, ori}), control, final.\n"
       "Examples:\n"
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
@@ -100,14 +100,22 @@ nlohmann::json windowsJson(const std::vector<LearningWindow>& ws) {
   return out;
 }
 
-/// The tasks a run did not reach: index (0-based), table IV's case or random, why it ended.
-nlohmann::json failuresJson(const LearningRun& run, int tasks) {
+nlohmann::json poseJson(const core::ObjectPose& p) { return {{"x_m", p.x}, {"y_m", p.y}, {"ori", p.ori}}; }
+
+/// The tasks a run did not reach: index (0-based), table IV's case or random, its start and goal,
+/// why it ended and where (the last observed pose).
+nlohmann::json failuresJson(const LearningRun& run, const std::vector<BenchCase>& sequence, int tasks) {
   nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < tasks && i < static_cast<int>(run.reached.size()); ++i)
-    if (!run.reached[static_cast<std::size_t>(i)])
-      out.push_back({{"task", i},
-                     {"case", learningTaskCase(i) == 0 ? std::string("random") : "table IV case " + std::to_string(learningTaskCase(i))},
-                     {"end", run.ends[static_cast<std::size_t>(i)]}});
+  for (int i = 0; i < tasks && i < static_cast<int>(run.reached.size()); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (run.reached[k]) continue;
+    out.push_back({{"task", i},
+                   {"case", learningTaskCase(i) == 0 ? std::string("random") : "table IV case " + std::to_string(learningTaskCase(i))},
+                   {"start", poseJson(sequence[k].start)},
+                   {"goal", poseJson(sequence[k].goal)},
+                   {"end", run.ends[k]},
+                   {"end_pose", poseJson(run.final_poses[k])}});
+  }
   return out;
 }
 
@@ -197,6 +205,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                                                  [&] { progress.advance(); });
   progress.finish();
 
+  const std::vector<BenchCase> sequence = learningTaskSequence(a.tasks, a.seed, object.dims, cfg.table);
   const int last = std::min(50, a.tasks);
   const double last_rate = r.learning.success_rate(a.tasks - last, a.tasks);
   const double control_last = r.control ? r.control->success_rate(a.tasks - last, a.tasks) : 0.0;
@@ -213,11 +222,11 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                      {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" + yawSpreadText(a.world_yaw_spread_deg) : a.world_model},
                      {"experience", {{"push_weight", opt.experience.push_weight}, {"grasp_weight", opt.experience.grasp_weight}}},
                      {"windows", windowsJson(r.learning.windows)},
-                     {"failures", failuresJson(r.learning, a.tasks)}};
+                     {"failures", failuresJson(r.learning, sequence, a.tasks)}};
     if (r.control)
       j["control"] = {{"windows", windowsJson(r.control->windows)},
                       {"success_rate", r.control->success_rate(0, a.tasks)},
-                      {"failures", failuresJson(*r.control, a.tasks)}};
+                      {"failures", failuresJson(*r.control, sequence, a.tasks)}};
     j["final"] = {{"last_tasks", last},
                   {"success_rate", last_rate},
                   {"control_success_rate", r.control ? nlohmann::json(control_last) : nlohmann::json()},

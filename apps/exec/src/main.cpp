@@ -482,11 +482,13 @@ int bench(const Common& c, const BenchArgs& a) {
     throw std::invalid_argument("--engine " + c.engine + ": the arm world runs in Bullet only (give --world point for ODE)");
   const core::Shard shard = app::fromFlag("--shard", a.shard, [](const std::string& t) { return core::parseShard(t); });
   if (shard.n > 1 && a.out.empty()) throw std::invalid_argument("--shard " + a.shard + ": give --out FILE for the shard's records");
-  const std::vector<exec_app::BenchTask> tasks = exec_app::benchTasks(p);
   const core::Config cfg = core::loadConfig(c.config);
+  const core::ObjectSpec ssl = cfg.object(core::ObjectClass::SSL);
+  p.object_dims = ssl.dims;
+  p.table = cfg.table;
+  const std::vector<exec_app::BenchTask> tasks = exec_app::benchTasks(p);
   exec::ExecSettings settings = loadSettings(cfg);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
-  const core::ObjectSpec ssl = cfg.object(core::ObjectClass::SSL);
   LocalModels local = loadLocal(cfg, a.map, a.model, ssl.cls, a.allow_map_mismatch);
   const learning::ModelProvenance& mp = local.push.at(ssl.cls).provenance;
   p.inputs = {{"config_hash", exec_app::configFolderHash(cfg.file)},

@@ -76,10 +76,11 @@ double weightedGraspError(const learning::GraspModel& m, const learning::GraspMo
 
 int learningTaskCase(int i) { return i % 4 == 0 ? 1 + (i / 4) % 2 : 0; }
 
-std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed) {
+std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed, const core::ObjectDims& dims,
+                                            const core::TableConfig& table) {
   const std::vector<BenchCase> table4 = table4Cases();
   const int n_table4 = (tasks + 3) / 4;
-  const std::vector<BenchCase> random = randomLyingBoxTasks(tasks - n_table4, seed);
+  const std::vector<BenchCase> random = randomLyingBoxTasks(tasks - n_table4, seed, dims, table);
   std::vector<BenchCase> out;
   out.reserve(static_cast<std::size_t>(tasks));
   std::size_t r = 0;
@@ -109,7 +110,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
   learning::checkModelObject(world, object.dims, "the world's model");
   if (world_grasp && prior_grasp && world_grasp->parts() != prior_grasp->parts())
     throw std::invalid_argument("the world's grasp model is of another object than the prior's");
-  const std::vector<BenchCase> sequence = learningTaskSequence(options.tasks, options.seed);
+  const std::vector<BenchCase> sequence = learningTaskSequence(options.tasks, options.seed, object.dims, config.table);
   const std::size_t rows = static_cast<std::size_t>(learning::kCanonical) * prior_push.parts();
 
   LearningBenchResult result;
@@ -161,6 +162,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
       const TaskResult r = runTask(t, settings, learner, config.table, source, events, nullptr);
       run.reached.push_back(r.reached);
       run.ends.push_back(r.message);
+      run.final_poses.push_back(r.final_pose);
       ++in_window;
       actions += r.actions;
       reached += r.reached ? 1 : 0;

@@ -1,5 +1,7 @@
 // libs/execution: the executor loop over the World interface, and the point world.
+#include "pushgrasp/execution/bench_tasks.hpp"
 #include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/learning_bench.hpp"
 #include "pushgrasp/execution/point_world.hpp"
 #include "pushgrasp/execution/motion.hpp"
 
@@ -144,6 +146,42 @@ TEST_CASE("world names", "[execution]") {
   CHECK(execution::worldFromName("arm") == execution::WorldKind::Arm);
   CHECK(execution::worldName(execution::worldFromName("lcm")) == "lcm");
   CHECK_THROWS_AS(execution::worldFromName("gazebo"), std::invalid_argument);
+}
+
+TEST_CASE("random lying-box tasks keep the box's footprint on the table, start and goal", "[execution]") {
+  const Fixture f;
+  const core::ObjectDims dims = f.cfg.object(core::ObjectClass::SSL).dims;  // 3 x 3 x 10 cm
+  const auto inside = [&](const core::ObjectPose& p) {
+    for (const Eigen::Vector2d& c : core::footprint(dims, p.ori, p.x, p.y))
+      if (c.x() < 0 || c.x() > f.cfg.table.size_x_m || c.y() < 0 || c.y() > f.cfg.table.size_y_m) return false;
+    return true;
+  };
+  // bench-learning's 150 random tasks of 200 for three seeds (seed 2's tasks 75 and 173 had goals
+  // whose footprint reached over the edge), and exec bench's 50
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const std::vector<execution::BenchCase> tasks = execution::randomLyingBoxTasks(150, seed, dims, f.cfg.table);
+    REQUIRE(tasks.size() == 150);
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      INFO("seed " << seed << ", random task " << i);
+      CHECK(inside(tasks[i].start));
+      CHECK(inside(tasks[i].goal));
+      CHECK(core::poseDistance(tasks[i].start, tasks[i].goal) > 0.06);
+    }
+    const std::vector<execution::BenchCase> again = execution::randomLyingBoxTasks(150, seed, dims, f.cfg.table);
+    CHECK(again.back().goal == tasks.back().goal);
+    const std::vector<execution::BenchCase> seq = execution::learningTaskSequence(200, seed, dims, f.cfg.table);
+    for (const execution::BenchCase& k : seq) CHECK((inside(k.start) && inside(k.goal)));
+  }
+  // the rule itself: a lying 10 cm box whose centre is 1 cm from an edge always overhangs it, at
+  // the table's centre it never does; a smaller box may come closer to the edge
+  for (int ori = 12; ori < 24; ++ori) {
+    CHECK(execution::footprintOnTable(dims, f.cfg.table, {0.15, 0.15, ori}));
+    CHECK_FALSE(execution::footprintOnTable(dims, f.cfg.table, {0.01, 0.15, ori}));
+    CHECK_FALSE(execution::footprintOnTable(dims, f.cfg.table, {0.15, 0.29, ori}));
+  }
+  const core::ObjectDims dice = f.cfg.object(core::ObjectClass::SSS).dims;  // 2.5 cm
+  CHECK(execution::footprintOnTable(dice, f.cfg.table, {0.0125, 0.0125, 12}));
+  CHECK_FALSE(execution::footprintOnTable(dice, f.cfg.table, {0.012, 0.15, 12}));
 }
 
 namespace {

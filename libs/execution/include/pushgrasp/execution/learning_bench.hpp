@@ -32,8 +32,9 @@ struct LearningBenchOptions {
 };
 
 /// The bench's sequence: every fourth task is one of table IV's cases (alternating), the others
-/// random lying-box tasks; the same for a seed.
-std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed);
+/// random lying-box tasks of a box of `dims` on `table` (randomLyingBoxTasks); the same for a seed.
+std::vector<BenchCase> learningTaskSequence(int tasks, std::uint64_t seed, const core::ObjectDims& dims,
+                                            const core::TableConfig& table);
 /// What task `i` (0-based) of that sequence is: 1 or 2 for table IV's case, 0 for a random task.
 int learningTaskCase(int i);
 
@@ -53,6 +54,7 @@ struct LearningRun {
   std::vector<LearningWindow> windows;
   std::vector<bool> reached;  // per task
   std::vector<std::string> ends;  // per task: why it ended (the executor's message)
+  std::vector<core::ObjectPose> final_poses;  // per task: the object's last observed pose
   learning::ExperienceCounts outcomes;
   double success_rate(int from, int to) const;  // tasks [from, to)
 };
