@@ -507,12 +507,36 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   }
   if (mode != PlanMode::Push && !problem_.grasp_model)
     throw std::invalid_argument("planner: grasp and mixed modes need a grasp model");
-  switch (mode) {
-    case PlanMode::Push: plan = solvePush(s, start, goal, search.max_targets); break;
-    case PlanMode::Grasp: plan = solveGrasp(s, start, goal); break;
-    case PlanMode::Mixed:
-      plan = search.rule == ActionRule::Paper ? solveMixed(s, start, goal) : solveMixedByProbability(s, start, goal);
-      break;
+  const auto run = [&](const Search& with) {
+    switch (mode) {
+      case PlanMode::Push: return solvePush(with, start, goal, with.p.max_targets);
+      case PlanMode::Grasp: return solveGrasp(with, start, goal);
+      case PlanMode::Mixed:
+        return with.p.rule == ActionRule::Paper ? solveMixed(with, start, goal) : solveMixedByProbability(with, start, goal);
+    }
+    return Plan{};
+  };
+  plan = run(s);
+  // a start where every push was left out for the edge risk and nothing else leads on (a box
+  // pushed close to an edge, where no grasp reaches it) is a dead end under that limit: the
+  // object stays there and the task fails. A push that risks the edge is then the only way on,
+  // so the search runs again without the limit (the plan's probability counts the risk: each
+  // step's probability is its outcome's). The time limit is the same, shared by both searches.
+  if (plan.status == PlanStatus::Failed && plan.actions.empty() && w.edge_refused_at_start && search.max_edge_risk < 1) {
+    PlannerParams lifted = search;
+    lifted.max_edge_risk = 1;
+    Scratch w2(gx_ * gy_, parts_);
+    w2.start = start;
+    w2.refused = refused;
+    Plan again = run(Search{lifted, until, rng, seed, actionSelector(lifted.rule), w2});
+    if (!again.actions.empty()) {
+      again.targets += plan.targets;
+      again.reason = "every push from the start risked the table edge beyond max_edge_risk " +
+                     std::to_string(search.max_edge_risk) + ": planned without that limit";
+      plan = std::move(again);
+    } else {
+      plan.targets += again.targets;
+    }
   }
   plan.seed = seed;
   plan.time_ms = std::chrono::duration<double, std::milli>(Termination::Clock::now() - t0).count();

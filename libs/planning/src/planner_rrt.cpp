@@ -178,6 +178,7 @@ void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const c
       if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
     if (off > s.p.max_edge_risk) {
       s.w.allowed[p] = -1;
+      if (cur.x == s.w.start.x && cur.y == s.w.start.y && cur.ori == s.w.start.ori) s.w.edge_refused_at_start = true;
       continue;
     }
     for (std::size_t k = 0; k < sup.p.size(); ++k) consider(p, sup.cell[k], sup.ori[k], sup.p[k]);

@@ -603,8 +603,7 @@ TEST_CASE("our rules refuse pushes whose observed outcomes leave the table", "[p
   const auto map = ubiquitous();
   planning::PlannerParams ours;
   ours.rule = planning::ActionRule::Progress;
-  ours.goal_bias = 1.0;
-  ours.max_targets = 50;
+  ours.max_targets = 300;
   const ObjectPose start{0.27, 0.10, 12}, goal{0.27, 0.16, 12};
   auto pushesAlongY = [&](double max_risk) {
     ours.max_edge_risk = max_risk;
@@ -614,12 +613,54 @@ TEST_CASE("our rules refuse pushes whose observed outcomes leave the table", "[p
     int along_y = 0;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+      // a push away from the edge leads on (no dead end): the limit is never lifted here
+      CHECK(plan.reason.find("without that limit") == std::string::npos);
       for (const auto& a : plan.actions) along_y += std::abs(a.push_direction_W.y()) > 0.5 && a.before.x > 0.26;
     }
     return along_y;
   };
   CHECK(pushesAlongY(0.05) == 0);  // 0.4 of the outcomes off the table: never taken there
   CHECK(pushesAlongY(1.0) > 0);    // the same search without the limit takes them
+}
+
+TEST_CASE("a start where every push risks the edge is planned without the edge risk limit", "[planning]") {
+  // every push moves the object one cell along it (p 0.6) or one cell in +x (0.4). A lying SSL
+  // 3 cm from the x = 0.30 edge: each push from there puts 0.4 or more off the table, so with
+  // max_edge_risk 0.05 none is taken and the object would stay there for good; one cell further
+  // in, the +x outcome stays on the table.
+  const auto parts = core::objectParts(ssl());
+  learning::PushModel pm(ssl(), 0.03, 0.0);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p) {
+      if (!pm.pushable(12 * c, p)) continue;
+      const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
+      const int cx = std::abs(d.x()) > 0.5 ? (d.x() > 0 ? 2 : 0) : 1;
+      const int ry = std::abs(d.y()) > 0.5 ? (d.y() > 0 ? 0 : 2) : 1;
+      pm.add(12 * c, p, 3 * ry + cx, 12 * c, 6);
+      pm.add(12 * c, p, 5, 12 * c, 4);
+    }
+  const auto map = ubiquitous();
+  planning::PlannerParams ours;
+  ours.rule = planning::ActionRule::Progress;
+  ours.max_targets = 200;
+  ours.max_edge_risk = 0.05;
+  const ObjectPose start{0.27, 0.15, 12}, goal{0.18, 0.15, 12};
+  Planner planner(problem(pm, map), ours);
+  REQUIRE(planner.insideTable(start));
+  REQUIRE_FALSE(planner.insideTable({0.30, 0.15, 12}));
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+    INFO("seed " << seed << ": " << plan.reason);
+    REQUIRE_FALSE(plan.actions.empty());
+    CHECK(plan.status == PlanStatus::Solved);
+    CHECK(plan.reason.find("planned without that limit") != std::string::npos);
+    checkPlan(plan, pm, map);
+  }
+  // away from the edge the limit holds as before: no push from there is planned differently
+  const ObjectPose inner{0.21, 0.15, 12};
+  const auto plan = planner.solve(inner, {0.12, 0.15, 12}, PlanMode::Push, 1);
+  CHECK(plan.status == PlanStatus::Solved);
+  CHECK(plan.reason.empty());
 }
 
 TEST_CASE("mixed plans do not depend on what the planner solved before", "[planning]") {

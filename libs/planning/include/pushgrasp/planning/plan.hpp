@@ -70,7 +70,7 @@ struct Plan {
   std::int64_t request_id = 0;
   std::uint64_t seed = 0;
   PlanStatus status = PlanStatus::Failed;
-  std::string reason;  // for failed/invalid: why
+  std::string reason;  // for failed/invalid: why (a plan made without max_edge_risk says so too)
   PlanMode mode = PlanMode::Push;
   core::ObjectPose start, goal, final_pose;
   double distance = 0;  // final to goal, pose distance (m)

@@ -188,6 +188,7 @@ class Planner {
     std::vector<int> allowed;  // per part: roll or -1 (current local planner state)
     core::ObjectPose start;                // the request's start, where `refused` applies
     std::vector<RefusedAction> refused;    // actions the robot cannot make at `start`
+    bool edge_refused_at_start = false;    // a push from `start` was left out for max_edge_risk
   };
   // one search: its parameters, its termination (the request's, handed down), its RNG, its
   // action selector, its data
