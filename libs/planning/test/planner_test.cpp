@@ -38,21 +38,35 @@ reachability::ReachMap ubiquitous() {
                                             Eigen::Vector3d::Zero());
 }
 
-// pushing any side facet moves the object one local cell along the push with p = 0.8,
-// otherwise it stays; the orientation never changes
-learning::PushModel stepper() {
+// the local cell (0-8, row-major in y then x) one cell along a push direction in W
+int cellAlong(const Eigen::Vector3d& d) {
+  const int cx = std::abs(d.x()) > 0.5 ? (d.x() > 0 ? 2 : 0) : 1;
+  const int ry = std::abs(d.y()) > 0.5 ? (d.y() > 0 ? 0 : 2) : 1;
+  return 3 * ry + cx;
+}
+
+// a model of the lying SSL whose every pushable facet (orientations 12 c) has the outcomes
+// `outcomes(d)` gives for its push direction d in W: (local cell, count) pairs; the orientation
+// never changes
+template <class Outcomes>
+learning::PushModel lyingModel(Outcomes outcomes) {
   learning::PushModel m(ssl(), 0.03, 0.0);
   const auto parts = core::objectParts(ssl());
   for (int c = 0; c < 6; ++c)
     for (int p = 0; p < m.parts(); ++p) {
       if (!m.pushable(12 * c, p)) continue;
       const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
-      const int cx = std::abs(d.x()) > 0.5 ? (d.x() > 0 ? 2 : 0) : 1;
-      const int ry = std::abs(d.y()) > 0.5 ? (d.y() > 0 ? 0 : 2) : 1;
-      m.add(12 * c, p, 3 * ry + cx, 12 * c, 8);
-      m.add(12 * c, p, 4, 12 * c, 2);
+      for (const auto& [cell, count] : outcomes(d)) m.add(12 * c, p, cell, 12 * c, count);
     }
   return m;
+}
+
+using Outcomes = std::vector<std::pair<int, int>>;
+
+// pushing any side facet moves the object one local cell along the push with p = 0.8,
+// otherwise it stays
+learning::PushModel stepper() {
+  return lyingModel([](const Eigen::Vector3d& d) { return Outcomes{{cellAlong(d), 8}, {4, 2}}; });
 }
 
 planning::Problem problem(const learning::PushModel& pm, const reachability::ReachMap& map,
@@ -585,21 +599,14 @@ TEST_CASE("our rules refuse pushes whose observed outcomes leave the table", "[p
   // +x (0.4); pushes along x move it one cell (0.8) or not at all. A lying SSL (3 cm across in
   // x) 3 cm from the x = 0.30 edge, to be moved 6 cm in +y: the likely outcome stays on the
   // table, the other leaves it.
-  const auto parts = core::objectParts(ssl());
-  learning::PushModel pm(ssl(), 0.03, 0.0);
-  for (int c = 0; c < 6; ++c)
-    for (int p = 0; p < pm.parts(); ++p) {
-      if (!pm.pushable(12 * c, p)) continue;
-      const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
-      if (std::abs(d.y()) > 0.5) {
-        const int ry = d.y() > 0 ? 0 : 2;
-        pm.add(12 * c, p, 3 * ry + 1, 12 * c, 6);
-        pm.add(12 * c, p, 3 * ry + 2, 12 * c, 4);
-      } else if (std::abs(d.x()) > 0.5) {
-        pm.add(12 * c, p, 3 + (d.x() > 0 ? 2 : 0), 12 * c, 8);
-        pm.add(12 * c, p, 4, 12 * c, 2);
-      }
+  const auto pm = lyingModel([](const Eigen::Vector3d& d) {
+    if (std::abs(d.y()) > 0.5) {
+      const int ry = d.y() > 0 ? 0 : 2;
+      return Outcomes{{3 * ry + 1, 6}, {3 * ry + 2, 4}};
     }
+    if (std::abs(d.x()) > 0.5) return Outcomes{{3 + (d.x() > 0 ? 2 : 0), 8}, {4, 2}};
+    return Outcomes{};
+  });
   const auto map = ubiquitous();
   planning::PlannerParams ours;
   ours.rule = planning::ActionRule::Progress;
@@ -628,17 +635,7 @@ TEST_CASE("a start where every push risks the edge is planned without the edge r
   // 3 cm from the x = 0.30 edge: each push from there puts 0.4 or more off the table, so with
   // max_edge_risk 0.05 none is taken and the object would stay there for good; one cell further
   // in, the +x outcome stays on the table.
-  const auto parts = core::objectParts(ssl());
-  learning::PushModel pm(ssl(), 0.03, 0.0);
-  for (int c = 0; c < 6; ++c)
-    for (int p = 0; p < pm.parts(); ++p) {
-      if (!pm.pushable(12 * c, p)) continue;
-      const Eigen::Vector3d d = core::orientationRotation(12 * c) * (-parts[p].normal);
-      const int cx = std::abs(d.x()) > 0.5 ? (d.x() > 0 ? 2 : 0) : 1;
-      const int ry = std::abs(d.y()) > 0.5 ? (d.y() > 0 ? 0 : 2) : 1;
-      pm.add(12 * c, p, 3 * ry + cx, 12 * c, 6);
-      pm.add(12 * c, p, 5, 12 * c, 4);
-    }
+  const auto pm = lyingModel([](const Eigen::Vector3d& d) { return Outcomes{{cellAlong(d), 6}, {5, 4}}; });
   const auto map = ubiquitous();
   planning::PlannerParams ours;
   ours.rule = planning::ActionRule::Progress;
