@@ -11,6 +11,15 @@ set_tests_properties(documented_commands PROPERTIES
   LABELS integration TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED system_data
   ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python;PUSHGRASP_TEST_DATA=${CMAKE_BINARY_DIR}/test-data/system")
 
+# The README's tools/fuzz commands (the fuzz table's protocol) at the small size the README shows:
+# tools/fuzz builds its clang/libFuzzer tree in build/fuzz-tree (clang installed when missing),
+# every target must run clean. Apart from documented_commands: it needs none of the demo's data,
+# and its first build takes minutes of its own.
+add_test(NAME documented_fuzz
+  COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/documented_commands_test.py --fuzz)
+set_tests_properties(documented_fuzz PROPERTIES LABELS integration TIMEOUT 3000
+  ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")
+
 # The one command-line convention of apps/common (global options on either side of the
 # subcommand, unknown subcommands named, strict numbers, errors named by flag or file).
 add_test(NAME cli_convention

@@ -18,8 +18,9 @@ with build/bin first on PATH and a private LCM port. A few kinds need more than 
   tools/demo        is the fixture itself (run with --no-build: the suite must not rebuild);
                     with other options (--engine=ode, --world=lcm, ...) run again with --no-build,
                     after every other command: must exit 0 and say its outcome
-  tools/fuzz SECONDS   builds a clang tree of its own: not run here (ctest fuzz_replay_* replays
-                    every target's corpus)
+  tools/fuzz SECONDS   run with --fuzz only (the ctest test documented_fuzz), from the checkout,
+                    its clang tree in the build folder (build/fuzz-tree), at the seconds per target of
+                    the small-size block's `tools/fuzz N`: must exit 0 with every target clean
   tools/test        the suite itself: not run from inside it
   tools/lcm-spy     needs a display: must refuse in one error line, exit 2
   tools/cluster/submit   run with --dry-run --run-dir (a real submission: ctest cluster_slurm)
@@ -34,7 +35,8 @@ command it shares a file or folder with has ended, when one of them writes it (-
 a service started for its heartbeat gets a private LCM port; the client's commands and the
 watches run one after another against the demo's services.
 --list prints the commands, what is done with each and what it waits for; REGEX runs only the
-matching ones.
+matching ones; --fuzz runs the tools/fuzz commands only (they need no demo data), which the run
+without it leaves to that one.
 """
 import os
 import re
@@ -179,6 +181,11 @@ def small_sizes(subs):
     out = {}
     for where, cmd in readme_commands(small=True):
         words = shlex.split(cmd)
+        if words[0] == "tools/fuzz":
+            if len(words) != 2 or not words[1].isdigit() or ("tools/fuzz", None) in out:
+                raise SystemExit(f"FAIL {where}: '{cmd}': the fuzz run's small size is one line 'tools/fuzz SECONDS'")
+            out[("tools/fuzz", None)] = int(words[1])
+            continue
         key = app_and_sub(words, subs)
         if key[1] is None or key in out:
             raise SystemExit(f"FAIL {where}: '{cmd}': a small size needs one line per app and subcommand")
@@ -196,6 +203,10 @@ def at_small_size(cmd, subs, small):
         return cmd
     if not words or "|" in words or ">" in words and words.index(">") < 2:
         return cmd
+    if words[0] == "tools/fuzz" and ("tools/fuzz", None) in small and not {"-h", "--help"} & set(words) \
+            and not placeholder(words):
+        rest = words[2:] if len(words) > 1 and words[1].isdigit() else words[1:]
+        return shlex.join(["tools/fuzz", str(small[("tools/fuzz", None)])] + rest)
     key = app_and_sub(words, subs)
     if key not in small:
         return cmd
@@ -447,11 +458,11 @@ def run(tree, services, where, cmd, n):
     env = tree.env
     if k == "unparsable":
         return False, "not a shell command (unbalanced quotes)"
-    if k in ("synopsis", "suite", "cluster", "fuzz"):
+    if k in ("synopsis", "suite", "cluster"):
         return True, {"synopsis": "a synopsis, not a command", "suite": "the suite itself",
-                      "cluster": "starts a Slurm cluster: ctest cluster_slurm",
-                      "fuzz": "builds a clang tree of its own: run by hand; ctest fuzz_replay_* replays "
-                              "every target's corpus"}[k]
+                      "cluster": "starts a Slurm cluster: ctest cluster_slurm"}[k]
+    if k == "fuzz":
+        return run_fuzz(cmd, env)
     if k == "fixture":
         return True, "run as the fixture (--no-build)"
     if k == "demo":  # the demo with other options: run again on the fixture's build, as shown
@@ -629,6 +640,21 @@ def schedule(commands, deps, run_one, report):
             cond.wait()
 
 
+def run_fuzz(cmd, env):
+    """tools/fuzz from the checkout (it builds the checkout's sources with clang), its tree kept in
+    the build folder so that a later run rebuilds only what changed: exit 0, and a table row
+    saying clean for every target it ran."""
+    t0 = time.time()
+    env = dict(env, PUSHGRASP_FUZZ_DIR=os.path.join(BUILD, "fuzz-tree"))
+    code, out, err, cpu = shell(cmd, ROOT, env, 3000)
+    table = out.split("\ntarget ", 1)[-1].splitlines()[1:] if "\ntarget " in out else []
+    rows = [l.split() for l in table if l.strip()]
+    if code != 0 or not rows or any(r[3:4] != ["clean"] for r in rows):
+        return False, f"exit {code}, {len(rows)} rows\n{out[-3000:]}\n{err[-3000:]}"
+    return True, (f"{len(rows)} targets clean, {sum(int(r[1]) for r in rows if r[1].isdigit())} executions; "
+                  f"{time.time() - t0:.0f} s wall, {cpu:.0f} s CPU")
+
+
 def shell(cmd, cwd, env, timeout):
     """(exit code, stdout, stderr, CPU seconds of the command and its children)."""
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
@@ -657,7 +683,8 @@ def words0(cmd):
 def main():
     args = sys.argv[1:]
     listing = "--list" in args
-    args = [a for a in args if a != "--list"]
+    fuzz_only = "--fuzz" in args
+    args = [a for a in args if a not in ("--list", "--fuzz")]
     pattern = re.compile(args[0]) if args else None
     # a subcommand's --help repeats its app's examples: each command runs once, where first shown
     subs = {}
@@ -673,6 +700,8 @@ def main():
             commands.append((where, cmd))
     if pattern:
         commands = [c for c in commands if pattern.search(c[1])]
+    # the fuzz runs build and fuzz on their own (ctest documented_fuzz), the rest needs the demo's data
+    commands = [c for c in commands if (kind(c[1]) == "fuzz") == fuzz_only]
     deps = waits_for(commands)
     if listing:
         for n, (where, cmd) in enumerate(commands):
@@ -681,6 +710,14 @@ def main():
         return 0
     if not commands:
         raise SystemExit("FAIL: no command found (the extraction is broken)")
+    if fuzz_only:
+        failed = 0
+        for where, cmd in commands:
+            ok, note = run_fuzz(cmd, os.environ)
+            failed += not ok
+            print(f"{'ok  ' if ok else 'FAIL'} [{where}] {cmd}: {note}", flush=True)
+        print(f"{len(commands) - failed} passed, {failed} failed; {time.time() - START:.0f} s wall")
+        return 1 if failed else 0
     tree = Tree(os.environ.get("PUSHGRASP_COMMANDS_TREE"))
     if not os.environ.get("PUSHGRASP_COMMANDS_TREE"):
         tree.demo()

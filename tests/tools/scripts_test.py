@@ -51,5 +51,28 @@ class LcmSpyHeadlessTest(unittest.TestCase):
             self.assertFalse(os.path.exists(record), "lcm-spy ran " + (open(record).read() if os.path.exists(record) else ""))
 
 
+class FuzzArgumentsTest(unittest.TestCase):
+    def test_bad_arguments_refused_before_installing_or_building(self):
+        """0 s (libFuzzer would run forever) and an unknown target: one error line, exit 2, and
+        neither apt-get nor cmake started (a PATH shim records them)."""
+        with tempfile.TemporaryDirectory() as shim:
+            record = os.path.join(shim, "calls")
+            for name in ("apt-get", "sudo", "cmake", "dpkg-query"):
+                path = os.path.join(shim, name)
+                with open(path, "w") as f:
+                    f.write(f"#!/bin/sh\necho {name} \"$@\" >> {record}\nexit 0\n")
+                os.chmod(path, 0o755)
+            env = dict(os.environ, PATH=shim + os.pathsep + os.environ.get("PATH", ""),
+                       PUSHGRASP_FUZZ_DIR=os.path.join(shim, "tree"))
+            for args, words in ((["0"], "at least 1"), (["5", "pgmap", "nosuch"], "no fuzz target 'nosuch'")):
+                with self.subTest(args=args):
+                    r = run([os.path.join(ROOT, "tools/fuzz")] + args, env=env)
+                    self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+                    lines = r.stderr.strip().splitlines()
+                    self.assertEqual(len(lines), 1, r.stderr)
+                    self.assertTrue(lines[0].startswith("error:") and words in lines[0], lines[0])
+            self.assertFalse(os.path.exists(record), "tools/fuzz ran " + (open(record).read() if os.path.exists(record) else ""))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
