@@ -4,6 +4,13 @@
 # says _deg. The engine's timestep, gravity, margin and solver default to learner.yaml's
 # `engines` (the world the models are learned in) and can be overridden under `engine`.
 sim:
+  engine:                        # the arm world's own step (without this section: learner.yaml's)
+    timestep_s: 0.00333333333333333  # 1/300 s: 3 steps per ARM_STATE (100 Hz), 10 per camera frame (30 Hz); 0.6 x
+                                 # learner.yaml's steps for the same simulated time (pushgrasp-sim bench: hold
+                                 # 26x -> 49x with the end stops); the tracking, push and grasp tests hold with the
+                                 # frames' 0.1 kg below (4 ms also held them but gives no 100 Hz; at 5 ms an arm push
+                                 # moved the box 6.4 mm off the point pusher's, the test allows 4 mm)
+    bullet_solver_iterations: 30 # learner.yaml's: 15 let a grasped box turn 0.28 rad in the pads (test)
   state_rate_hz: 100             # ARM_STATE / GRIPPER_STATE per second of simulated time
   arm_friction: 0.5              # arm link - object Coulomb coefficient (Bullet multiplies it by the object's)
   table_friction: 1.0            # 1: the object's objects.yaml coefficient rules object-table friction
@@ -14,12 +21,13 @@ sim:
                                  # in-process world does, so both give the same run
 
   drive:                         # position-controlled joints (Bullet btMultiBodyJointMotor)
-    kp: 0.3                      # 30 % of the position error corrected per step (time constant ~7 ms at 2 ms steps)
+    kp: 0.3                      # 30 % of the position error corrected per step (time constant ~10 ms at 1/300 s steps)
     kd: 1.0                      # the commanded velocity is fed forward in full
     max_speed_rad_s: 3.0         # velocity limit: min(URDF, this); the iCub's URDF says 100 rad/s, its motors ~3
     effort_scale: 1.0            # torque limit: URDF effort x this (iCub wrist 0.65 N m, shoulder 84 N m)
-    min_link_mass_kg: 0.01       # URDF links without mass (frames: iCub torso_1, torso_2, r_wrist_1) get 10 g ...
-    min_link_inertia: 1.0e-6     # ... and 1e-6 kg m^2 (Featherstone needs positive masses)
+    min_link_mass_kg: 0.1        # URDF links without mass (frames: iCub torso_1, torso_2, r_wrist_1) get 0.1 kg ...
+    min_link_inertia: 1.0e-3     # ... and 1e-3 kg m^2 (Featherstone needs positive masses; with 10 g and 1e-6 at
+                                 # 4 ms steps the iCub tracked up to 6.4 mm off, the tracking test allows 5 mm)
     start_tolerance_rad: 0.05    # a waypoint at time 0 must be this close to the measured posture
     goal_tolerance_rad: 0.01     # done: every joint this close to the last waypoint ...
     settle_timeout_s: 0.5        # ... or this long after the last waypoint's time

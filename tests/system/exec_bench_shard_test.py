@@ -66,7 +66,8 @@ with tempfile.TemporaryDirectory() as tmp:
           "merged --out file differs")
     t_one, t_merged = json.loads(one_json)["timing"], json.loads(merged_json)["timing"]
     check(len(t_one) == len(t_merged) == len(json.loads(one_json)["results"]) and
-          all(a["sim_time_s"] == b["sim_time_s"] and b["wall_time_s"] > 0 for a, b in zip(t_one, t_merged)),
+          all(a["sim_time_s"] == b["sim_time_s"] and b["wall_time_s"] > 0 and b["cpu_time_s"] > 0
+              for a, b in zip(t_one, t_merged)),
           f"timing: simulated time must add up to one run's, wall time be measured:\n{t_merged}\n---\n{t_one}")
     result = json.loads(one_json)
     rows = result["results"]

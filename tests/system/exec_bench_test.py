@@ -37,6 +37,10 @@ timing = result["timing"]
 check(len(timing) == len(rows) and all(t["sim_time_s"] >= 0 and t["wall_time_s"] > 0 and
                                        abs(t["real_time_factor"] - t["sim_time_s"] / t["wall_time_s"]) <
                                        1e-9 * max(1, t["real_time_factor"]) for t in timing), f"timing {timing}")
+# CPU time of the executor's thread in the world's actions: measured, never more than the wall clock
+check(all(0 < t["cpu_time_s"] <= t["wall_time_s"] + 1e-3 and
+          abs(t["real_time_factor_cpu"] - t["sim_time_s"] / t["cpu_time_s"]) < 1e-9 * max(1, t["real_time_factor_cpu"])
+          for t in timing), f"timing (cpu) {timing}")
 keys = {"world", "engine", "tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "success_rate",
         "mean_actions", "mean_replans", "mean_planned_probability", "arm_contacts", "table_contacts",
         "mean_tracking_error_m", "refused_actions"}

@@ -5,8 +5,8 @@ With `bullet_solver_iterations: 10` (sim.yaml's engine section, in a copy of the
 config) Bullet's solver lets the iCub's joints past their limits when the random trajectories
 drive the arm into the table (r_shoulder_yaw 1.3 rad past its limit); the track scenario then
 refused every command (its first waypoint outside the limits) without advancing the clock and
-never ended. Now the world's end stops keep the measured posture within 2 mrad of the limits and
-every pass of the bench advances the clock: the bench ends (ctest's TIMEOUT bounds it), every
+never ended. Now the world's end stops keep the measured posture on the limits and every pass
+of the bench advances the clock: the bench ends (ctest's TIMEOUT bounds it), every
 scenario has its simulated seconds, no command is refused, the end stops are counted.
 """
 import json
@@ -15,6 +15,8 @@ import shutil
 import subprocess
 import sys
 import tempfile
+
+import yaml
 
 BIN = os.environ["PUSHGRASP_BIN_DIR"]
 SRC = os.environ["PUSHGRASP_SOURCE_DIR"]
@@ -30,8 +32,12 @@ def main():
     try:
         cfg = os.path.join(d, "config")
         shutil.copytree(os.path.join(SRC, "config"), cfg)
-        with open(os.path.join(cfg, "sim.yaml"), "a") as f:
-            f.write("\n  engine:\n    bullet_solver_iterations: 10\n")
+        path = os.path.join(cfg, "sim.yaml")
+        with open(path) as f:
+            sim = yaml.safe_load(f)
+        sim["sim"].setdefault("engine", {})["bullet_solver_iterations"] = 10
+        with open(path, "w") as f:
+            yaml.safe_dump(sim, f)
         seconds = 10
         r = subprocess.run([f"{BIN}/pushgrasp-sim", "bench", "--seconds", str(seconds), "--json",
                             "--config", os.path.join(cfg, "pushgrasp.yaml")], capture_output=True, text=True)

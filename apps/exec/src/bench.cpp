@@ -205,7 +205,7 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
                    t.goal.ori, r.message.c_str());
     records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact,
                        r.table_contact, r.tracking_error_sum_m, r.tracked_actions, r.sim_time_s, r.wall_time_s,
-                       r.refused_actions});
+                       r.refused_actions, r.cpu_time_s});
     bar.advance();
   }
   bar.finish();
@@ -233,7 +233,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
     };
     while (e < tasks.size() && same(tasks[e], tasks[b])) ++e;
     int total = 0, reached = 0, arm_contacts = 0, table_contacts = 0, tracked = 0, refused = 0;
-    double actions = 0, replans = 0, planned = 0, tracking = 0, sim_s = 0, wall_s = 0;
+    double actions = 0, replans = 0, planned = 0, tracking = 0, sim_s = 0, wall_s = 0, cpu_s = 0;
     for (std::size_t i = b; i < e; ++i) {
       const BenchRecord& r = *by_index[i];
       ++total;
@@ -248,6 +248,7 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
       tracked += r.tracked_actions;
       sim_s += r.sim_time_s;
       wall_s += r.wall_time_s;
+      cpu_s += r.cpu_time_s;
     }
     const double rate = total ? static_cast<double>(reached) / total : 0;
     const BenchTask& t = tasks[b];
@@ -259,7 +260,8 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
                        {"mean_tracking_error_m", tracked ? tracking / tracked : 0.0}, {"refused_actions", refused}});
     timing.push_back({{"world", t.world}, {"tasks", t.set}, {"planner", t.planner}, {"mode", t.mode}, {"rule", t.rule},
                       {"replanning", t.replanning}, {"sim_time_s", sim_s}, {"wall_time_s", wall_s},
-                      {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}});
+                      {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}, {"cpu_time_s", cpu_s},
+                      {"real_time_factor_cpu", cpu_s > 0 ? sim_s / cpu_s : 0.0}});
     b = e;
   }
   return {{"results", results}, {"provenance", paramsJson(params)}, {"timing", timing}};
@@ -268,17 +270,18 @@ json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
 std::string benchTable(const json& result) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s %-6s %-7s %6s %8s %9s %7s\n",
+  std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5s %8s %8s %12s %12s %10s %-6s %-7s %6s %8s %9s %7s %6s\n",
                 "tasks", "planner", "mode", "rule", "replanning", "runs", "reached", "rate", "mean_actions",
-                "mean_replans", "planned_p", "world", "engine", "arm_c", "table_c", "track_mm", "x_real");
+                "mean_replans", "planned_p", "world", "engine", "arm_c", "table_c", "track_mm", "x_real", "x_cpu");
   out += line;
   const json& timing = result.at("timing");
   std::size_t row = 0;
   for (const json& r : result.at("results")) {
     const double rtf = row < timing.size() ? timing[row].at("real_time_factor").get<double>() : 0.0;
+    const double rtf_cpu = row < timing.size() ? timing[row].value("real_time_factor_cpu", 0.0) : 0.0;
     ++row;
     const std::string planner = r.value("planner", std::string("rrt"));
-    std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f %-6s %-7s %6d %8d %9.2f %7.1f\n",
+    std::snprintf(line, sizeof line, "%-9s %-7s %-6s %-6s %-10s %5d %8d %7.1f%% %12.2f %12.2f %10.3f %-6s %-7s %6d %8d %9.2f %7.1f %6.1f\n",
                   r.at("tasks").get<std::string>().c_str(), planner.c_str(), r.at("mode").get<std::string>().c_str(),
                   r.at("rule").get<std::string>().c_str(),
                   planner == "policy" ? "per-state" : r.at("replanning").get<bool>() ? "yes" : "no",
@@ -286,7 +289,7 @@ std::string benchTable(const json& result) {
                   r.at("mean_actions").get<double>(), r.at("mean_replans").get<double>(),
                   r.at("mean_planned_probability").get<double>(), r.at("world").get<std::string>().c_str(),
                   r.at("engine").get<std::string>().c_str(), r.at("arm_contacts").get<int>(),
-                  r.at("table_contacts").get<int>(), 1e3 * r.at("mean_tracking_error_m").get<double>(), rtf);
+                  r.at("table_contacts").get<int>(), 1e3 * r.at("mean_tracking_error_m").get<double>(), rtf, rtf_cpu);
     out += line;
   }
   return out;
@@ -298,7 +301,7 @@ json benchShardJson(const BenchParams& params, const core::Shard& shard, const s
   for (const BenchRecord& r : records) {
     recs.push_back({r.index, r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact, r.table_contact,
                     r.tracking_error_sum_m, r.tracked_actions, r.refused_actions});
-    times.push_back({r.index, r.sim_time_s, r.wall_time_s});
+    times.push_back({r.index, r.sim_time_s, r.wall_time_s, r.cpu_time_s});
   }
   return {{"pushgrasp_bench_shard", kShardFormat}, {"shard", shardText(shard)}, {"params", paramsJson(params)},
           {"records", recs}, {"timing", times}};
@@ -342,10 +345,12 @@ json mergeBenchShards(const std::vector<fs::path>& files) {
                       r[5].get<bool>(), r[6].get<bool>(), r[7].get<double>(), r[8].get<int>()};
         b.refused_actions = r[9].get<int>();
         const json& tm = times[ri++];
-        if (!tm.is_array() || tm.size() != 3 || tm[0].get<std::int64_t>() != b.index)
-          throw std::invalid_argument("timing entry of task " + std::to_string(b.index) + " is not [index, sim_time_s, wall_time_s]");
+        if (!tm.is_array() || tm.size() != 4 || tm[0].get<std::int64_t>() != b.index)
+          throw std::invalid_argument("timing entry of task " + std::to_string(b.index) +
+                                      " is not [index, sim_time_s, wall_time_s, cpu_time_s]");
         b.sim_time_s = tm[1].get<double>();
         b.wall_time_s = tm[2].get<double>();
+        b.cpu_time_s = tm[3].get<double>();
         if (b.index < 0 || b.index % s.n != s.k)
           throw std::invalid_argument("record of task " + std::to_string(b.index) + " does not belong to shard " +
                                       shardText(s));

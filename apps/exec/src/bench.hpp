@@ -68,6 +68,7 @@ struct BenchRecord {
   double sim_time_s = 0;   // the timing part: simulated ...
   double wall_time_s = 0;  // ... and wall-clock time of the world's actions
   int refused_actions = 0; // actions refused: their arm motions were found infeasible
+  double cpu_time_s = 0;   // CPU time of the executor's thread in the world's actions (in-process: the simulation)
 };
 
 /// A world of the bench: where the tasks run, and the arm's motion planner if it has an arm.
@@ -103,7 +104,7 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
 /// The result document of a complete run: {"results": [one row per world, set, planner, mode,
 /// rule, replanning: runs, reached, rates, world, engine, arm_contacts, table_contacts,
 /// mean_tracking_error_m, refused_actions], "provenance": params, "timing": [per row: sim_time_s, wall_time_s,
-/// real_time_factor]}. `records` must cover every task exactly once.
+/// real_time_factor, cpu_time_s, real_time_factor_cpu]}. `records` must cover every task exactly once.
 nlohmann::json benchResult(const BenchParams& params, const std::vector<BenchTask>& tasks,
                            const std::vector<BenchRecord>& records);
 /// The result as the table `bench` prints.

@@ -1,6 +1,7 @@
 #include "pushgrasp/execution/arm_world.hpp"
 
 #include "pushgrasp/core/object.hpp"
+#include "pushgrasp/core/util.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -56,6 +57,7 @@ WorldStatus ArmDriverWorld::observe(Observation& seen, std::string& why) {
 bool ArmDriverWorld::execute(const std::vector<JointPath>& paths, ActionReport& report, std::int64_t task_id,
                              int action, const std::function<bool(const JointPath&)>& stop) {
   const auto wall = std::chrono::steady_clock::now();
+  const double cpu = core::threadCpuSeconds();
   const double t0 = driver_->armState().time_s;
   double error_sum = 0, error_time = 0;
   bool ok = true;
@@ -121,6 +123,7 @@ bool ArmDriverWorld::execute(const std::vector<JointPath>& paths, ActionReport& 
   report.mean_tracking_error_m = error_time > 0 ? error_sum / error_time : 0;
   report.sim_time_s = driver_->armState().time_s - t0;
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  report.cpu_time_s = core::threadCpuSeconds() - cpu;
   report.status = ok ? WorldStatus::Done : WorldStatus::Failed;
   return ok;
 }
@@ -155,6 +158,7 @@ ActionReport ArmDriverWorld::graspAndPlace(const Observation& seen, const GraspC
     }
     r.sim_time_s += o.sim_time_s;
     r.wall_time_s += o.wall_time_s;
+    r.cpu_time_s += o.cpu_time_s;
   }
   r.tool_end_W = cmd.contact_W;
   return r;

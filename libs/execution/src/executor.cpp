@@ -422,6 +422,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
     }
     result.sim_time_s += done.sim_time_s;
     result.wall_time_s += done.wall_time_s;
+    result.cpu_time_s += done.cpu_time_s;
     ++result.actions;
     ++next;
     {

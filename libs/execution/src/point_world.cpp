@@ -1,5 +1,7 @@
 #include "pushgrasp/execution/point_world.hpp"
 
+#include "pushgrasp/core/util.hpp"
+
 #include "pushgrasp/core/object.hpp"
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/core/transforms.hpp"
@@ -85,6 +87,7 @@ void PointWorld::settle() {
 
 ActionReport PointWorld::push(const Observation& /*seen*/, const PushCommand& cmd) {
   const auto wall = std::chrono::steady_clock::now();
+  const double cpu = core::threadCpuSeconds();
   const Eigen::Vector3d& dir = cmd.direction_W;
   const double push_length_m = cmd.length_m;
   const physics::PushSettings& s = learner_.push;
@@ -106,11 +109,13 @@ ActionReport PointWorld::push(const Observation& /*seen*/, const PushCommand& cm
   settle();
   m.sim_time_s = steps * scene_->timestep();
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  m.cpu_time_s = core::threadCpuSeconds() - cpu;
   return m;
 }
 
 ActionReport PointWorld::graspAndPlace(const Observation& seen, const GraspCommand& cmd) {
   const auto wall = std::chrono::steady_clock::now();
+  const double cpu = core::threadCpuSeconds();
   const int part = cmd.part, roll = cmd.roll;
   const core::ObjectPose& place_pose = cmd.place;
   ActionReport rep;
@@ -139,6 +144,7 @@ ActionReport PointWorld::graspAndPlace(const Observation& seen, const GraspComma
     place(place_pose);
   }
   rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  rep.cpu_time_s = core::threadCpuSeconds() - cpu;
   return rep;
 }
 

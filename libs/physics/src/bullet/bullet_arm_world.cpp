@@ -11,7 +11,8 @@
 // - Joints are driven by btMultiBodyJointMotor, an implicit velocity constraint: target velocity
 //   = kp (q_des - q) / dt + qdot_des (+ kd (qdot_des - qdot)), clamped to the velocity limit, with
 //   the impulse per step bounded by the URDF effort x dt. Stable at any gain, unlike an explicit
-//   PD torque on links of a few grams. Joint limits by btMultiBodyJointLimitConstraint.
+//   PD torque on links of a few grams. Joint limits are end stops (endStops()), not
+//   btMultiBodyJointLimitConstraint.
 // - Collision shapes: the robot's collision shapes (kinematics::CollisionModel::shapesOf: the URDF's
 //   boxes, cylinders, spheres and meshes, and config's extra capsules) as children of one
 //   btCompoundShape per link: btBoxShape, btCylinderShapeZ, btSphereShape, btCapsuleShapeZ (exact:
@@ -36,7 +37,6 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
@@ -75,7 +75,6 @@ Eigen::Isometry3d eig(const btTransform& T) {
 }
 
 constexpr int kGroupTable = 1, kGroupObject = 2, kGroupArm = 4;
-constexpr double kEndStopSlackRad = 0.002;  // what Bullet's joint limit constraint may leave past a limit
 
 std::string readText(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -486,14 +485,10 @@ struct ArmWorld::Impl {
     addCollider(wd, thumbLink(), boxShape(wd, pad_half), g.pad_friction);
     addCollider(wd, fingerLink(), boxShape(wd, pad_half), g.pad_friction);
 
-    // drives and limits
+    // drives (the limits are end stops, endStops())
     for (int j = 0; j < n + 2; ++j) {
       if (j == thumbLink()) continue;
       const bool finger = j == fingerLink();
-      const double lo = finger ? g.min_width_m : lower[j], hi = finger ? g.max_width_m : upper[j];
-      auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(wd.mb.get(), j, btScalar(lo), btScalar(hi));
-      wd.world->addMultiBodyConstraint(limit.get());
-      wd.constraints.push_back(std::move(limit));
       const double effort = finger ? g.max_force_n : elimit[j];
       auto motor = std::make_unique<btMultiBodyJointMotor>(wd.mb.get(), j, btScalar(0), btScalar(effort * dt));
       motor->setRhsClamp(btScalar(finger ? g.speed_m_s : vlimit[j]));
@@ -765,24 +760,29 @@ struct ArmWorld::Impl {
     return r;
   }
 
-  // the joints' end stops: Bullet's iterative solver can lose a joint limit to the contacts when
-  // the arm is driven into the table (iCub r_shoulder_yaw 1.3 rad past its limit with 10 solver
-  // iterations, 15 mrad with 30); a joint more than kEndStopSlackRad past a limit is put back on
-  // it and its velocity past the limit removed, as a mechanical stop would. Returns the largest
-  // excess found.
+  // the joints' end stops (the URDF's limits; the finger's width range): a joint past a limit
+  // after a step is put back on it and its velocity past the limit removed, as a mechanical stop
+  // would. Bullet's btMultiBodyJointLimitConstraint is not used: its two rows per joint cost 9 %
+  // of a step, and with them the iterative solver still lost limits to the contacts when the arm
+  // was driven into the table (iCub r_shoulder_yaw 1.3 rad past its limit with 10 solver
+  // iterations, 15 mrad with 30). Returns the largest excess found.
   double endStops() {
     double worst = 0;
     bool moved = false;
-    for (int j = 0; j < n; ++j) {
+    const GripperSpec& g = settings.gripper;
+    for (int j = 0; j <= n + 1; ++j) {
+      if (j == thumbLink()) continue;
+      const bool finger = j == fingerLink();
+      const double lo = finger ? g.min_width_m : lower[j], hi = finger ? g.max_width_m : upper[j];
       const double q = double(w->mb->getJointPos(j)), v = double(w->mb->getJointVel(j));
-      const double over = std::max(lower[j] - q, q - upper[j]);
-      worst = std::max(worst, over);
-      if (over <= kEndStopSlackRad) continue;
-      const bool below = q < lower[j];
-      w->mb->setJointPos(j, btScalar(below ? lower[j] : upper[j]));
+      const double over = std::max(lo - q, q - hi);
+      if (over <= 0) continue;
+      if (!finger) worst = std::max(worst, over);
+      const bool below = q < lo;
+      w->mb->setJointPos(j, btScalar(below ? lo : hi));
       if (below ? v < 0 : v > 0) w->mb->setJointVel(j, 0);
       moved = true;
-      ++end_stops;
+      if (!finger) ++end_stops;
     }
     if (moved) updateTransforms();
     return worst;

@@ -107,6 +107,10 @@ int guardedMain(const std::function<int()>& body);
 /// Throws std::invalid_argument when SOURCE_DATE_EPOCH is not a number of seconds.
 std::int64_t creationUtime();
 
+/// CPU time of the calling thread, seconds (CLOCK_THREAD_CPUTIME_ID): what a benchmark measured
+/// on one core spends, whatever else shares the machine.
+double threadCpuSeconds();
+
 /// FNV-1a 64 hash of bytes as 16 hex digits (provenance of configs and URDFs).
 std::string hashHex(std::string_view bytes);
 

@@ -82,6 +82,7 @@ struct TaskResult {
   int tracked_actions = 0;        // actions that reported a tracking error
   double sim_time_s = 0;          // simulated time of all actions
   double wall_time_s = 0;         // wall-clock time the world took for them
+  double cpu_time_s = 0;          // CPU time of the executor's thread the world took (in-process worlds: the simulation)
   // actions not executed because the arm's motions for them (every roll of the part) were found
   // infeasible: IK missed a pose or no collision-free approach was found (the task planned
   // again from the same observation without them; not counted in `replans`)

@@ -99,6 +99,7 @@ struct ActionReport {
   double mean_tracking_error_m = 0;
   double sim_time_s = 0;            // simulated time the action took
   double wall_time_s = 0;           // wall-clock time it took
+  double cpu_time_s = 0;            // CPU time of the executor's thread it took (in-process worlds: the simulation)
   Eigen::Vector3d tool_start_W = Eigen::Vector3d::Zero(), tool_end_W = Eigen::Vector3d::Zero();
 };
 

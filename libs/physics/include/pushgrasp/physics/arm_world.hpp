@@ -78,8 +78,8 @@ struct ArmDriveSettings {
   double kd = 1.0;                   // velocity gain
   double max_speed_rad_s = 3.0;      // velocity limit: min(URDF limit, this)
   double effort_scale = 1.0;         // effort limit: URDF effort x this
-  double min_link_mass_kg = 0.01;    // links with less mass (URDF frames with zero mass) get this ...
-  double min_link_inertia = 1e-6;    // ... and this principal inertia, kg m^2
+  double min_link_mass_kg = 0.1;     // links with less mass (URDF frames with zero mass) get this ...
+  double min_link_inertia = 1e-3;    // ... and this principal inertia, kg m^2
   double start_tolerance_rad = 0.05; // a first waypoint at time 0 must be this close to the measured posture
   double goal_tolerance_rad = 0.01;  // done: every joint this close to the last waypoint ...
   double settle_timeout_s = 0.5;     // ... or this long after the last waypoint's time
