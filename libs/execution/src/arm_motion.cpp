@@ -134,19 +134,92 @@ double ArmMotionPlanner::transferHeight(const ObjectObstacle* object, double z) 
 
 bool ArmMotionPlanner::escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle& object, bool closed, bool closed_after,
                                 std::vector<JointPath>& out, Eigen::VectorXd& q_end) {
-  // the tool straight up to the transfer height, the pads as they are (checked against the table
-  // and the arm itself on the way: it starts at the object), clear of the object at the top with
-  // the pads as the next motion has them
+  // the tool to the transfer height, the pads as they are (checked against the table and the arm
+  // itself on the way: it starts at the object), clear of the object at the top with the pads as
+  // the next motion has them
+  const Eigen::Isometry3d X_0 = toolPose(q0);
+  const double z_top = transferHeight(&object, X_0.translation().z());
+  Eigen::Isometry3d X_up = X_0;
+  X_up.translation().z() = z_top;
+  // away from the object: the tool's horizontal offset from its centre (or, right above it, the
+  // tool's +Y_G, the reverse of its tip), retreat_m of it
+  Eigen::Vector3d away = X_0.translation() - object.X_WO.translation();
+  away.z() = 0;
+  if (away.norm() < 1e-3) away = Eigen::Vector3d(X_0.linear()(0, 1), X_0.linear()(1, 1), 0);
+  const bool has_away = away.norm() > 1e-6;
+  if (has_away) away = settings_.retreat_m * away.normalized();
+  const Eigen::Isometry3d X_away = translated(X_0, away);
+  const Eigen::Isometry3d X_away_up = translated(X_up, away);
+  struct Way {
+    std::vector<Eigen::Isometry3d> poses;
+    double tolerance;
+  };
+  std::vector<Way> ways{{{X_up}, 0.0}, {{X_up}, settings_.escape_orientation_tolerance_rad}};
+  if (has_away) ways.push_back({{X_away, X_away_up}, settings_.escape_orientation_tolerance_rad});
+  for (const Way& way : ways) {
+    if (!settings_.escape_cartesian) break;
+    padsClosed(closed);
+    JointPath up = cartesian(JointPath::Kind::Approach, q0, way.poses, closed, way.tolerance);
+    bool ok = up.feasible;
+    for (std::size_t i = 1; ok && i < up.q.size(); ++i) ok = segmentFree(up.q[i - 1], up.q[i], nullptr);
+    padsClosed(closed_after);
+    if (!ok || !collisionFree(up.q.back(), &object)) continue;
+    q_end = up.q.back();
+    out.push_back(std::move(up));
+    return true;
+  }
+  // a posture pressed into joint limits (after a push at the arm's reach) finds no Cartesian way:
+  // along the joint line to the rest posture, every point free of the table and the arm itself,
+  // and of the object's own box (not grown) once it has left it; while it still touches the box
+  // (the hand pressed against it) the tool only moves away from the box's centre. Up to the
+  // first point free of the grown box.
   padsClosed(closed);
-  Eigen::Isometry3d X_up = toolPose(q0);
-  X_up.translation().z() = transferHeight(&object, X_up.translation().z());
-  JointPath up = cartesian(JointPath::Kind::Approach, q0, {X_up}, closed);
-  bool ok = up.feasible;
-  for (std::size_t i = 1; ok && i < up.q.size(); ++i) ok = segmentFree(up.q[i - 1], up.q[i], nullptr);
+  const auto touches = [&](const Eigen::VectorXd& q) {
+    kinematics::forwardKinematics(robot_.chain, data_, q);
+    return kinematics::firstBoxCollision(robot_.chain, data_, robot_.collision, object.X_WO, object.half_extents) >= 0;
+  };
+  const auto fromCentre = [&](const Eigen::VectorXd& q) { return (toolPose(q).translation() - object.X_WO.translation()).norm(); };
+  bool line_ok = true, inside = touches(q0);
+  double d_last = fromCentre(q0);
+  const Eigen::VectorXd q_rest = home();
+  const double span = (q_rest - q0).cwiseAbs().maxCoeff();
+  const int n = std::max(1, static_cast<int>(std::ceil(span / settings_.check_step_rad)));
+  std::vector<Eigen::VectorXd> line{q0};
+  for (int k = 1; line_ok && k <= n; ++k) {
+    const Eigen::VectorXd q = q0 + (q_rest - q0) * (static_cast<double>(k) / n);
+    padsClosed(closed);
+    if (!collisionFree(q, nullptr)) {
+      line_ok = false;
+      break;
+    }
+    const bool t = touches(q);
+    if (t && !inside) {  // back into the box after leaving it
+      line_ok = false;
+      break;
+    }
+    if (t) {  // still against it: only away from its centre
+      const double d = fromCentre(q);
+      if (d < d_last) {
+        line_ok = false;
+        break;
+      }
+      d_last = d;
+      continue;
+    }
+    inside = false;
+    padsClosed(closed_after);
+    const bool clear = collisionFree(q, &object);
+    padsClosed(closed);
+    if (clear) {
+      line.push_back(q);
+      break;
+    }
+    if (k == n) line_ok = false;
+  }
   padsClosed(closed_after);
-  if (!ok || !collisionFree(up.q.back(), &object)) return false;
-  q_end = up.q.back();
-  out.push_back(std::move(up));
+  if (!line_ok || line.size() < 2) return false;
+  q_end = line.back();
+  out.push_back(jointLine(JointPath::Kind::Approach, line, closed));
   return true;
 }
 
@@ -245,7 +318,8 @@ JointPath ArmMotionPlanner::jointLine(JointPath::Kind kind, const std::vector<Ei
 }
 
 JointPath ArmMotionPlanner::cartesian(JointPath::Kind kind, const Eigen::VectorXd& q_start,
-                                      const std::vector<Eigen::Isometry3d>& poses_W, bool closed) {
+                                      const std::vector<Eigen::Isometry3d>& poses_W, bool closed,
+                                      double orientation_tolerance_rad) {
   JointPath p;
   p.kind = kind;
   p.gripper_closed = closed;
@@ -256,6 +330,7 @@ JointPath ArmMotionPlanner::cartesian(JointPath::Kind kind, const Eigen::VectorX
   options.free_angle_rad = robot_.reach.free_angle_rad;
   options.restarts = 0;
   options.max_iterations = robot_.path.max_iterations;
+  if (orientation_tolerance_rad > 0) options.orientation_tolerance_rad = orientation_tolerance_rad;
   Eigen::Isometry3d from = toolPose(q_start);
   Eigen::VectorXd last = q_start;
   for (const Eigen::Isometry3d& to : poses_W) {

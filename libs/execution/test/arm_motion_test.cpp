@@ -254,3 +254,74 @@ TEST_CASE("a grasp's approach is free with the pads as each of its paths has the
   CHECK(feasible > 0);
   CHECK(closed_travels > 0);  // travelling open, none of this box's grasps had a free approach
 }
+
+TEST_CASE("a posture inside the object's margin or pressed into it escapes along the joint line, never (back) into the object", "[execution][arm][escape]") {
+  ArmFixture f;
+  execution::MotionSettings s;
+  s.escape_cartesian = false;  // the joint line to the rest posture only (the way out of a posture pressed into limits)
+  execution::ArmMotionPlanner planner(f.robot, s, 11);
+  execution::MotionSettings fine;
+  fine.check_step_rad = 0.005;
+  fine.object_margin_m = 0;  // the object's own box
+  execution::ArmMotionPlanner checker(f.robot, fine, 11);
+  const std::vector<ArmFixture::Pre> pre = f.prePushes(planner, 4);
+  REQUIRE(!pre.empty());
+  const std::vector<core::Part> parts = core::objectParts(f.object.dims);
+  int escaped = 0;
+  for (const bool pressed : {false, true})
+  for (const ArmFixture::Pre& p : pre) {
+    // the object moved towards the hand in 0.5 mm steps until the pre-contact posture is inside
+    // its 5 mm margin (not yet in the box itself), or (pressed) in the box itself
+    const Eigen::Vector3d dir = f.obstacle().X_WO.linear() * -parts[static_cast<std::size_t>(p.part)].normal;
+    execution::ObjectObstacle ob = f.obstacle();
+    double shift = 0;
+    while ((pressed ? checker : planner).collisionFree(p.q, &ob) && shift < 0.05) {
+      shift += 0.0005;
+      ob.X_WO.translation() = f.obstacle().X_WO.translation() - shift * dir;
+    }
+    INFO("part " << p.part << ", object moved " << shift << " m" << (pressed ? ", pressed into it" : ""));
+    REQUIRE(!planner.collisionFree(p.q, &ob));
+    REQUIRE(checker.collisionFree(p.q, &ob) != pressed);
+    execution::Observation seen = f.seen();
+    seen.position_W = ob.X_WO.translation();
+    execution::PushCommand cmd;
+    cmd.part = p.part;
+    cmd.X_WG = p.X_WG;
+    cmd.X_WG.translation() -= shift * dir;
+    cmd.contact_W = cmd.X_WG.translation();
+    cmd.direction_W = dir;
+    cmd.length_m = 0.03;
+    const std::vector<execution::JointPath> m = planner.push(p.q, seen, f.object, cmd);
+    if (m.size() == 3) {  // no free way out: the approach is infeasible, with its reason
+      CHECK(!m[0].feasible);
+      CHECK(!m[0].why.empty());
+      continue;
+    }
+    REQUIRE(m.size() == 4);  // the escape, then the push's approach, contact and retreat
+    const execution::JointPath& out = m[0];
+    CHECK(out.kind == execution::JointPath::Kind::Approach);
+    CHECK(out.feasible);
+    CHECK((out.q.front() - p.q).norm() < 1e-12);
+    // free of the table and the arm at 0.005 rad; of the object's own box once it left it (from a
+    // pressed posture the tool moves away from the box's centre until then); clear of its margin at the end
+    REQUIRE(out.q.size() == 2);
+    const Eigen::VectorXd a = out.q[0], b = out.q[1];
+    bool left = !pressed;
+    double d_last = 0;
+    for (int k = 0; k <= 400; ++k) {
+      const Eigen::VectorXd q = a + (b - a) * (k / 400.0);
+      CHECK(checker.collisionFree(q, nullptr));
+      const bool in = !checker.collisionFree(q, &ob);
+      const double d = (checker.toolPose(q).translation() - ob.X_WO.translation()).norm();
+      if (!left && in) CHECK(d >= d_last - 1e-4);
+      if (!in) left = true;
+      if (left) CHECK(!in);
+      d_last = d;
+    }
+    CHECK(planner.collisionFree(out.q.back(), &ob));
+    CHECK((m[1].q.front() - out.q.back()).norm() < 1e-12);
+    ++escaped;
+  }
+  WARN(escaped << " of " << 2 * pre.size() << " postures escaped");
+  CHECK(escaped >= 2);
+}

@@ -41,6 +41,7 @@ struct MotionSettings {
   double object_margin_m = 0.005;  // the object's box grown by this in the approach checks
   int rrt_iterations = 5000;       // RRTConnect's budget per approach (iterations, not seconds: a seed repeats under any load)
   bool lift_transfer_descend = true;  // false: straight line, else RRTConnect (tests, comparisons)
+  bool escape_cartesian = true;       // false: an escape from the object only by the joint line to the rest posture (tests)
   // the gripper's pads (physics::GripperSpec), checked as capsules along Y_G on the tool frame:
   // the thumb's inner face at x_G = 0, the finger's at x_G = -open_width_m (open)
   double open_width_m = 0.10;
@@ -52,6 +53,9 @@ struct MotionSettings {
   // the 2.5 mm by which the pad's capsule (radius pad_depth_m / 2) overhangs its inner face
   double grasp_clearance_m = 0.01;
   double max_joint_step_rad = 0.2; // Cartesian segment: larger jumps between waypoints mark it infeasible
+  // an escape from a posture touching the object may turn the tool this much off its orientation
+  // (straight up with the orientation kept often leaves the arm's reach after a push near the table)
+  double escape_orientation_tolerance_rad = 0.35;
 };
 
 /// How an approach was found.
@@ -106,15 +110,21 @@ class ArmMotionPlanner : public MotionPlanner {
   const std::array<int, 4>& transitCounts() const { return transit_counts_; }
 
  private:
+  /// `orientation_tolerance_rad` > 0: each waypoint's orientation may be this far off (an escape
+  /// from the object); 0: the robot's IK tolerance.
   JointPath cartesian(JointPath::Kind kind, const Eigen::VectorXd& q_start, const std::vector<Eigen::Isometry3d>& poses_W,
-                      bool closed);
+                      bool closed, double orientation_tolerance_rad = 0);
   JointPath jointLine(JointPath::Kind kind, const std::vector<Eigen::VectorXd>& points, bool closed) const;
   bool rrt(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object,
            std::vector<Eigen::VectorXd>& path);
 
-  /// From posture q0 touching the object: the tool straight up to the transfer height with the
-  /// pads `closed` or open, then clear of the object with them as `closed_after`. Appends the
-  /// path to `out` and sets q_end when it is free; false (nothing appended) when not.
+  /// From posture q0 touching the object: the tool to the transfer height with the pads `closed`
+  /// or open, then clear of the object with them as `closed_after`. Tried in order: straight up
+  /// with the tool's orientation kept; straight up with it free within
+  /// escape_orientation_tolerance_rad; retreat_m horizontally away from the object's centre, then
+  /// up, as free; the joint line towards the rest posture, free of the table, the arm and the
+  /// object's own box, to its first posture clear of the grown box. Appends the first path that is free (the table and the arm itself all the way,
+  /// the object at its end) to `out` and sets q_end; false (nothing appended) when none is.
   bool escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle& object, bool closed, bool closed_after,
                 std::vector<JointPath>& out, Eigen::VectorXd& q_end);
 
