@@ -1,5 +1,5 @@
 # pushgrasp-sim and the in-process arm world (libs/physics arm_world.hpp, issue 13): the robot
-# of robot.yaml as an articulated body in Bullet, the table of table.yaml, the object of
+# of robot.yaml as an articulated body in Bullet or ODE (--engine), the table of table.yaml, the object of
 # objects.yaml. Every key is optional (the defaults are the values below). SI units unless a key
 # says _deg. The engine's timestep, gravity, margin and solver default to learner.yaml's
 # `engines` (the world the models are learned in) and can be overridden under `engine`.
@@ -11,8 +11,16 @@ sim:
                                  # frames' 0.1 kg below (4 ms also held them but gives no 100 Hz; at 5 ms an arm push
                                  # moved the box 6.4 mm off the point pusher's, the test allows 4 mm)
     bullet_solver_iterations: 30 # learner.yaml's: 15 let a grasped box turn 0.28 rad in the pads (test)
+  ode:                           # the ODE arm world (--engine ode: bodies joined by hinges and sliders, dWorldStep);
+                                 # the keys of learner.yaml's engines.ode, the same values and reasons:
+    erp: 0.2                     # fraction of contact and joint error fixed per step
+    cfm: 1.0e-5                  # nearly rigid contacts, joints and end stops (1e-6 let the LCP meet singular
+                                 # redundant contacts in the learning scene)
+    surface_layer_m: 0.0002      # allowed overlap: resting contacts stay in touch instead of chattering
+    max_correcting_vel_m_s: 0.1  # overlaps are removed without kicking the object
+    max_contacts: 4              # per geom pair: a face on a face (the box on the table, a pad on the box) needs 4
   state_rate_hz: 100             # ARM_STATE / GRIPPER_STATE per second of simulated time
-  arm_friction: 0.5              # arm link - object Coulomb coefficient (Bullet multiplies it by the object's)
+  arm_friction: 0.5              # arm link - object Coulomb coefficient (multiplied by the object's, both engines)
   table_friction: 1.0            # 1: the object's objects.yaml coefficient rules object-table friction
   rest_linear_m_s: 0.002         # the object is at rest below 2 mm/s ...
   rest_angular_rad_s: 0.05       # ... and 0.05 rad/s (learner.yaml's settle thresholds)
@@ -20,7 +28,7 @@ sim:
                                  # moves (pressed against the hand): --rate max stops its clock there, as the
                                  # in-process world does, so both give the same run
 
-  drive:                         # position-controlled joints (Bullet btMultiBodyJointMotor)
+  drive:                         # position-controlled joints (Bullet btMultiBodyJointMotor, ODE's joint motors)
     kp: 0.3                      # 30 % of the position error corrected per step (time constant ~10 ms at 1/300 s steps)
     kd: 1.0                      # the commanded velocity is fed forward in full
     max_speed_rad_s: 3.0         # velocity limit: min(URDF, this); the iCub's URDF says 100 rad/s, its motors ~3

@@ -3,7 +3,8 @@
 # (the robot from its URDF as a Bullet multibody, issue 13).
 pushgrasp_add_library(physics
   SOURCES src/settings.cpp src/scene.cpp src/bullet/bullet_scene.cpp src/ode/ode_scene.cpp
-          src/trials.cpp src/runner.cpp src/arm_settings.cpp src/bullet/bullet_arm_world.cpp
+          src/trials.cpp src/runner.cpp src/arm_settings.cpp src/arm_world.cpp src/bullet/bullet_arm_world.cpp
+          src/ode/ode_common.cpp src/ode/ode_arm_world.cpp
   PUBLIC_LIBS pushgrasp::core pushgrasp::learning Eigen3::Eigen
   PRIVATE_LIBS ${BULLET_LIBRARIES} PkgConfig::ODE Threads::Threads pushgrasp::kinematics urdfdom::urdfdom_model)
 # Debian's default Bullet headers and libraries are single precision (FindBullet finds those);

@@ -63,9 +63,9 @@ set_tests_properties(sim_bench_solver PROPERTIES
   ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_VENV=${PUSHGRASP_VENV}")
 
 # pushgrasp-exec with the arm over LCM: the same task and seed give the same run in process
-# (--world arm) and over LCM against pushgrasp-sim (--world lcm); a dead or silent pushgrasp-sim
+# (--world arm) and over LCM against pushgrasp-sim (--world lcm), in Bullet and in ODE; a dead or silent pushgrasp-sim
 # ends the task failed with the reason.
-foreach(case IN ITEMS same dead silent)
+foreach(case IN ITEMS same same_ode dead silent)
   add_test(NAME exec_world_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/exec_world_test.py ${case})
   set_tests_properties(exec_world_${case} PROPERTIES
     FIXTURES_REQUIRED system_data LABELS integration TIMEOUT 900 RUN_SERIAL TRUE

@@ -84,7 +84,7 @@ check(mixed["success_rate"] >= 0.9, f"the policy, mixed, on the ubiquitous map: 
 for args, words in ((["bench", "--mode", "push,fly"], "fly"), (["--world", "point,lcm", "bench"], "lcm"),
                     (["--world", "point,point", "bench"], "twice"), (["bench", "--rule", "best"], "best"),
                     (["bench", "--replanning", "maybe"], "maybe"),
-                    (["--world", "arm", "--engine", "ode", "bench"], "Bullet only")):
+                    (["--world", "arm", "--engine", "mujoco", "bench"], "mujoco")):
     bad = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), *args], capture_output=True, text=True, timeout=60)
     check(bad.returncode == 2 and bad.stderr.startswith("error:") and bad.stderr.count("\n") == 1 and words in bad.stderr,
           f"{args}: {bad.returncode} {bad.stderr!r}")

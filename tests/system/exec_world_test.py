@@ -2,11 +2,13 @@
 """pushgrasp-exec's worlds with an arm: `arm` (in this process) and `lcm` (pushgrasp-sim, a real
 process over real LCM on a private port, ttl=0).
 
-  exec_world_test.py CASE     CASE: same, dead, silent
+  exec_world_test.py CASE     CASE: same, same_ode, dead, silent
                               (environment: PUSHGRASP_BIN_DIR, PUSHGRASP_TEST_DATA, PUSHGRASP_PYTHON_TYPES)
 
 same:   one task (mixed, our rule, a seed) executed with --world arm and with --world lcm against
         pushgrasp-sim --rate max gives the same result: reached, actions, replans, final pose.
+same_ode: the same in ODE (pushgrasp-exec --engine ode, pushgrasp-sim --engine ode); then a task
+        in Bullet over LCM against that ODE sim ends failed with the reason (the engines differ).
 dead:   --world lcm with no pushgrasp-sim: the task ends failed (exit 1) with the reason.
 silent: pushgrasp-sim stops answering (SIGSTOP) in the middle of the task: the task ends failed
         (exit 1) with the reason, within the timeout.
@@ -37,15 +39,15 @@ def check(cond, msg):
         raise AssertionError(msg)
 
 
-def run_exec(world, timeout=600):
-    r = subprocess.run([f"{BIN}/pushgrasp-exec", "--world", world, "--lcm-url", URL, "run"] + TASK,
+def run_exec(world, timeout=600, engine="bullet"):
+    r = subprocess.run([f"{BIN}/pushgrasp-exec", "--world", world, "--engine", engine, "--lcm-url", URL, "run"] + TASK,
                        capture_output=True, text=True, timeout=timeout)
     check(r.returncode in (0, 1), f"{world}: exit {r.returncode}: {r.stderr[-2000:]}")
     return r.returncode, json.loads(r.stdout)
 
 
-def start_sim():
-    proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--lcm-url", URL, "--rate", "max"],
+def start_sim(engine="bullet"):
+    proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--engine", engine, "--lcm-url", URL, "--rate", "max"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     lc = lcm.LCM(URL)
     seen = []
@@ -64,11 +66,16 @@ def stop_sim(proc):
 
 
 case = sys.argv[1]
-if case == "same":
-    code_arm, arm = run_exec("arm")
-    proc, _ = start_sim()
+if case in ("same", "same_ode"):
+    engine = "ode" if case == "same_ode" else "bullet"
+    code_arm, arm = run_exec("arm", engine=engine)
+    proc, _ = start_sim(engine)
     try:
-        code_lcm, over = run_exec("lcm")
+        code_lcm, over = run_exec("lcm", engine=engine)
+        if engine == "ode":
+            code, other = run_exec("lcm", timeout=120)  # a Bullet task against the ODE sim
+            check(code == 1 and other["actions"] == 0 and "pushgrasp-sim runs ode, the task asks for bullet" in other["message"],
+                  f"engines differ: {other}")
     finally:
         stop_sim(proc)
     print("arm:", arm, "\nlcm:", over)

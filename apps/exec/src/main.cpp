@@ -477,9 +477,6 @@ int bench(const Common& c, const BenchArgs& a) {
   p.replanning = exec_app::parseReplanning(a.replanning);
   p.seed = a.seed;
   p.engine = c.engine;
-  const bool arm = std::find(p.worlds.begin(), p.worlds.end(), "arm") != p.worlds.end();
-  if (arm && physics::engineFromName(c.engine) != physics::Engine::Bullet)
-    throw std::invalid_argument("--engine " + c.engine + ": the arm world runs in Bullet only (give --world point for ODE)");
   const core::Shard shard = app::fromFlag("--shard", a.shard, [](const std::string& t) { return core::parseShard(t); });
   if (shard.n > 1 && a.out.empty()) throw std::invalid_argument("--shard " + a.shard + ": give --out FILE for the shard's records");
   const core::Config cfg = core::loadConfig(c.config);
@@ -551,6 +548,8 @@ int main(int argc, char** argv) {
         "                                             # a push done by the iCub's arm in Bullet (in this process; its\n"
         "                                             # grasps do not hold the box yet, see the README)\n"
         "  pushgrasp-exec --world lcm serve           # act through pushgrasp-sim (start: pushgrasp-sim serve --rate max)\n"
+        "  pushgrasp-exec --world arm --engine ode bench --mode mixed --runs 2 --random 4\n"
+        "                                             # the arm world in ODE (over lcm: pushgrasp-sim --engine ode)\n"
         "Poses are X,Y,ORI: metres in the table frame (origin at a table corner) and an orientation\n"
         "index 0..71 or alpha:beta:gamma in degrees (paper table II). --mode push --rule paper is the\n"
         "paper's own experiment (push-only, its action rule); on the iCub map it seldom reaches a goal.");
@@ -559,7 +558,7 @@ int main(int argc, char** argv) {
     app::addGlobalOptions(app, g, "physics engine of the simulated world: bullet or ode (default bullet; "
                                   "bench-learning: ode)");
     app.add_option("--world", c.world,
-                   "where actions run: point (the learning scene's free pusher), arm (the arm from the URDF in Bullet, in this process) "
+                   "where actions run: point (the learning scene's free pusher), arm (the arm from the URDF in --engine, in this process) "
                    "or lcm (pushgrasp-sim over LCM); bench takes a comma-separated list of point and arm (the same tasks in each)")
         ->capture_default_str();
     app.require_subcommand(1);

@@ -55,7 +55,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
   // the cost of building the world (URDF, multibody) and of a reset
   {
     Timer t;
-    physics::ArmWorld w(robot, config.table, object, settings, o.seed);
+    physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     const double build = t.cpu();
     Timer r;
     for (int i = 0; i < 20; ++i) w.reset(object, centre, Eigen::VectorXd(), o.seed + static_cast<std::uint64_t>(i));
@@ -67,7 +67,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
 
   // hold: the arm holds its home posture, the object rests
   {
-    physics::ArmWorld w(robot, config.table, object, settings, o.seed);
+    physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     w.runUntilIdle(1.0);
     Timer t;
     const double t0 = w.time_s();
@@ -82,7 +82,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
   // kept, and the arm holds for 0.1 s, so the scenario ends after its simulated seconds whatever
   // the solver does.
   {
-    physics::ArmWorld w(robot, config.table, object, settings, o.seed);
+    physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     w.runUntilIdle(1.0);
     std::mt19937_64 rng = physics::trialRng(o.seed, 0x7a);
     const Eigen::VectorXd lo = w.lowerLimits(), hi = w.upperLimits();
@@ -129,7 +129,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
 
   // gripper: the pads close and open, the arm holds
   {
-    physics::ArmWorld w(robot, config.table, object, settings, o.seed);
+    physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     w.runUntilIdle(1.0);
     Timer t;
     const double t0 = w.time_s();
@@ -146,6 +146,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
                           steps(w.time_s() - t0, w)));
   }
   return {{"robot", robot.name},
+          {"engine", physics::engineName(o.engine)},
           {"dof", robot.chain.dof()},
           {"timestep_s", settings.engine.timestep_s},
           {"object", core::className(o.object)},
@@ -155,7 +156,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
 
 std::string benchTable(const nlohmann::json& j) {
   std::ostringstream out;
-  out << "arm world: " << j["robot"].get<std::string>() << " (" << j["dof"].get<int>() << " joints + 2 gripper pads), "
+  out << "arm world: " << j["robot"].get<std::string>() << " in " << j.value("engine", std::string("bullet")) << " (" << j["dof"].get<int>() << " joints + 2 gripper pads), "
       << j["object"].get<std::string>() << " object, step " << 1e3 * j["timestep_s"].get<double>()
       << " ms, one thread (CPU time)\n";
   for (const auto& r : j["results"])

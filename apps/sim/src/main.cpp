@@ -32,7 +32,7 @@ void addCommon(CLI::App* cmd, Common& c) {
 /// The global options as pushgrasp-sim reads them.
 std::string globalsHelp() {
   return app::globalOptionsHelp(true) + " --config: sim.yaml beside it holds the arm world's settings; "
-         "--engine: bullet (the arm world exists in Bullet only); --seed: the camera noise stream until a "
+         "--engine: bullet (a btMultiBody) or ode (bodies joined by hinges and sliders), default bullet; --seed: the camera noise stream until a "
          "reset names its own (default 1).\n";
 }
 
@@ -44,8 +44,6 @@ struct Loaded {
 };
 
 Loaded load(const Common& c) {
-  if (physics::engineFromName(c.engine) != physics::Engine::Bullet)
-    throw std::invalid_argument("--engine: the arm world exists in bullet only, got '" + c.engine + "'");
   Loaded l{core::loadConfig(c.config.empty() ? core::defaultConfigPath() : std::filesystem::path(c.config)), {}, {}, {}};
   l.robot = kinematics::loadRobot(l.config.robot_file, l.config.table);
   l.settings = physics::loadArmWorldSettings(l.config);
@@ -60,10 +58,10 @@ int main(int argc, char** argv) {
   return core::guardedMain([&]() -> int {
     CLI::App cli{"pushgrasp-sim: the world as a process. The table, the object and the robot of robot.yaml "
                  "(from its URDF: link inertias, joint limits, position-controlled joints bounded by the URDF's "
-                 "effort and velocity limits) with a two-pad gripper on the tool frame, in Bullet. It speaks what "
+                 "effort and velocity limits) with a two-pad gripper on the tool frame, in Bullet or ODE. It speaks what "
                  "a robot's driver speaks over LCM."};
     app::GlobalOptions g;
-    app::addGlobalOptions(cli, g, "physics engine: bullet (the arm world exists in Bullet only)");
+    app::addGlobalOptions(cli, g, "physics engine of the arm world: bullet or ode (default bullet)");
     cli.require_subcommand(0, 1);
     cli.footer(
         "Without a subcommand: serve.\n"
@@ -88,6 +86,7 @@ int main(int argc, char** argv) {
         globalsHelp() + "Examples:\n"
         "  pushgrasp-sim serve\n"
         "  pushgrasp-sim serve --rate 1 --object MMM\n"
+        "  pushgrasp-sim serve --engine ode\n"
         "  pushgrasp-sim serve --config config/pushgrasp.yaml --lcm-url 'udpm://239.255.76.67:7701?ttl=0'");
 
     Common bc;
@@ -100,7 +99,8 @@ int main(int argc, char** argv) {
         "included), gripper (the pads close and open); and the cost of building and resetting the world.\n\n"
         "Examples:\n"
         "  pushgrasp-sim bench\n"
-        "  pushgrasp-sim bench --seconds 60 --json");
+        "  pushgrasp-sim bench --seconds 60 --json\n"
+        "  pushgrasp-sim bench --engine ode");
 
     if (const auto code = app::parseCommandLine(cli, argc, argv)) return *code;
     for (Common* c : {&sc, &bc}) {
@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
       const Loaded l = load(bc);
       bo.seed = bc.seed;
       bo.object = l.object;
+      bo.engine = physics::engineFromName(bc.engine);
       const nlohmann::json r = sim::runBench(l.config, l.robot, l.settings, bo);
       if (json)
         std::cout << r.dump(2) << "\n";
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
     so.rate = sim::parseRate(rate);
     so.seed = sc.seed;
     so.object = l.object;
+    so.engine = physics::engineFromName(sc.engine);
     return sim::serve(l.config, l.robot, l.settings, so);
   });
 }

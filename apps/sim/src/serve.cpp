@@ -30,7 +30,7 @@ double parseRate(const std::string& s) {
 int serve(const core::Config& config, const kinematics::Robot& robot, const physics::ArmWorldSettings& settings,
           const ServeOptions& options) {
   using Clock = std::chrono::steady_clock;
-  physics::ArmWorld world(robot, config.table, config.object(options.object), settings, options.seed);
+  physics::ArmWorld world(robot, config.table, config.object(options.object), settings, options.seed, options.engine);
   const std::vector<std::string> joints = robot.chain.jointNames();
   messaging::logToStderr("pushgrasp-sim");
   messaging::Bus bus(options.lcm_url);

@@ -15,6 +15,7 @@ struct ServeOptions {
   double rate = 0;             // real-time factor; 0: as fast as possible (--rate max)
   std::uint64_t seed = 1;      // camera noise stream until the first reset names its own
   core::ObjectClass object = core::ObjectClass::SSL;  // the object until the first reset
+  physics::Engine engine = physics::Engine::Bullet;
   double idle_republish_s = 0.1;  // wall seconds between repeats of the last state when idle (max mode)
 };
 

@@ -65,12 +65,19 @@ bool LcmArmDriver::waitFor(const std::function<bool()>& done, const std::functio
   }
 }
 
-bool LcmArmDriver::reset(const physics::WorldReset& r, physics::Engine, std::string& why) {
+bool LcmArmDriver::reset(const physics::WorldReset& r, physics::Engine engine, std::string& why) {
   const pushgrasp::sim_control_t msg = messaging::toMsg(r);
   const auto send = [&] { bus_.publish(messaging::kChannelSimControl, msg); };
   send();
   const std::int64_t frames = object_states_;
   if (!waitFor([&] { return arm_ && arm_reset_id_ == r.id; }, send, "the reset", why)) return false;
+  // a simulation in another engine than the task's would give another run than the in-process
+  // world of that engine (a real robot's driver reports none)
+  if (!arm_->engine.empty() && arm_->engine != physics::engineName(engine)) {
+    why = "pushgrasp-sim runs " + arm_->engine + ", the task asks for " + physics::engineName(engine) +
+          " (start pushgrasp-sim --engine " + physics::engineName(engine) + ")";
+    return false;
+  }
   // the camera's first frame of this task
   return waitFor([&] { return object_ && object_task_ == r.task_id && object_states_ > frames; }, send,
                  "the first object state", why);

@@ -102,6 +102,7 @@ pushgrasp::arm_state_t toMsg(const physics::ArmState& s, const std::string& robo
   m.utime = simUtime(s.time_s);
   m.reset_id = reset_id;
   m.robot = robot;
+  m.engine = s.engine;
   const auto n = static_cast<std::size_t>(s.q.size());
   m.num_joints = static_cast<int>(n);
   m.joint_names = joint_names;
@@ -147,6 +148,7 @@ physics::ArmState fromMsg(const pushgrasp::arm_state_t& m) {
   if (m.status < 0 || m.status > 3) bad(t, "status", std::to_string(m.status) + " is not IDLE, TRACKING, DONE or REFUSED");
   if (m.refusal < 0 || m.refusal > 9) bad(t, "refusal", "unknown refusal " + std::to_string(m.refusal));
   physics::ArmState s;
+  s.engine = m.engine;
   s.time_s = static_cast<double>(m.utime) * 1e-6;
   const auto n = static_cast<Eigen::Index>(m.num_joints);
   s.q.resize(n);

@@ -78,6 +78,7 @@ TEST_CASE("an arm state survives the wire; unknown statuses and NaN measurements
   s.status = physics::ArmStatus::Refused;
   s.refusal = physics::ArmRefusal::VelocityLimits;
   s.reason = "j2 too fast";
+  s.engine = "ode";
   s.X_WG.translation() = Eigen::Vector3d(0.1, 0.2, 0.03);
   s.X_WG.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   s.tool_error_m = 0.001;
@@ -95,6 +96,8 @@ TEST_CASE("an arm state survives the wire; unknown statuses and NaN measurements
   CHECK(back.X_WG.isApprox(s.X_WG, 1e-12));
   CHECK(back.contacts.object_links == s.contacts.object_links);
   CHECK(back.contacts.table_links == s.contacts.table_links);
+  CHECK(m.engine == "ode");
+  CHECK(back.engine == "ode");
   m.status = 4;
   CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("status"));
   m.status = 1;

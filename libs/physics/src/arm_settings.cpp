@@ -44,6 +44,14 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     integer(e, "bullet_solver_iterations", c.engine.bullet_solver_iterations, 1, 1000);
     num(e, "bullet_erp", c.engine.bullet_erp, 0, 1);
   }
+  if (r.has("ode")) {  // the ODE arm world (learner.yaml's engines.ode keys and ranges)
+    const auto o = r.child("ode");
+    num(o, "erp", c.engine.ode_erp, 0, 1);
+    num(o, "cfm", c.engine.ode_cfm, 0, 1);
+    num(o, "surface_layer_m", c.engine.ode_surface_layer_m, 0, 0.005);
+    num(o, "max_correcting_vel_m_s", c.engine.ode_max_correcting_vel_m_s, 0, 100);
+    integer(o, "max_contacts", c.engine.ode_max_contacts, 1, 64);
+  }
   pos(r, "state_rate_hz", c.state_rate_hz, 10000);
   num(r, "arm_friction", c.arm_friction, 0, 10);
   num(r, "table_friction", c.table_friction, 0, 10);

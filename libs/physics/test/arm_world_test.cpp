@@ -56,13 +56,13 @@ constexpr const char* kGantryUrdf = R"(<?xml version="1.0"?>
 
 // capsules in the tool link's frame T (= head): a vertical 5 mm finger whose surface touches the
 // tool origin on the tip side (its axis 5 mm behind, along +Y_G = -x_W)
-kinematics::Robot gantry(bool finger) {
+kinematics::Robot gantry(bool finger, const std::string& urdf_text = kGantryUrdf, const std::string& file = "gantry.urdf") {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp-arm-world-test";
   fs::create_directories(dir);
-  const fs::path urdf = dir / "gantry.urdf";
+  const fs::path urdf = dir / file;  // tests run in parallel: another URDF text, another file
   {
     std::ofstream out(urdf);
-    out << kGantryUrdf;
+    out << urdf_text;
   }
   std::string yaml = R"(robot:
   name: gantry
@@ -86,7 +86,7 @@ kinematics::Robot gantry(bool finger) {
   else
     yaml += "      - {link: tool, radius_m: 0.01, from: [0, 0, 0.10], to: [0, 0, 0.06], gripper: true}\n";
   const core::ConfigReader top = core::ConfigReader::parse(yaml, (dir / "gantry.yaml").string());
-  kinematics::Robot r = kinematics::makeRobot(top.child("robot"), kGantryUrdf, urdf.string(), projectConfig().table);
+  kinematics::Robot r = kinematics::makeRobot(top.child("robot"), urdf_text, urdf.string(), projectConfig().table);
   r.urdf_file = urdf;
   return r;
 }
@@ -157,11 +157,18 @@ TEST_CASE("sim.yaml loads, and its bad values are refused naming the key", "[phy
                     Catch::Contains("sim.gripper.pads_replace_fingers"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {settle_limit_s: -1}", "s.yaml", {}), Catch::Contains("sim.settle_limit_s"));
   CHECK_FALSE(physics::parseArmWorldSettings("sim: {gripper: {pads_replace_fingers: false}}", "s.yaml", {}).gripper.pads_replace_fingers);
+  // the ODE world's section
+  CHECK(s.engine.ode_max_contacts == 4);
+  CHECK(physics::parseArmWorldSettings("sim: {ode: {erp: 0.5}}", "s.yaml", {}).engine.ode_erp == 0.5);
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {max_contacts: 0}}", "s.yaml", {}), Catch::Contains("sim.ode.max_contacts"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {stepper: quick}}", "s.yaml", {}), Catch::Contains("sim.ode.stepper"));
 }
 
 TEST_CASE("the iCub multibody puts every link where the chain's FK does", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
-  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);
+  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1, engine);
   REQUIRE(w.dof() == 10);
   // the URDF's limits: the iCub's wrist may give 0.65 N m, its velocity limit is capped by sim.yaml
   CHECK(w.effortLimits()[9] == Approx(0.65));
@@ -230,8 +237,10 @@ TEST_CASE("on the iCub the pads are the fingers: nothing of the hand is left bet
 }
 
 TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends within the goal tolerance", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
-  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);
+  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1, engine);
   const physics::ArmCommand cmd = icubMove(w, 3, 0.2, 1.5);
   REQUIRE(w.commandTrajectory(cmd).accepted());
   CHECK(w.armState().status == physics::ArmStatus::Tracking);
@@ -248,10 +257,12 @@ TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends w
 }
 
 TEST_CASE("a trajectory the arm cannot follow ends by the clock, with the joint and how far off as the reason", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
   physics::ArmWorldSettings weak = defaultSettings(c);
   weak.drive.effort_scale = 1e-4;  // the motors cannot hold the arm up against gravity
-  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), weak, 1);
+  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), weak, 1, engine);
   const physics::ArmCommand cmd = icubMove(w, 4, 0.2, 0.5);
   REQUIRE(w.commandTrajectory(cmd).accepted());
   w.runUntilIdle(0.5 + weak.drive.settle_timeout_s + 0.1);
@@ -262,7 +273,7 @@ TEST_CASE("a trajectory the arm cannot follow ends by the clock, with the joint 
   INFO(s.reason);
   CHECK((s.q - cmd.positions.back()).cwiseAbs().maxCoeff() > weak.drive.goal_tolerance_rad);
   // the next command tracked to its goal clears the reason
-  physics::ArmWorld ok(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);
+  physics::ArmWorld ok(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1, engine);
   REQUIRE(ok.commandTrajectory(icubMove(ok, 5, 0.1, 0.5)).accepted());
   ok.runUntilIdle(3);
   CHECK(ok.armState().status == physics::ArmStatus::Done);
@@ -270,8 +281,10 @@ TEST_CASE("a trajectory the arm cannot follow ends by the clock, with the joint 
 }
 
 TEST_CASE("commands outside the limits, too fast, with NaN or off the measured posture are refused and nothing moves", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
-  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1);
+  physics::ArmWorld w(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 1, engine);
   w.advance(0.5);  // the arm takes up its weight (a few mrad), the object settles
   const Eigen::VectorXd q0 = w.armState().q;
   const Eigen::Isometry3d X0 = w.objectPose();
@@ -342,6 +355,8 @@ TEST_CASE("commands outside the limits, too fast, with NaN or off the measured p
 }
 
 TEST_CASE("the same reset and commands give the same run, bit for bit, in one world or two", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
   auto run = [&](physics::ArmWorld& w) {
     w.reset(c.object(core::ObjectClass::SSL), core::ObjectPose{0.15, 0.12, 0}, Eigen::VectorXd(), 7);
@@ -355,8 +370,8 @@ TEST_CASE("the same reset and commands give the same run, bit for bit, in one wo
     out.push_back(w.time_s());
     return out;
   };
-  physics::ArmWorld a(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 7);
-  physics::ArmWorld b(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 7);
+  physics::ArmWorld a(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 7, engine);
+  physics::ArmWorld b(icub(), c.table, c.object(core::ObjectClass::SSL), defaultSettings(c), 7, engine);
   const std::vector<double> first = run(a);
   CHECK(run(a) == first);
   CHECK(run(b) == first);
@@ -368,6 +383,8 @@ TEST_CASE("the same reset and commands give the same run, bit for bit, in one wo
 }
 
 TEST_CASE("an arm push moves the box as the learning scene's point pusher does for a centred push", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
   const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
   const physics::LearnerConfig learner = physics::loadLearnerConfig(c.learner_file);
@@ -377,7 +394,7 @@ TEST_CASE("an arm push moves the box as the learning scene's point pusher does f
   for (const core::Part& p : parts)
     if (p.facet == core::Axis::XNeg) part = &p;
   REQUIRE(part);
-  auto scene = physics::makeScene(physics::Engine::Bullet, physics::makeSceneSpec(dice, learner), learner.engine_settings);
+  auto scene = physics::makeScene(engine, physics::makeSceneSpec(dice, learner), learner.engine_settings);
   const physics::PushResult point =
       physics::runPushTrial(*scene, dice.dims, parts, physics::centredPushTrial(*part, 0), learner.push, c.table.push_length_m);
   REQUIRE(point.status == physics::PushStatus::Ok);
@@ -389,7 +406,7 @@ TEST_CASE("an arm push moves the box as the learning scene's point pusher does f
   physics::ArmWorldSettings s = defaultSettings(c);
   s.gripper.pad_offset_y_m = 0.03;
   s.gripper.pads_replace_fingers = false;  // the finger pushes, the pads stay out of the way
-  physics::ArmWorld w(gantry(true), c.table, dice, s, 1);
+  physics::ArmWorld w(gantry(true), c.table, dice, s, 1, engine);
   const core::ObjectPose start{0.15, 0.15, 0};
   const Eigen::Vector3d contact(start.x - 0.5 * dice.dims.x, start.y, 0.5 * dice.dims.z);
   const Eigen::Vector3d pre = contact - Eigen::Vector3d(learner.push.contact_gap_m, 0, 0);
@@ -438,11 +455,13 @@ Eigen::Vector3d descendToGrasp(physics::ArmWorld& w, const core::ObjectSpec& box
 }  // namespace
 
 TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it; opening drops it", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
   const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
   physics::ArmWorldSettings s = defaultSettings(c);
   s.gripper.pad_offset_y_m = 0;  // the pads centred on the tool origin
-  physics::ArmWorld w(gantry(false), c.table, dice, s, 1);
+  physics::ArmWorld w(gantry(false), c.table, dice, s, 1, engine);
   const double h = 0.5 * dice.dims.z;
   const Eigen::Vector3d grasp = descendToGrasp(w, dice);
   physics::GripperCommand close;
@@ -472,12 +491,14 @@ TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it; openi
 }
 
 TEST_CASE("a gripper command that never comes to rest ends after its travel time and settle_timeout_s", "[physics][arm]") {
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();
   const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
   physics::ArmWorldSettings s = defaultSettings(c);
   s.gripper.pad_offset_y_m = 0;
   s.gripper.hold_s = 1e6;  // the pads on the box never count as holding: only the time bound ends the close
-  physics::ArmWorld w(gantry(false), c.table, dice, s, 1);
+  physics::ArmWorld w(gantry(false), c.table, dice, s, 1, engine);
   descendToGrasp(w, dice);
   physics::GripperCommand close;
   close.id = 1;
@@ -495,4 +516,17 @@ TEST_CASE("a gripper command that never comes to rest ends after its travel time
   CHECK(g.width_m == Approx(dice.dims.y).margin(0.002));  // stopped on the box
   CHECK_THAT(g.reason, Catch::Contains("not reached in time"));
   CHECK_FALSE(w.busy());
+}
+
+TEST_CASE("in ODE a revolute joint whose limits leave the hinge angle's range [-pi, pi] is refused; Bullet takes it", "[physics][arm]") {
+  const core::Config c = projectConfig();
+  std::string urdf = kGantryUrdf;
+  const std::string yaw = R"(lower="-3.1" upper="3.1")";
+  REQUIRE(urdf.find(yaw) != std::string::npos);
+  urdf.replace(urdf.find(yaw), yaw.size(), R"(lower="-3.5" upper="3.5")");
+  const kinematics::Robot r = gantry(false, urdf, "gantry_wide_yaw.urdf");
+  const core::ObjectSpec dice = c.object(core::ObjectClass::SSS);
+  CHECK_THROWS_WITH(physics::ArmWorld(r, c.table, dice, defaultSettings(c), 1, physics::Engine::Ode),
+                    Catch::Contains("joint yaw") && Catch::Contains("[-pi, pi]"));
+  CHECK_NOTHROW(physics::ArmWorld(r, c.table, dice, defaultSettings(c), 1, physics::Engine::Bullet));
 }

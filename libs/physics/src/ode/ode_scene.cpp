@@ -19,46 +19,21 @@
 //   contact for some lying boxes away from the table's centre when called the other way round.
 
 #include "../scene_factories.hpp"
+#include "ode_common.hpp"
 
 #include <ode/ode.h>
 
 #include <array>
-#include <atomic>
-#include <cstdarg>
-#include <mutex>
 #include <stdexcept>
 #include <vector>
 
 namespace pushgrasp::physics {
 namespace {
 
-std::atomic<long> g_lcp_messages{0};
+using detail::frictionDirection;
+using detail::initOdeForThread;
+using detail::toOde;
 
-// dWorldStep's LCP reports a degenerate pivot ("LCP internal error, s <= 0") as a message and
-// carries on; a few per thousand trials are expected with box-on-box contacts. They are counted
-// (odeMessageCount) instead of printed. Errors and debug messages still abort as ODE intends.
-void quietMessage(int, const char*, va_list) { g_lcp_messages.fetch_add(1, std::memory_order_relaxed); }
-
-void initOdeForThread() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    dInitODE2(0);
-    dSetMessageHandler(&quietMessage);
-  });
-  // per-thread ODE data; with dInitODE2(0) ODE releases it itself when the thread exits
-  thread_local bool ready = false;
-  if (!ready) {
-    dAllocateODEDataForThread(dAllocateMaskAll);
-    ready = true;
-  }
-}
-
-void toOde(const Eigen::Matrix3d& R, dMatrix3 m) {
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) m[i * 4 + j] = R(i, j);
-    m[i * 4 + 3] = 0;
-  }
-}
 
 constexpr unsigned kCatTable = 1, kCatObject = 2, kCatHelper = 4;
 
@@ -226,40 +201,10 @@ class OdeScene final : public Scene {
       c.surface.mode = dContactApprox1 | dContactFDir1;
       c.surface.mu = mu;
       c.surface.bounce = 0;
-      frictionDirection(ba, bb, c.geom, c.fdir1);
+      frictionDirection(ba, bb, bodies_[0], c.geom, c.fdir1);
       dJointID j = dJointCreateContact(world_, contacts_, &c);
       dJointAttach(j, ba, bb);
     }
-  }
-
-  // dContactApprox1 bounds friction along fdir1 and fdir2 separately (a pyramid). ODE's default
-  // fdir1 is fixed in the world, which makes friction depend on the object's yaw (a box pushed
-  // at 30 deg to the world axes slid differently). fdir1 here is the sliding direction at the
-  // contact, or the object's own x axis when not sliding: then the pyramid turns with the
-  // object, and a sliding contact gets exactly mu * N against the motion.
-  void frictionDirection(dBodyID ba, dBodyID bb, const dContactGeom& g, dVector3 fdir) const {
-    const Eigen::Vector3d p(g.pos[0], g.pos[1], g.pos[2]), n(g.normal[0], g.normal[1], g.normal[2]);
-    auto velocityAt = [&](dBodyID body) {
-      if (!body) return Eigen::Vector3d(Eigen::Vector3d::Zero());
-      dVector3 v;
-      dBodyGetPointVel(body, p.x(), p.y(), p.z(), v);
-      return Eigen::Vector3d(v[0], v[1], v[2]);
-    };
-    const Eigen::Vector3d rel = velocityAt(ba) - velocityAt(bb);
-    Eigen::Vector3d t = rel - n * n.dot(rel);
-    if (t.norm() < 1e-5) {
-      const dReal* R = dBodyGetRotation(bodies_[0]);
-      for (const int axis : {0, 1}) {
-        const Eigen::Vector3d x(R[axis], R[4 + axis], R[8 + axis]);  // object axis in W
-        t = x - n * n.dot(x);
-        if (t.norm() > 0.1) break;
-      }
-    }
-    t.normalize();
-    fdir[0] = t.x();
-    fdir[1] = t.y();
-    fdir[2] = t.z();
-    fdir[3] = 0;
   }
 
   SceneSpec spec_;
@@ -278,8 +223,6 @@ class OdeScene final : public Scene {
 };
 
 }  // namespace
-
-long odeMessageCount() { return g_lcp_messages.load(); }
 
 std::unique_ptr<Scene> makeOdeScene(const SceneSpec& spec, const EngineSettings& s) {
   return std::make_unique<OdeScene>(spec, s);

@@ -29,7 +29,8 @@ class LcmArmDriver : public ArmDriver {
   LcmArmDriver(messaging::Bus& bus, const kinematics::Robot& robot, LcmWorldSettings settings = {},
                std::function<void()> waiting = {});
   std::string name() const override { return "lcm"; }
-  std::string engine() const override { return "bullet"; }  // pushgrasp-sim's only engine
+  /// The engine the driver reports in ARM_STATE (pushgrasp-sim --engine; empty before its first state).
+  std::string engine() const override { return arm_ ? arm_->engine : std::string(); }
   bool reset(const physics::WorldReset& r, physics::Engine engine, std::string& why) override;
   bool track(const physics::ArmCommand& c, physics::ArmState& state, std::string& why) override;
   bool grip(const physics::GripperCommand& c, physics::GripperState& state, std::string& why) override;

@@ -97,7 +97,8 @@ struct CameraSettings {
 /// Everything of the arm world besides the robot, the table and the object.
 struct ArmWorldSettings {
   std::filesystem::path file;        // the sim.yaml read (empty: defaults)
-  EngineSettings engine;             // timestep, gravity, Bullet margins and solver (learner.yaml's values by default)
+  EngineSettings engine;             // timestep, gravity, Bullet margins and solver, ODE's contacts (learner.yaml's values
+                                     // by default; sim.yaml's `engine` and `ode` sections)
   ArmDriveSettings drive;
   GripperSpec gripper;
   CameraSettings camera;
@@ -177,6 +178,7 @@ inline constexpr const char* kFingerPadLink = "gripper_finger_pad";
 
 struct ArmState {
   double time_s = 0;                     // world clock
+  std::string engine;                    // the world's physics engine ("bullet", "ode"; empty: not a simulation)
   Eigen::VectorXd q, qdot, effort;       // measured, chain order (rad, rad/s, N m)
   std::int64_t command_id = 0;           // last command received
   ArmStatus status = ArmStatus::Idle;
@@ -241,8 +243,9 @@ struct WorldReset {
 class ArmWorld {
  public:
   /// Builds the world. The URDF is read again (robot.urdf_file) for link inertias and the
-  /// joints' effort and velocity limits. Only Engine::Bullet is implemented. Throws
-  /// std::invalid_argument for an unreadable URDF, bad settings or an unsupported engine.
+  /// joints' effort and velocity limits. Engine::Bullet (a btMultiBody) or Engine::Ode (bodies
+  /// joined by hinges and sliders). Throws std::invalid_argument for an unreadable URDF, bad
+  /// settings, or in ODE a revolute joint whose limits leave [-pi, pi].
   ArmWorld(const kinematics::Robot& robot, const core::TableConfig& table, const core::ObjectSpec& object,
            const ArmWorldSettings& settings, std::uint64_t seed, Engine engine = Engine::Bullet);
   ~ArmWorld();
