@@ -48,8 +48,9 @@ set_tests_properties(exec_bench_shard PROPERTIES
   ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_TEST_DATA=${data}")
 
 # pushgrasp-sim alone: trajectories tracked and refused, resets, garbage (no fixture needed)
-foreach(case IN ITEMS track refuse reset garbage)
-  add_test(NAME sim_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.py ${case})
+foreach(case IN ITEMS track refuse reset garbage track_ode refuse_ode)
+  string(REPLACE "_ode" ";ode" args ${case})  # CASE_ode: the case in pushgrasp-sim --engine ode
+  add_test(NAME sim_${case} COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/sim_test.py ${args})
   set_tests_properties(sim_${case} PROPERTIES
     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
     ENVIRONMENT "PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python")

@@ -2,7 +2,7 @@
 """pushgrasp-sim as a real process over real LCM (udpm, ttl=0, a private port per run), driven from
 Python with the generated types and PyPI's lcm.
 
-  sim_test.py CASE      CASE: track, refuse, reset, garbage
+  sim_test.py CASE [ENGINE]   CASE: track, refuse, reset, garbage; ENGINE: bullet (default) or ode
 
 track:   a joint trajectory is accepted, tracked (TRACKING) and reported DONE at its last waypoint,
          in simulated time (utime), with the tool error small.
@@ -13,7 +13,7 @@ reset:   SIM_CONTROL puts the object at a task's start: OBJECT_STATE reports it 
          refused and counted, the sim keeps serving.
 garbage: undecodable or nonsensical messages on the sim's three channels are counted as rejected
          (heartbeat), the sim keeps serving and answers a good command afterwards.
-Every case ends with SIGTERM and checks a clean exit (0).
+Every case ends with SIGTERM and checks a clean exit (0). ARM_STATE names the sim's engine.
 """
 import math
 import os
@@ -31,6 +31,7 @@ import lcm  # noqa: E402
 import pushgrasp  # noqa: E402
 
 S = pushgrasp.arm_state_t
+ENGINE = "bullet"
 
 
 def check(cond, msg):
@@ -39,14 +40,14 @@ def check(cond, msg):
 
 
 class Sim:
-    def __init__(self, name):
+    def __init__(self, name, engine="bullet"):
         self.port = 7800 + (os.getpid() * 13 + random.randrange(1000)) % 1000
         self.url = f"udpm://239.255.76.67:{self.port}?ttl=0"
         self.dir = tempfile.mkdtemp(prefix=f"pushgrasp-sim-{name}-")
         self.log_path = os.path.join(self.dir, "sim.log")
         self.lc = lcm.LCM(self.url)
         log = open(self.log_path, "w")
-        self.proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--lcm-url", self.url, "--seed", "3"],
+        self.proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--engine", engine, "--lcm-url", self.url, "--seed", "3"],
                                      stdout=log, stderr=subprocess.STDOUT)
         self.states = []
         self.frames = []
@@ -113,6 +114,7 @@ def case_track(s):
     st = s.first_state()
     names, q0 = list(st.joint_names), list(st.position)
     check(len(names) == 10 and st.robot == "iCubLisboa01", f"unexpected arm {st.robot} {names}")
+    check(st.engine == ENGINE, f"ARM_STATE.engine {st.engine!r}, the sim was started with {ENGINE}")
     # keep inside the limits: a small move about the current posture
     times, points = move(q0, 0.1, 1.0)
     s.command(1, names, times, points)
@@ -226,9 +228,11 @@ def case_garbage(s):
 
 
 def main():
+    global ENGINE
     case = sys.argv[1]
+    ENGINE = sys.argv[2] if len(sys.argv) > 2 else "bullet"
     fn = {"track": case_track, "refuse": case_refuse, "reset": case_reset, "garbage": case_garbage}[case]
-    s = Sim(case)
+    s = Sim(case, ENGINE)
     try:
         fn(s)
     except BaseException:
