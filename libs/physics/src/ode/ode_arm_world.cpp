@@ -160,6 +160,7 @@ class OdeArmBackend final : public ArmBackend {
 
   void build(const core::ObjectSpec& object, const Eigen::Isometry3d& X_WO, const Eigen::VectorXd& q) override {
     destroy();
+    initOdeForThread();  // the thread that builds the world steps it (ODE's collision data is per thread)
     const EngineSettings& e = m_.settings.engine;
     world_ = dWorldCreate();
     threading_ = dThreadingAllocateSelfThreadedImplementation();
@@ -458,6 +459,7 @@ class OdeArmBackend final : public ArmBackend {
   static void nearCallback(void* self, dGeomID a, dGeomID b) { static_cast<OdeArmBackend*>(self)->collide(a, b); }
 
   void collide(dGeomID a, dGeomID b) {
+    if (!dGeomGetBody(a) && !dGeomGetBody(b)) return;  // the base's shapes and the table: both static
     std::intptr_t ta = tagOf(a), tb = tagOf(b);
     // the object second (ODE 0.16's box-box test misses some table contacts the other way round,
     // ode_scene.cpp), else the table second
