@@ -1,5 +1,5 @@
 // pushgrasp-sim: the world as a process (issue 13) — the table, the object and the robot from its
-// URDF in Bullet, speaking what a robot's driver speaks over LCM.
+// URDF in Bullet or ODE (--engine), speaking what a robot's driver speaks over LCM.
 #include "bench.hpp"
 #include "serve.hpp"
 

@@ -1,10 +1,11 @@
 #pragma once
 // The articulated robot world (issue 13): the table, the object box and the robot from its URDF
-// as a Bullet btMultiBody (link inertias and joint limits from the URDF, position-controlled
-// joint motors bounded by the URDF's effort and velocity limits, collision shapes from
-// kinematics::Robot), with a two-pad parallel gripper on the tool frame G. It speaks what a
-// robot's driver speaks: joint trajectories in, measured joint state out; a camera reports the
-// object with noise at a fixed rate. pushgrasp-sim serves it over LCM; benches use it in-process.
+// in Bullet (a btMultiBody) or ODE (bodies joined by hinges and sliders): link inertias and joint
+// limits from the URDF, position-controlled joint motors bounded by the URDF's effort and velocity
+// limits, collision shapes from kinematics::Robot, and a two-pad parallel gripper on the tool
+// frame G. It speaks what a robot's driver speaks: joint trajectories in, measured joint state
+// out; a camera reports the object with noise at a fixed rate. pushgrasp-sim serves it over LCM;
+// benches use it in-process.
 //
 // Frames: W is the table frame (a table corner, z up, top at z = 0), B the chain's base link
 // (robot.X_W_B), G the tool frame (robot.chain.X_tip_tool on the tip link). The table is the
