@@ -8,4 +8,4 @@ target_link_libraries(pushgrasp_learn_app PUBLIC pushgrasp::learning pushgrasp::
 
 pushgrasp_add_app(learn
   SOURCES main.cpp
-  LIBS pushgrasp::app_common pushgrasp_learn_app pushgrasp::physics pushgrasp::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+  LIBS pushgrasp::app_common pushgrasp_learn_app pushgrasp::execution pushgrasp::physics pushgrasp::core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 #include "model_store.hpp"
 #include "serve.hpp"
 #include "pushgrasp/app/cli.hpp"
+#include "pushgrasp/execution/world_model.hpp"
+#include "pushgrasp/execution/worlds.hpp"
 #include "pushgrasp/messaging/bus.hpp"
 
 #include "pushgrasp/core/config.hpp"
@@ -19,6 +21,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -40,7 +43,7 @@ struct Common {
 };
 
 struct LearnArgs {
-  std::string cls, dims, engine, out, shard = "0/1";
+  std::string cls, dims, engine, out, shard = "0/1", world;  // world: empty (the learner's trials), point or arm
   int trials = 0, threads = 1;
 };
 
@@ -132,12 +135,66 @@ pg::learning::GraspModel runGrasp(const Loaded& l, const pg::core::ObjectSpec& o
   return model;
 }
 
+// push --world point|arm: the executor's own pushes in that world (execution::learnPushModelInWorld)
+int learnInWorld(const Common& common, const Loaded& l, const LearnArgs& a, const pg::core::ObjectSpec& obj,
+                 pg::physics::Engine engine, const std::filesystem::path& out, const pg::learning::GraspModel* kept_grasp) {
+  namespace ex = pg::execution;
+  const ex::WorldKind kind = ex::worldFromName(a.world);
+  const ex::ExecSettings settings = ex::execSettingsOf(l.cfg);
+  ex::WorldSetup ws = ex::makeWorld(kind, l.cfg, l.learner, settings);
+  {
+    // a world with an arm builds its physics on the first reset: an engine it does not run in is refused now
+    ex::TaskSpec t;
+    t.object = obj;
+    t.engine = engine;
+    t.start = {0.5 * l.cfg.table.size_x_m, 0.5 * l.cfg.table.size_y_m, 0};
+    std::string why;
+    if (ws.world->reset(t, why) != ex::WorldStatus::Done)
+      throw std::invalid_argument("--world " + a.world + " --engine " + pg::physics::engineName(engine) + ": " + why);
+  }
+  const int trials = a.trials > 0 ? a.trials : l.learner.push.trials_per_part;
+  // the point world starts each push anywhere in its orientation's yaw bin (as bench-learning's
+  // world model); the arm world resets at the bin's yaw
+  const double spread = kind == ex::WorldKind::Point ? M_PI / 12 : 0.0;
+  pg::core::Progress progress("push " + pg::core::className(obj.cls) + " " + pg::physics::engineName(engine) + " " + a.world +
+                                  " world (executor pushes)",
+                              ex::worldModelPushCount(obj, l.cfg.table, trials), !common.quiet && !common.json);
+  ex::WorldModelStats st;
+  auto model = ex::learnPushModelInWorld(*ws.world, obj, l.cfg.table, settings, engine, trials, spread,
+                                         l.learner.prior.push_alpha, common.seed, [&] { progress.advance(); }, &st,
+                                         ws.motions.get());
+  progress.finish();
+  model.provenance.created_utime = nowUtime();
+  pg::learn::store::saveModels(out, &model, kept_grasp);
+  const double per_s = st.seconds > 0 ? st.pushes / st.seconds : 0.0;
+  json j = {{"class", pg::core::className(obj.cls)}, {"engine", pg::physics::engineName(engine)}, {"world", a.world},
+            {"trials", st.pushes}, {"counted", st.counted}, {"fell_off", st.fell_off}, {"refused", st.refused},
+            {"world_refused", st.world_refused}, {"seconds", st.seconds}, {"trials_per_s", per_s},
+            {"sim_seconds", st.sim_time_s}, {"real_time_factor", st.seconds > 0 ? st.sim_time_s / st.seconds : 0.0},
+            {"out", out.string()}, {"kept", kept_grasp ? "grasp" : ""}};
+  if (common.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s push model of %s (%s) in the %s world: %ld pushes (%ld counted) in %.1f s, %.2f pushes/s "
+                "(%.0f s simulated, %.1fx real time) -> %s\n",
+                pg::physics::engineName(engine).c_str(), obj.name.c_str(), pg::core::className(obj.cls).c_str(),
+                a.world.c_str(), st.pushes, st.counted, st.seconds, per_s, st.sim_time_s,
+                st.seconds > 0 ? st.sim_time_s / st.seconds : 0.0, out.string().c_str());
+    std::printf("  fell off %ld, no feasible arm motion %ld, refused by the world %ld\n", st.fell_off, st.refused,
+                st.world_refused);
+    if (kept_grasp) std::printf("  kept the file's grasp section\n");
+  }
+  return 0;
+}
+
 int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
   const Loaded l = loadAll(common);
   const auto obj = resolveObject(l, a);
   const std::string engine_name = engineOf(l, a);
   const auto engine = pg::physics::engineFromName(engine_name);
   const auto opt = runOptions(common, a);
+  if (!a.world.empty() && opt.shard.n > 1)
+    throw std::invalid_argument("--shard " + a.shard + ": --world learns in one world, push after push (no shards)");
   const auto out = a.out.empty() ? defaultOut(l, obj, engine_name, push ? "push" : "grasp", opt.shard)
                                  : std::filesystem::path(a.out);
   // an existing file of this object keeps its other section (push learns the push section of
@@ -156,6 +213,7 @@ int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
     }
   }
   pg::physics::RunStats stats;
+  if (push && !a.world.empty()) return learnInWorld(common, l, a, obj, engine, out, kept_grasp ? &*kept_grasp : nullptr);
   if (push) {
     const auto model = runPush(l, obj, engine, opt, common.quiet, stats);
     pg::learn::store::saveModels(out, &model, kept_grasp ? &*kept_grasp : nullptr);
@@ -321,7 +379,61 @@ json comparisonJson(const pg::learning::Comparison& c) {
   return {{"rows", rows}, {"modal_agreement", c.modal_agreement}, {"mean_tv", c.mean_tv}};
 }
 
+// compare MODEL EXPERIENCE.lcmlog: the executed outcomes counted per row against the model
+int cmdCompareExperience(const Common& common, const std::string& model_file, const std::string& log_file) {
+  const auto model = pg::learn::store::loadPushModel(model_file);
+  std::optional<pg::learning::GraspModel> grasp;
+  if (pg::learn::store::modelSections(model_file).grasp) grasp = pg::learn::store::loadGraspModel(model_file);
+  const std::vector<pg::learning::Experience> outcomes = pg::learn::readExperienceLog(log_file);
+  pg::learning::ExperienceComparison c;
+  try {
+    c = pg::learning::compareWithExperience(model, grasp ? &*grasp : nullptr, outcomes, common.seed);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(log_file + ": " + e.what() + " (model " + model_file + ", class " +
+                                pg::core::className(model.objectClass()) + ")");
+  }
+  if (common.json) {
+    json j = comparisonJson(c.push);
+    for (std::size_t i = 0; i < c.push.rows.size(); ++i) {
+      j["rows"][i]["outcomes"] = c.push.rows[i].trials_b;
+      j["rows"][i]["sampling_tv"] = c.row_sampling_tv[i];
+    }
+    json g = json::array();
+    for (const auto& r : c.grasp)
+      g.push_back({{"ori", r.ori}, {"part", r.part}, {"roll", r.roll}, {"outcomes", r.outcomes},
+                   {"observed", r.observed}, {"model", r.model}});
+    j["model"] = model_file;
+    j["experience"] = log_file;
+    j["push_outcomes"] = c.push_outcomes;
+    j["grasp_outcomes"] = c.grasp_outcomes;
+    j["push_rows_unobserved"] = c.push_rows_unobserved;
+    j["weighted_tv"] = c.weighted_tv;
+    j["sampling_tv"] = c.sampling_tv;
+    j["grasp_rows"] = g;
+    j["grasp_error"] = c.grasp_error < 0 ? json() : json(c.grasp_error);
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%-5s %-5s %8s %7s %9s %-6s\n", "ori", "part", "outcomes", "tv", "tv_floor", "modal");
+  for (std::size_t i = 0; i < c.push.rows.size(); ++i) {
+    const auto& r = c.push.rows[i];
+    std::printf("%-5d %-5d %8.0f %7.3f %9.3f %s\n", r.ori, r.part, r.trials_b, r.tv, c.row_sampling_tv[i],
+                r.modal_agree ? "agree" : "differ");
+  }
+  std::printf("%ld push outcomes in %zu rows (%d more in rows the model never saw): modal agreement %.3f, mean TV %.3f, "
+              "weighted by outcomes %.3f (%.3f if they were drawn from the model)\n",
+              c.push_outcomes, c.push.rows.size(), c.push_rows_unobserved, c.push.modal_agreement, c.push.mean_tv,
+              c.weighted_tv, c.sampling_tv);
+  if (c.grasp_error >= 0)
+    std::printf("%ld grasp outcomes in %zu rows: mean |observed - model| %.3f\n", c.grasp_outcomes, c.grasp.size(),
+                c.grasp_error);
+  else if (c.grasp_outcomes > 0)
+    std::printf("%ld grasp outcomes (the model has no grasp section)\n", c.grasp_outcomes);
+  return 0;
+}
+
 int cmdCompare(const Common& common, const std::string& a, const std::string& b) {
+  if (!pg::learn::isModelFile(b)) return cmdCompareExperience(common, a, b);
   const auto ma = pg::learn::store::loadPushModel(a), mb = pg::learn::store::loadPushModel(b);
   const auto c = pg::learning::comparePushModels(ma, mb);
   if (common.json) {
@@ -483,7 +595,17 @@ int main(int argc, char** argv) {
 
     auto* push = app.add_subcommand("push", "learn the push model of one class (six canonical orientations x pushable parts)");
     addLearn(push, la);
-    push->footer("Example: pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel");
+    push->add_option("--world", la.world,
+                     "learn with the executor's own pushes in this world instead of the learner's trials: arm (the "
+                     "robot of config/robot.yaml from its URDF, pushing with its hand through the executor's motions) "
+                     "or point (the executor's pushes with the free pusher)")
+        ->check(CLI::IsMember({"point", "arm"}));
+    push->footer("Examples:\n"
+                 "  pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel\n"
+                 "  pushgrasp-learn push --class SSL --world arm --trials 2 --out ssl-arm.pgmodel   # the arm's own hand\n"
+                 "With --world: the object at the table's centre in each canonical orientation, pushed as the executor\n"
+                 "pushes (facet centre of the seen box, straight in, the first table III roll with feasible arm motions),\n"
+                 "the outcome between two noisy observations; one world, push after push (--threads has no effect).");
 
     auto* grasp = app.add_subcommand("grasp", "learn the grasp model of one class (orientations x parts x 4 rolls)");
     addLearn(grasp, la);
@@ -508,11 +630,19 @@ int main(int argc, char** argv) {
     info->footer("Example: pushgrasp-learn info build/data/models/SSL.pgmodel --row 36,0");
 
     std::string ca, cb;
-    auto* compare = app.add_subcommand("compare", "Bullet vs ODE: per-row total variation and modal agreement");
+    auto* compare = app.add_subcommand("compare", "two models (Bullet vs ODE), or a model against an executor's experience: "
+                                                  "per-row total variation and modal agreement");
     compare->add_option("a", ca, "first model file")->required();
-    compare->add_option("b", cb, "second model file")->required();
-    compare->footer("Example: pushgrasp-learn compare build/data/models/SSL.pgmodel models/SSL.pgmodel --json   # all's example: ODE\n"
-                    "JSON: {\"rows\": [{ori, part, tv, modal_agree, ...}], \"modal_agreement\", \"mean_tv\"}");
+    compare->add_option("b", cb, "second model file, or an experience log (LCM log of PUSHGRASP_ACTION_OUTCOME)")->required();
+    compare->footer("Examples:\n"
+                    "  pushgrasp-learn compare build/data/models/SSL.pgmodel models/SSL.pgmodel --json   # all's example: ODE\n"
+                    "  pushgrasp-learn compare build/data/models/SSL.pgmodel build/data/runs/experience.lcmlog\n"
+                    "                          # the outcomes the last run executed, counted per row, against the model\n"
+                    "JSON: {\"rows\": [{ori, part, tv, modal_agree, ...}], \"modal_agreement\", \"mean_tv\"}; against an\n"
+                    "experience also rows[].outcomes and sampling_tv, weighted_tv (rows weighted by their outcomes),\n"
+                    "sampling_tv (the same counts drawn from the model itself: the TV a right model still shows with\n"
+                    "few outcomes per row; --seed), grasp_rows [{ori, part, roll, outcomes, observed, model}], grasp_error.\n"
+                    "A damaged log, a corrupt outcome, or an outcome of another object than the model's: error, exit 2.");
 
     std::string merge_out;
     std::vector<std::string> merge_in;

@@ -22,6 +22,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// One PUSHGRASP_ACTION_OUTCOME event decoded; false for another channel or data that does not decode.
+bool decodeOutcome(const messaging::LogEvent& ev, pushgrasp::action_outcome_t& m) {
+  if (ev.channel != messaging::kChannelActionOutcome) return false;
+  try {  // lcm-gen's decoders throw std::length_error for a corrupt string length
+    return m.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) == static_cast<int>(ev.data.size());
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 struct ClassModel {
   fs::path in, out;
   learning::PushModel push;
@@ -118,12 +128,7 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
   messaging::LogEvent ev;
   while (log.next(ev) == messaging::LogReader::Next::Event) {
     pushgrasp::action_outcome_t m;
-    bool ok = false;
-    try {  // lcm-gen's decoders throw std::length_error for a corrupt string length
-      ok = ev.channel == messaging::kChannelActionOutcome &&
-           m.decode(ev.data.data(), 0, static_cast<int>(ev.data.size())) == static_cast<int>(ev.data.size());
-    } catch (const std::exception&) {
-    }
+    bool ok = decodeOutcome(ev, m);
     if (ok) {
       try {
         applyOutcome(push, grasp ? &*grasp : nullptr, m, settings);
@@ -143,6 +148,33 @@ int rebuildFromExperience(const fs::path& experience, const fs::path& base_model
     std::printf("the experience file is damaged: %d corrupt stretch(es), %llu bytes skipped%s\n", log.damaged(),
                 static_cast<unsigned long long>(log.skippedBytes()), log.truncated() ? ", the last entry cut short" : "");
   return 0;
+}
+
+std::vector<learning::Experience> readExperienceLog(const fs::path& file) {
+  messaging::LogReader log(file);  // a regular file; every length checked before it is used
+  std::vector<learning::Experience> out;
+  messaging::LogEvent ev;
+  // the first damage throws ("FILE: corrupt LCM log at byte N: reason")
+  while (log.next(ev, false) == messaging::LogReader::Next::Event) {
+    if (ev.channel != messaging::kChannelActionOutcome) continue;
+    pushgrasp::action_outcome_t m;
+    if (!decodeOutcome(ev, m))
+      throw std::invalid_argument(file.string() + ": event " + std::to_string(log.events()) + " on " +
+                                  messaging::kChannelActionOutcome + " is not an action_outcome_t (corrupt)");
+    try {
+      out.push_back(messaging::fromMsg(m));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(file.string() + ": event " + std::to_string(log.events()) + ": " + e.what());
+    }
+  }
+  if (log.truncated()) throw std::invalid_argument(file.string() + ": corrupt LCM log: the last event is cut short");
+  return out;
+}
+
+bool isModelFile(const fs::path& file) {
+  messaging::LogReader log(file);
+  messaging::LogEvent ev;
+  return log.next(ev, false) == messaging::LogReader::Next::Event && ev.channel == messaging::kChannelModel;
 }
 
 }  // namespace pushgrasp::learn

@@ -28,4 +28,14 @@ int serveModels(const std::vector<std::filesystem::path>& models, const std::fil
 int rebuildFromExperience(const std::filesystem::path& experience, const std::filesystem::path& base_model,
                           const std::filesystem::path& out, const learning::ExperienceSettings& settings = {});
 
+/// The executed outcomes of an experience file (an LCM log: the executor's experience file, or a
+/// whole run's log; events on other channels are ignored), in order. Throws std::invalid_argument
+/// naming the file for a log that is damaged (a corrupt stretch, the last event cut short) or
+/// holds a PUSHGRASP_ACTION_OUTCOME event that does not decode.
+std::vector<learning::Experience> readExperienceLog(const std::filesystem::path& file);
+
+/// Whether `file` is a model file (its first event is on PUSHGRASP_MODEL) rather than a log of
+/// outcomes.
+bool isModelFile(const std::filesystem::path& file);
+
 }  // namespace pushgrasp::learn

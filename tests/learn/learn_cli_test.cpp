@@ -1,6 +1,7 @@
 // pushgrasp-learn end to end: push/grasp with few trials, info --row, compare --json keys,
 // shards + merge = one run, same seed = same counts, errors exit 2.
 
+#include "pushgrasp/learning/compare.hpp"
 #include "pushgrasp/messaging/files.hpp"
 #include "pushgrasp/messaging/log_file.hpp"
 
@@ -161,6 +162,71 @@ TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
     CHECK(c.out.find("13 outcomes learned, 1 skipped") != std::string::npos);
     CHECK(c.out.find("the last entry cut short") != std::string::npos);
   }
+  SECTION("compare MODEL EXPERIENCE: the outcomes counted per row against the model; a damaged log or another object's, exit 2") {
+    const auto base = messaging::loadPushModel(path("ssl-bullet.pgmodel"));
+    int part = 0;
+    while (!base.pushable(0, part) || base.trials(0, part) <= 0) ++part;
+    // 10 pushes of one row that all ended in the centre cell, unturned; another channel in between
+    const auto outcomeLog = [&](double dz, int n) {
+      std::string log;
+      for (int i = 0; i < n; ++i) {
+        pushgrasp::action_outcome_t o{};
+        o.task_id = 1;
+        o.action_index = i;
+        o.class_name = "SSL";
+        o.dims[0] = 0.03;
+        o.dims[1] = 0.03;
+        o.dims[2] = dz;
+        o.part = static_cast<std::int16_t>(part);
+        o.cell = 4;
+        std::string data(static_cast<std::size_t>(o.getEncodedSize()), '\0');
+        o.encode(data.data(), 0, static_cast<int>(data.size()));
+        log += messaging::encodeLogEvent({i, 0, "PUSHGRASP_ACTION_OUTCOME", data});
+        log += messaging::encodeLogEvent({i, 0, "PUSHGRASP_EXEC_STATUS", "not an outcome"});
+      }
+      return log;
+    };
+    const std::string log = outcomeLog(0.10, 10);
+    core::writeFileAtomic(kDir / "outcomes.lcmlog", log);
+    const auto r = run("compare " + path("ssl-bullet.pgmodel") + " " + path("outcomes.lcmlog") + " --json");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto j = json::parse(r.out);
+    CHECK(j["push_outcomes"] == 10);
+    CHECK(j["grasp_outcomes"] == 0);
+    REQUIRE(j["rows"].size() == 1);
+    const auto& row = j["rows"][0];
+    CHECK(row["ori"] == 0);
+    CHECK(row["part"] == part);
+    CHECK(row["outcomes"] == 10.0);
+    // a point mass at (cell 4, ori 0) against the model's row: TV = 1 - its frequency there
+    const double freq = base.count(0, part, 4 * 72) / base.trials(0, part);
+    CHECK(row["tv"].get<double>() == Approx(1 - freq));
+    CHECK(row["modal_agree"] == (learning::modalOutcome(base, 0, part) == 4 * 72));
+    CHECK(j["weighted_tv"].get<double>() == Approx(1 - freq));
+    CHECK(row["sampling_tv"].get<double>() >= 0);
+    CHECK(row["sampling_tv"].get<double>() <= 1);
+    // the text table says the same
+    const auto t = run("compare " + path("ssl-bullet.pgmodel") + " " + path("outcomes.lcmlog"));
+    CHECK(t.code == 0);
+    CHECK(t.out.find("10 push outcomes in 1 rows") != std::string::npos);
+    // a damaged log (one bit of the second event's sync word), a cut-short one, another object's
+    std::string flipped = log;
+    flipped[messaging::encodeLogEvent({0, 0, "PUSHGRASP_ACTION_OUTCOME", std::string()}).size()] ^= 0x01;
+    core::writeFileAtomic(kDir / "flip2.lcmlog", flipped);
+    core::writeFileAtomic(kDir / "cut2.lcmlog", log.substr(0, log.size() - 5));
+    core::writeFileAtomic(kDir / "other.lcmlog", outcomeLog(0.05, 3));
+    core::writeFileAtomic(kDir / "none.lcmlog", messaging::encodeLogEvent({0, 0, "PUSHGRASP_EXEC_STATUS", "x"}));
+    for (const std::string bad : {"flip2", "cut2", "other", "none"}) {
+      const auto b = run("compare " + path("ssl-bullet.pgmodel") + " " + path(bad + ".lcmlog"));
+      INFO(bad << ": " << b.err);
+      CHECK(b.code == 2);
+      CHECK(b.err.rfind("error: ", 0) == 0);
+      CHECK(std::count(b.err.begin(), b.err.end(), '\n') == 1);
+      CHECK(b.out.empty());
+    }
+    CHECK(run("compare " + path("ssl-bullet.pgmodel") + " " + path("other.lcmlog")).err.find("other object") != std::string::npos);
+  }
 }
 
 TEST_CASE("learn merge joins only all the shards of one run", "[cli]") {
@@ -238,4 +304,33 @@ TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
   CHECK(r.code == 2);
   CHECK(r.err.find("junk.pgmodel") != std::string::npos);
   CHECK(run("--help").code == 0);
+}
+
+TEST_CASE("learn push --world arm: the push model learned with the arm's own hand", "[cli]") {
+  const auto r = run("push --class SSL --world arm --trials 1 --seed 2 --quiet --json --out " + path("ssl-arm.pgmodel"));
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = json::parse(r.out);
+  CHECK(j["world"] == "arm");
+  CHECK(j["trials"] == 56);  // 56 rows x 1
+  CHECK(j["counted"].get<long>() + j["fell_off"].get<long>() + j["refused"].get<long>() + j["world_refused"].get<long>() == 56);
+  CHECK(j["counted"].get<long>() > 28);
+  CHECK(j["trials_per_s"].get<double>() > 0);
+  const auto m = messaging::loadPushModel(path("ssl-arm.pgmodel"));
+  CHECK(m.provenance.engine == "bullet+arm");
+  CHECK(m.provenance.seed == 2);
+  double total = 0;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < m.parts(); ++p) total += m.trials(12 * c, p);
+  CHECK(total == j["counted"].get<double>());
+  // an engine the arm world does not run in, shards: one error line, exit 2, no file
+  for (const std::string bad : {"--engine ode --trials 1", "--trials 1 --shard 0/2"}) {
+    const auto b = run("push --class SSL --world arm " + bad + " --quiet --out " + path("bad-arm.pgmodel"));
+    INFO(bad << ": " << b.err);
+    if (bad.find("ode") != std::string::npos && b.code == 0) continue;  // the ODE arm world, once it is built
+    CHECK(b.code == 2);
+    CHECK(b.err.rfind("error: ", 0) == 0);
+    CHECK(std::count(b.err.begin(), b.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(path("bad-arm.pgmodel")));
+  }
 }

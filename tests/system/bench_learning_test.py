@@ -6,7 +6,8 @@
 A short sequence (8 tasks, windows of 4) of the fixture's Bullet SSL model executed in ODE on the
 ubiquitous map, with the world's model given as a file: the JSON shape (windows, control, final),
 the same output for the same seed, every executed action learned (the distance to the
-world's model stays in 0..1, the control's at the prior's), and the learning curve PNG. Then a prior of
+world's model stays in 0..1, the control's at the prior's), and the learning curve PNG; two tasks in the
+arm world (the arm's own motions, Bullet), the arm world in ODE refused while it is not built. Then a prior of
 another object class and a result file that is not a bench-learning result are refused with one
 `error:` line, exit 2.
 """
@@ -109,6 +110,32 @@ with tempfile.TemporaryDirectory() as tmp:
     png = os.path.join(out, "learning.png")
     with open(png, "rb") as f:
         check(f.read(8) == b"\x89PNG\r\n\x1a\n", "learning.png is not a PNG")
+
+    # the arm world: the tasks made by the arm's own motions (Bullet), the same JSON
+    arm = [EXEC, "bench-learning", "--world", "arm", "--engine", "bullet", "--prior", MODEL, "--map", MAP,
+           "--world-model", world, "--trials-model", world, "--tasks", "2", "--window", "2", "--seed", "3",
+           "--no-control", "--json"]
+    r = subprocess.run(arm, capture_output=True, text=True, timeout=900)
+    check(r.returncode == 0, f"bench-learning --world arm failed ({r.returncode}): {r.stderr[-2000:]}")
+    res_arm = json.loads(r.stdout)
+    check(res_arm["world"] == "arm" and res_arm["engine"] == "bullet", f"arm run: {res_arm['world']} {res_arm['engine']}")
+    check(len(res_arm["windows"]) == 1 and res_arm["windows"][0]["tasks"] == 2, f"arm windows {res_arm['windows']}")
+    fa = res_arm["final"]
+    check(fa["executed_pushes"] + fa["executed_grasps"] > 0 and fa["outcomes_refused"] == 0, f"arm run learned nothing: {fa}")
+    check(len(res_arm["failures"]) == round(2 * (1 - res_arm["windows"][0]["success_rate"])), f"arm failures {res_arm['failures']}")
+    # the arm world in ODE: refused with one line while it is not built, otherwise run
+    ode = arm[:]
+    ode[ode.index("bullet")] = "ode"
+    r = subprocess.run(ode[:ode.index("--tasks") + 1] + ["1"] + ode[ode.index("--tasks") + 2:], capture_output=True,
+                       text=True, timeout=900)
+    if r.returncode != 0:
+        usage_error(r, "arm world in ODE")
+        check("not implemented" in r.stderr, f"the refusal does not say why: {r.stderr!r}")
+    else:
+        check(json.loads(r.stdout)["engine"] == "ode", "arm world in ODE: engine")
+    # the arm world resets the box at its bin's yaw: a start yaw spread is refused
+    r = subprocess.run(arm[:-1] + ["--world-yaw-spread", "5"], capture_output=True, text=True, timeout=120)
+    usage_error(r, "yaw spread in the arm world")
 
     # a prior of another class
     other = os.path.join(tmp, "MMM.pgmodel")

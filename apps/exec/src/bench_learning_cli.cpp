@@ -22,9 +22,11 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
   auto* b = app.add_subcommand("bench-learning",
                                "learning from experience, measured: a prior model executed in a world, every "
                                "outcome learned, per window of tasks against the same sequence without learning");
-  b->add_option("--world", a.world, "the world the tasks run in: point (the learning scene's free pusher)")
+  b->add_option("--world", a.world,
+                "the world the tasks run in: point (the learning scene's free pusher) or arm (the robot of "
+                "config/robot.yaml from its URDF, in this process: pushes and grasps made by the arm's own motions)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"point"}));
+      ->check(CLI::IsMember({"point", "arm"}));
   b->add_option("--prior", a.prior, "the model the robot starts with (default: <model_dir>/SSL.pgmodel)");
   b->add_option("--map", a.map, "reach map (default: config's map_file)");
   b->add_flag("--allow-map-mismatch", a.allow_map_mismatch,
@@ -41,9 +43,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       ->check(CLI::Range(1, 100000));
   b->add_option("--world-yaw-spread", a.world_yaw_spread_deg,
                 "the world's own model starts each push turned by a uniform yaw within +-this many degrees of its "
-                "row's orientation (15: anywhere in the orientation's 30 deg bin, as the executor meets the box after "
-                "a push; 0: exactly at the bin's yaw)")
-      ->capture_default_str()
+                "row's orientation (15, the point world's default: anywhere in the orientation's 30 deg bin, as the "
+                "executor meets the box after a push; 0: exactly at the bin's yaw, the only start the arm world places)")
       ->check(CLI::Range(0.0, 15.0));
   b->add_option("--trials-model", a.trials_model,
                 "the learner's trial model of --engine, reported beside (default: learned now with config/learner.yaml's "
@@ -67,6 +68,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
       "  pushgrasp-exec bench-learning --tasks 20 --window 10 --push-weight 5 --json > result.json\n"
+      "  pushgrasp-exec bench-learning --world arm --engine bullet --tasks 8 --window 4 --world-trials 2\n"
+      "                               # in the arm world: the world's model learned with the arm's own pushes\n"
       "  pushgrasp-report learning result.json --out report/   # the learning curve as a PNG\n"
       "Every fourth task is one of table IV's cases, the others random lying-box tasks (the same for a seed).\n"
       "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"
@@ -83,13 +86,28 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
 
 namespace {
 
+/// A world with an arm builds its physics on the first reset: one reset now, so that an engine it
+/// does not run in (or a robot it cannot build) is refused before anything is learned or run.
+void checkWorldAnswers(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
+                       physics::Engine engine) {
+  TaskSpec t;
+  t.object = object;
+  t.engine = engine;
+  t.start = {0.5 * table.size_x_m, 0.5 * table.size_y_m, 0};
+  std::string why;
+  if (world.reset(t, why) != WorldStatus::Done)
+    throw std::invalid_argument("--world " + world.name() + " --engine " + physics::engineName(engine) + ": " + why);
+}
+
 nlohmann::json orNull(double v) { return v < 0 ? nlohmann::json() : nlohmann::json(v); }
 
-std::string yawSpreadText(double deg) {
+std::string numberText(double v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, ", start yaw +-%g deg", deg);
+  std::snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
+
+std::string yawSpreadText(double deg) { return ", start yaw +-" + numberText(deg) + " deg"; }
 
 nlohmann::json windowsJson(const std::vector<LearningWindow>& ws) {
   nlohmann::json out = nlohmann::json::array();
@@ -123,6 +141,12 @@ nlohmann::json failuresJson(const LearningRun& run, const std::vector<BenchCase>
 
 int benchLearning(const core::Config& cfg, const ExecSettings& settings, const BenchLearningArgs& a) {
   const physics::Engine engine = physics::engineFromName(a.engine);
+  const WorldKind world_kind = worldFromName(a.world);
+  if (world_kind == WorldKind::Lcm) throw std::invalid_argument("--world lcm: not a bench world (point or arm)");
+  const double spread_deg = a.world_yaw_spread_deg >= 0 ? a.world_yaw_spread_deg : world_kind == WorldKind::Point ? 15.0 : 0.0;
+  if (world_kind != WorldKind::Point && spread_deg > 0)
+    throw std::invalid_argument("--world-yaw-spread " + numberText(spread_deg) + ": the " + a.world +
+                                " world places the box at its orientation's yaw only (give 0 or leave it out)");
   physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   planning::parseMode(a.mode);
   planning::withRuleName({}, a.rule);  // validates
@@ -161,6 +185,12 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   learning::PushModel world, trials_model;
   const int per_row = a.world_trials > 0 ? a.world_trials : learner.push.trials_per_part;
   std::optional<learning::GraspModel> world_grasp;
+  WorldModelStats world_stats;
+  if (world_kind != WorldKind::Point && !a.world_model.empty()) {
+    // the tasks run in the arm world: it must build in this engine before anything else runs
+    WorldSetup ws = makeWorld(world_kind, cfg, learner, settings);
+    checkWorldAnswers(*ws.world, object, cfg.table, engine);
+  }
   if (!a.world_model.empty()) {
     world = messaging::loadPushModel(a.world_model);
     learning::checkModelObject(world, object.dims, "--world-model " + a.world_model);
@@ -170,14 +200,16 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
       // a push-only world model: no grasp yardstick
     }
   } else {
-    PointWorld point(cfg.table, learner, settings.noise);
+    WorldSetup ws = makeWorld(world_kind, cfg, learner, settings);
+    if (world_kind != WorldKind::Point) checkWorldAnswers(*ws.world, object, cfg.table, engine);
     core::Progress progress("world model (" + a.world + ", " + a.engine + ", executor pushes)",
                             worldModelPushCount(object, cfg.table, per_row), !a.json);
-    world = learnPushModelInWorld(point, object, cfg.table, settings, engine, per_row,
-                                  a.world_yaw_spread_deg * M_PI / 180, learner.prior.push_alpha, a.seed,
-                                  [&] { progress.advance(); });
+    world = learnPushModelInWorld(*ws.world, object, cfg.table, settings, engine, per_row, spread_deg * M_PI / 180,
+                                  learner.prior.push_alpha, a.seed, [&] { progress.advance(); }, &world_stats,
+                                  ws.motions.get());
     progress.finish();
-    if (prior_grasp) {
+    if (prior_grasp && world_kind == WorldKind::Point) {
+      PointWorld point(cfg.table, learner, settings.noise);
       const int grasps = a.world_grasp_trials > 0 ? a.world_grasp_trials : learner.grasp.trials_per_roll;
       core::Progress gp("world grasp model (" + a.world + ", " + a.engine + ", executor grasps)",
                         worldModelGraspCount(object, cfg.table, grasps), !a.json);
@@ -200,6 +232,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   }
 
   core::Progress progress("tasks (" + a.world + ", " + a.engine + ")", static_cast<std::int64_t>(a.tasks) * (opt.control ? 2 : 1), !a.json);
+  opt.world = world_kind;
   const LearningBenchResult r = runLearningBench(cfg, settings, learner, map, object, prior, prior_grasp ? &*prior_grasp : nullptr,
                                                  world, world_grasp ? &*world_grasp : nullptr, planning::loadPlannerConfig(cfg.planner_file), opt,
                                                  [&] { progress.advance(); });
@@ -219,7 +252,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                      {"seed", a.seed},
                      {"mode", a.mode},
                      {"rule", a.rule},
-                     {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" + yawSpreadText(a.world_yaw_spread_deg) : a.world_model},
+                     {"world_model", a.world_model.empty() ? "executor pushes, " + std::to_string(per_row) + " per row" + yawSpreadText(spread_deg) : a.world_model},
                      {"experience", {{"push_weight", opt.experience.push_weight}, {"grasp_weight", opt.experience.grasp_weight}}},
                      {"windows", windowsJson(r.learning.windows)},
                      {"failures", failuresJson(r.learning, sequence, a.tasks)}};
@@ -244,6 +277,11 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
                   {"executed_grasps", r.executed_grasps},
                   {"outcomes_learned", r.learning.outcomes.learned},
                   {"outcomes_refused", r.learning.outcomes.refused}};
+    if (a.world_model.empty())
+      j["world_model_stats"] = {{"pushes", world_stats.pushes}, {"counted", world_stats.counted},
+                                {"fell_off", world_stats.fell_off}, {"refused", world_stats.refused},
+                                {"world_refused", world_stats.world_refused}, {"seconds", world_stats.seconds},
+                                {"pushes_per_s", world_stats.seconds > 0 ? world_stats.pushes / world_stats.seconds : 0.0}};
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -267,6 +305,11 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   if (r.prior_grasp_error >= 0)
     std::printf("grasp rows: mean |p - world| %.3f -> %.3f over %ld executed grasps\n", r.prior_grasp_error,
                 r.final_grasp_error, r.executed_grasps);
+  if (a.world_model.empty())
+    std::printf("world's model: %ld executor pushes in %.1f s (%.1f pushes/s), %ld counted, %ld fell off, %ld without "
+                "feasible arm motions, %ld refused by the world\n",
+                world_stats.pushes, world_stats.seconds, world_stats.seconds > 0 ? world_stats.pushes / world_stats.seconds : 0.0,
+                world_stats.counted, world_stats.fell_off, world_stats.refused, world_stats.world_refused);
   std::printf("tv_to_trials_model (the learner's own trials in %s) %.3f -> %.3f\n", a.engine.c_str(),
               weightedTv(prior, trials_model, r.visits), weightedTv(r.final_push, trials_model, r.visits));
   return 0;

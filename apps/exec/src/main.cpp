@@ -75,14 +75,7 @@ struct Common {
   std::string world = "point";
 };
 
-fs::path executorFile(const core::Config& cfg) { return cfg.file.parent_path() / "executor.yaml"; }
-
-exec::ExecSettings loadSettings(const core::Config& cfg) {
-  exec::ExecSettings s = fs::exists(executorFile(cfg)) ? exec::loadExecSettings(executorFile(cfg)) : exec::ExecSettings{};
-  s.push_length_m = cfg.table.push_length_m;
-  s.table = cfg.table;
-  return s;
-}
+exec::ExecSettings loadSettings(const core::Config& cfg) { return exec::execSettingsOf(cfg); }
 
 /// Empty when `p` lies on the table, else "(0.500, 0.100) m is off the 0.300 x 0.300 m table".
 std::string offTable(const core::TableConfig& table, const core::ObjectPose& p) {

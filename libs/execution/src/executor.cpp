@@ -95,6 +95,36 @@ void pushGeometry(const core::ObjectSpec& object, const Observation& seen, int p
   contact_W = seen.position_W + R * p.center;
 }
 
+std::string makePushCommand(const core::ObjectSpec& object, const Observation& seen, int part, int gripper_roll,
+                            double length_m, World& world, MotionPlanner* motions, PushCommand& cmd) {
+  const core::Part& p = partOf(object, part);
+  const auto rows = core::admissibleGripperOrientations(core::ActionType::Push, p.facet);
+  const auto withRow = [&](int roll) {
+    PushCommand c;
+    c.part = part;
+    c.length_m = length_m;
+    pushGeometry(object, seen, part, c.contact_W, c.direction_W);
+    const int g = rows[static_cast<std::size_t>(roll)];
+    c.X_WG = toolAtPart(object, seen, part, g);
+    c.gripper_world_ori = core::gripperInWorld(seen.pose, object.dims, p, g).world_ori;
+    return c;
+  };
+  cmd = withRow(gripper_roll);
+  if (!world.needsArmMotions()) return {};
+  if (!motions) throw std::invalid_argument("the " + world.name() + " world needs a motion planner for the arm");
+  // the given roll first, then the facet's other table III rows (a push's outcome in the model
+  // does not depend on the roll): the first whose motions are all feasible
+  cmd.arm = motions->push(world.armPosture(), seen, object, cmd);
+  for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
+    if (r == gripper_roll) continue;
+    PushCommand other = withRow(r);
+    other.arm = motions->push(world.armPosture(), seen, object, other);
+    if (armFeasible(other.arm)) cmd = std::move(other);
+  }
+  if (!armFeasible(cmd.arm)) return "push part " + std::to_string(part) + ": " + infeasibleWhy(cmd.arm);
+  return {};
+}
+
 std::string jointPathKindName(JointPath::Kind k) {
   switch (k) {
     case JointPath::Kind::Approach: return "approach";
@@ -144,6 +174,14 @@ ExecSettings loadExecSettings(const std::filesystem::path& file) {
   if (r.has("noise_position_m")) s.noise.position_m = r.number("noise_position_m", 0, 0.05);
   if (r.has("noise_yaw_deg")) s.noise.yaw_rad = r.number("noise_yaw_deg", 0, 45) * M_PI / 180.0;
   root.checkAllRead();  // a key no loader read is refused with its path
+  return s;
+}
+
+ExecSettings execSettingsOf(const core::Config& config) {
+  const std::filesystem::path file = config.file.parent_path() / "executor.yaml";
+  ExecSettings s = std::filesystem::exists(file) ? loadExecSettings(file) : ExecSettings{};
+  s.push_length_m = config.table.push_length_m;
+  s.table = config.table;
   return s;
 }
 
@@ -310,27 +348,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
     std::string refused;  // the arm's motions for the action were found infeasible: not executed
     if (a.kind == planning::ActionKind::Push) {
       PushCommand cmd;
-      cmd.part = a.part;
-      cmd.length_m = settings.push_length_m;
-      cmd.gripper_world_ori = a.gripper_world_ori;
-      pushGeometry(task.object, before, a.part, cmd.contact_W, cmd.direction_W);
-      cmd.X_WG = toolAtPart(task.object, before, a.part, a.gripper_ori);
-      if (world.needsArmMotions()) {
-        // the plan's roll first, then the facet's other table III rows (a push's outcome in the
-        // model does not depend on the roll): the first whose motions are all feasible
-        cmd.arm = motions->push(world.armPosture(), before, task.object, cmd);
-        const auto rows = core::admissibleGripperOrientations(core::ActionType::Push, partOf(task.object, a.part).facet);
-        for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
-          if (r == a.gripper_roll) continue;
-          PushCommand other = cmd;
-          other.X_WG = toolAtPart(task.object, before, a.part, rows[static_cast<std::size_t>(r)]);
-          other.gripper_world_ori = core::gripperInWorld(before.pose, task.object.dims, partOf(task.object, a.part),
-                                                         rows[static_cast<std::size_t>(r)]).world_ori;
-          other.arm = motions->push(world.armPosture(), before, task.object, other);
-          if (armFeasible(other.arm)) cmd = std::move(other);
-        }
-        if (!armFeasible(cmd.arm)) refused = "push part " + std::to_string(a.part) + ": " + infeasibleWhy(cmd.arm);
-      }
+      refused = makePushCommand(task.object, before, a.part, a.gripper_roll, settings.push_length_m, world, motions, cmd);
       if (refused.empty()) done = world.push(before, cmd);
       if (arm && events.trajectory && done.status == WorldStatus::Done) {
         pushgrasp::joint_trajectory_t t = arm->solve(

@@ -106,6 +106,8 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
                                      const std::function<void()>& progress) {
   if (options.tasks < 1) throw std::invalid_argument("bench-learning: --tasks must be at least 1");
   if (options.window < 1) throw std::invalid_argument("bench-learning: the window must be at least 1 task");
+  if (options.world == WorldKind::Lcm)
+    throw std::invalid_argument("bench-learning: the lcm world is not a bench world (point or arm)");
   learning::checkModelObject(prior_push, object.dims, "--prior");
   learning::checkModelObject(world, object.dims, "the world's model");
   if (world_grasp && prior_grasp && world_grasp->parts() != prior_grasp->parts())
@@ -125,6 +127,10 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
     std::optional<learning::GraspModel> grasp;
     if (prior_grasp) grasp = *prior_grasp;
     LearningPlanSource source(config, map, object.cls, push, grasp ? &*grasp : nullptr, planner);
+    // the world the tasks run in: one for the whole sequence (each task resets it)
+    WorldSetup ws = makeWorld(options.world, config, learner, settings);
+    ExecSettings on_table = settings;
+    on_table.table = config.table;
     ExecEvents events;
     events.outcome = [&](const pushgrasp::action_outcome_t& o) {
       if (learn && o.kind == 0 && o.ori >= 0 && o.ori < core::kNumOrientations && o.part >= 0 &&
@@ -159,7 +165,7 @@ LearningBenchResult runLearningBench(const core::Config& config, const ExecSetti
       t.rule = options.rule;
       t.replanning = true;
       t.engine = options.engine;
-      const TaskResult r = runTask(t, settings, learner, config.table, source, events, nullptr);
+      const TaskResult r = runTask(t, on_table, *ws.world, source, events, nullptr, ws.motions.get());
       run.reached.push_back(r.reached);
       run.ends.push_back(r.message);
       run.final_poses.push_back(r.final_pose);

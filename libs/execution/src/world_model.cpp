@@ -5,6 +5,9 @@
 #include "pushgrasp/core/orientation.hpp"
 #include "pushgrasp/physics/trials.hpp"
 
+#include "pushgrasp/execution/motion.hpp"
+
+#include <chrono>
 #include <cmath>
 
 #include <stdexcept>
@@ -83,15 +86,30 @@ long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig
 learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,
                                           double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
-                                          const std::function<void()>& progress, WorldModelStats* stats) {
-  PointWorld* point = &pointWorldFor(world);
+                                          const std::function<void()>& progress, WorldModelStats* stats,
+                                          MotionPlanner* motions) {
+  // the point world places a turned start; a world with an arm is driven through the executor's
+  // own push motions (makePushCommand) and resets at the orientation's yaw
+  auto* point = dynamic_cast<PointWorld*>(&world);
+  if (world.needsArmMotions() && !motions)
+    throw std::invalid_argument("world model: the " + world.name() + " world needs arm motions: give a motion planner");
+  if (!point && !world.needsArmMotions())
+    throw std::invalid_argument("world model: only the point world or a world with an arm can be learned in (the " +
+                                world.name() + " world cannot)");
   if (trials_per_row < 1) throw std::invalid_argument("world model: trials per row must be at least 1");
   if (!(start_yaw_spread_rad >= 0 && start_yaw_spread_rad <= M_PI / 12 + 1e-12))
     throw std::invalid_argument("world model: the start yaw spread must be 0..15 deg, got " +
                                 std::to_string(start_yaw_spread_rad * 180 / M_PI) + " deg");
+  if (!point && start_yaw_spread_rad > 0)
+    throw std::invalid_argument("world model: the " + world.name() +
+                                " world resets the object at its orientation's yaw only: give a start yaw spread of 0");
   learning::PushModel model(object.dims, table.D_m, prior_alpha);
+  // a model of a world with an arm names it ("bullet+arm"); the point world's, its engine only
   model.provenance.engine = physics::engineName(engine);
+  if (world.needsArmMotions()) model.provenance.engine.append("+").append(world.name());
+  model.provenance.seed = seed;
   WorldModelStats st;
+  const auto wall = std::chrono::steady_clock::now();
   std::int64_t trial = 0;
   for (int c = 0; c < learning::kCanonical; ++c)
     for (int part = 0; part < model.parts(); ++part) {
@@ -109,17 +127,29 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
         Observation before, after;
         std::mt19937_64 rng = physics::trialRng(t.seed, 0x7a3);
         const double yaw = start_yaw_spread_rad * (2 * physics::uniform01(rng) - 1);
-        if (point->resetTurned(t, yaw, why) != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
+        const WorldStatus placed = point ? point->resetTurned(t, yaw, why) : world.reset(t, why);
+        if (placed != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
           throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why);
-        PushCommand cmd;
-        cmd.part = part;
-        cmd.length_m = settings.push_length_m;
-        pushGeometry(object, before, part, cmd.contact_W, cmd.direction_W);
-        const ActionReport done = world.push(before, cmd);
-        if (done.status != WorldStatus::Done || world.observe(after, why) != WorldStatus::Done)
-          throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why +
-                                   done.reason);
+        if (motions) motions->reset(t.seed);
         ++st.pushes;
+        PushCommand cmd;
+        // as the executor pushes: the first table III row of the part's facet whose arm motions are feasible
+        if (!makePushCommand(object, before, part, 0, settings.push_length_m, world, motions, cmd).empty()) {
+          ++st.refused;
+          if (progress) progress();
+          continue;
+        }
+        const ActionReport done = world.push(before, cmd);
+        if (done.status != WorldStatus::Done) {
+          // an arm world's driver refused a trajectory: nothing learned from it
+          if (!world.needsArmMotions()) throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + done.reason);
+          ++st.world_refused;
+          if (progress) progress();
+          continue;
+        }
+        if (world.observe(after, why) != WorldStatus::Done)
+          throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why);
+        st.sim_time_s += done.sim_time_s;
         if (progress) progress();
         if (!after.on_table) {
           ++st.fell_off;
@@ -130,6 +160,7 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
         ++st.counted;
       }
     }
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   if (stats) *stats = st;
   return model;
 }

@@ -1,6 +1,7 @@
 // libs/execution: the push model learned with the executor's own pushes (world_model.hpp).
 #include "pushgrasp/execution/point_world.hpp"
 #include "pushgrasp/execution/world_model.hpp"
+#include "pushgrasp/execution/worlds.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/messaging/convert.hpp"
@@ -196,5 +197,59 @@ TEST_CASE("a model in a world that needs arm motions, or with no trials, is refu
   OtherWorld other;
   CHECK_THROWS_AS(execution::learnPushModelInWorld(other, s.object, s.cfg.table, s.settings, physics::Engine::Bullet, 1,
                                                    0.0, 0.01, 1),
+                  std::invalid_argument);
+}
+
+TEST_CASE("a push model learned in the arm world: the arm's own pushes, as the executor makes and reports them", "[execution][arm]") {
+  Setup s;
+  const execution::ExecSettings settings = execution::execSettingsOf(s.cfg);
+  execution::WorldSetup ws = execution::makeWorld(execution::WorldKind::Arm, s.cfg, s.learner, settings);
+  execution::WorldModelStats st;
+  long calls = 0;
+  const learning::PushModel m =
+      execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1, 0.0, 0.01,
+                                       5, [&] { ++calls; }, &st, ws.motions.get());
+  CHECK(st.pushes == execution::worldModelPushCount(s.object, s.cfg.table, 1));
+  CHECK(calls == st.pushes);
+  CHECK(st.counted + st.fell_off + st.refused + st.world_refused == st.pushes);
+  CHECK(st.counted >= st.pushes / 2);  // from the table's centre the arm reaches most rows
+  CHECK(st.sim_time_s > 0);
+  CHECK(m.provenance.engine == "bullet+arm");
+  double total = 0;
+  int first_row = -1, first_part = -1, k = 0, first_k = -1;
+  for (int c = 0; c < learning::kCanonical; ++c)
+    for (int p = 0; p < m.parts(); ++p) {
+      if (!m.pushable(12 * c, p)) continue;
+      CHECK(m.trials(12 * c, p) <= 1.0);
+      total += m.trials(12 * c, p);
+      if (first_row < 0 && m.trials(12 * c, p) == 1.0) first_row = c, first_part = p, first_k = k;
+      ++k;
+    }
+  CHECK(total == st.counted);
+  REQUIRE(first_row >= 0);
+  // the executor's own push of that row in the arm world (trial k: the same start and seed)
+  // reports the outcome the model holds
+  execution::TaskSpec t;
+  t.task_id = 1;
+  t.seed = 5 + 7919u * static_cast<std::uint64_t>(first_k);
+  t.object = s.object;
+  t.start = {0.5 * s.cfg.table.size_x_m, 0.5 * s.cfg.table.size_y_m, 12 * first_row};
+  t.goal = {0.02, 0.02, 12 * first_row};
+  t.replanning = false;
+  t.engine = physics::Engine::Bullet;
+  OnePush plans(first_part);
+  std::vector<pushgrasp::action_outcome_t> outs;
+  execution::ExecEvents ev;
+  ev.outcome = [&](const pushgrasp::action_outcome_t& o) { outs.push_back(o); };
+  execution::runTask(t, settings, *ws.world, plans, ev, nullptr, ws.motions.get());
+  REQUIRE(outs.size() == 1);
+  CHECK(m.probability(outs[0].ori, first_part, outs[0].cell, outs[0].outcome_ori) == Approx((1 + 0.01) / (1 + 648 * 0.01)));
+
+  // the arm world places the object at its bin's yaw only; it needs the arm's motion planner
+  CHECK_THROWS_AS(execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1,
+                                                   0.1, 0.01, 5, {}, nullptr, ws.motions.get()),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1,
+                                                   0.0, 0.01, 5),
                   std::invalid_argument);
 }

@@ -42,6 +42,9 @@ struct ExecSettings {
 
 /// config/executor.yaml (`executor:` section; every key optional).
 ExecSettings loadExecSettings(const std::filesystem::path& file);
+/// The executor's settings of a configuration: executor.yaml beside its top-level file (the
+/// defaults when there is none), the table's push length and the table.
+ExecSettings execSettingsOf(const core::Config& config);
 
 /// Tasks an executor keeps waiting; beyond, a task is refused at once with a "failed" status
 /// ("executor busy: N tasks are waiting").
@@ -131,6 +134,16 @@ pushgrasp::plan_request_t makeRequest(const TaskSpec& task, const core::ObjectPo
                                       int max_targets = 0, const std::vector<planning::RefusedAction>& refused = {});
 
 class MotionPlanner;
+
+/// The push the executor makes of part `part` of the seen object (what runTask executes and the
+/// world-model learner too): the contact and direction (pushGeometry), the tool pose of table III
+/// row `gripper_roll` of the part's facet, and for worlds that need arm motions (`motions`
+/// required there) the joint paths from the arm's measured posture: that roll first, then the
+/// facet's other rows, the first whose motions are all feasible. Returns "" when the push can be
+/// made, else why not ("push part 13: approach (no collision-free path ...)"; cmd then holds the
+/// given roll's infeasible motions).
+std::string makePushCommand(const core::ObjectSpec& object, const Observation& seen, int part, int gripper_roll,
+                            double length_m, World& world, MotionPlanner* motions, PushCommand& cmd);
 
 /// Runs one task in `world`: resets it to the task's start, plans, executes, replans. `motions`
 /// plans the arm's joint paths for worlds that need them (World::needsArmMotions; required

@@ -8,6 +8,7 @@
 
 #include "pushgrasp/execution/bench_tasks.hpp"
 #include "pushgrasp/execution/executor.hpp"
+#include "pushgrasp/execution/worlds.hpp"
 
 #include "pushgrasp/learning/experience.hpp"
 #include "pushgrasp/learning/models.hpp"
@@ -21,6 +22,7 @@
 namespace pushgrasp::execution {
 
 struct LearningBenchOptions {
+  WorldKind world = WorldKind::Point;  // point or arm (the arm world in this process, config/sim.yaml)
   physics::Engine engine = physics::Engine::Ode;
   int tasks = 200;
   int window = 25;
@@ -80,7 +82,7 @@ double weightedTv(const learning::PushModel& m, const learning::PushModel& world
 double weightedGraspError(const learning::GraspModel& m, const learning::GraspModel& world,
                           const std::vector<double>& visits);
 
-/// Runs the bench. `prior_push` / `prior_grasp` must be of `object` (the caller checks with
+/// Runs the bench in options.world (the lcm world is refused: std::invalid_argument). `prior_push` / `prior_grasp` must be of `object` (the caller checks with
 /// learning::checkModelObject); `world` is the push model learned in options.engine, `world_grasp`
 /// (may be null) its grasp model.
 /// `progress` is called once per finished task.

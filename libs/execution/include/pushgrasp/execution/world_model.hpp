@@ -15,25 +15,35 @@
 namespace pushgrasp::execution {
 
 struct WorldModelStats {
-  long pushes = 0;    // pushes made
-  long counted = 0;   // outcomes added to the model
-  long fell_off = 0;  // the object left the table (not counted)
+  long pushes = 0;         // pushes tried (one per trial)
+  long counted = 0;        // outcomes added to the model
+  long fell_off = 0;       // the object left the table (not counted)
+  long refused = 0;        // a world with an arm: no table III row of the part had feasible arm motions (not made)
+  long world_refused = 0;  // a world with an arm: its driver refused a trajectory (not counted)
+  double sim_time_s = 0;   // simulated time of the pushes made
+  double seconds = 0;      // wall-clock time of the whole run
 };
 
+class MotionPlanner;
+
 /// Pushes of every pushable row (canonical orientation, part): `trials_per_row` times with the
-/// object placed at the table's centre in the row's orientation turned about the vertical by a
-/// uniform offset within +-`start_yaw_spread_rad` (half a 30 deg yaw step: anywhere in the
-/// orientation's bin, where the executor meets the object after a push; 0: exactly at the bin's
-/// yaw, where only a task's first push starts), each with its own sensing noise
-/// (task seeds derived from `seed`), the contact and direction as the executor computes them
-/// (pushGeometry on the observation), the outcome as the executor reports it (core::toLocalOutcome
-/// of the observed poses before and after). Worlds that need arm motions, and worlds other than
-/// the point world, are refused (std::invalid_argument), as is a spread outside 0..pi/12. The model's prior is `prior_alpha`. `progress` gets one call a push.
+/// object placed at the table's centre in the row's orientation, each with its own sensing noise
+/// (task seeds derived from `seed`), the contact, direction and (in a world with an arm) the arm's
+/// motions as the executor makes them (makePushCommand on the observation: the first table III
+/// row of the facet with feasible motions; a push with none is not made and counted `refused`),
+/// the outcome as the executor reports it (core::toLocalOutcome of the observed poses before and
+/// after). The point world turns each start about the vertical by a uniform offset within
+/// +-`start_yaw_spread_rad` (half a 30 deg yaw step: anywhere in the orientation's bin, where the
+/// executor meets the object after a push; 0: exactly at the bin's yaw, where only a task's first
+/// push starts); a world with an arm (`motions` required: the arm's motion planner) resets the
+/// arm at home and the object at the bin's yaw, so its spread must be 0. Throws
+/// std::invalid_argument for a world that is neither, a spread outside 0..pi/12, or no trials.
+/// The model's prior is `prior_alpha`. `progress` gets one call a trial.
 learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,
                                           double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
                                           const std::function<void()>& progress = {},
-                                          WorldModelStats* stats = nullptr);
+                                          WorldModelStats* stats = nullptr, MotionPlanner* motions = nullptr);
 
 /// Pushes learnPushModelInWorld makes for this object and trial count.
 long worldModelPushCount(const core::ObjectSpec& object, const core::TableConfig& table, int trials_per_row);
