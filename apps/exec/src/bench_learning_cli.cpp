@@ -68,8 +68,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "  pushgrasp-exec bench-learning --engine ode --prior build/data/models/SSL.pgmodel --tasks 40 --window 20\n"
       "                               # the Bullet model executed in ODE: does it climb? (the README: --tasks 200)\n"
       "  pushgrasp-exec bench-learning --tasks 20 --window 10 --push-weight 5 --json > result.json\n"
-      "  pushgrasp-exec bench-learning --world arm --engine bullet --tasks 8 --window 4 --world-trials 2\n"
-      "                               # in the arm world: the world's model learned with the arm's own pushes\n"
+      "  pushgrasp-exec bench-learning --world arm --engine bullet --tasks 2 --window 2 --world-trials 1 --no-control\n"
+      "                               # in the arm world: the tasks and the world's model made by the arm's own motions\n"
       "  pushgrasp-report learning result.json --out report/   # the learning curve as a PNG\n"
       "Every fourth task is one of table IV's cases, the others random lying-box tasks (the same for a seed).\n"
       "tv_to_world: total variation distance of the push rows to the world's own model, each row weighted by\n"
@@ -80,7 +80,12 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "exactly at its bin's yaw) give another distribution (reported as tv_to_trials_model).\n"
       "grasp_error_to_world: mean |p - p_world| of the grasp rows' success probability, each row weighted by the\n"
       "grasps the learning run executed in it; the world's grasp model is learned with the executor's grasps\n"
-      "(--world-grasp-trials per orientation, part and roll; null when --world-model has no grasp section).");
+      "(--world-grasp-trials per orientation, part and roll; null when --world-model has no grasp section).\n"
+      "--world arm: every task and the world's own model are made by the arm's motions (approach, push, retreat;\n"
+      "the first table III roll with feasible motions; a push with none is not made: world_model_stats.refused);\n"
+      "the arm world places the box at its bin's yaw only (--world-yaw-spread 0) and learns no grasp yardstick\n"
+      "(grasp_error_to_world null unless --world-model has a grasp section); an engine it is not built in is\n"
+      "refused before anything runs.");
   return b;
 }
 
