@@ -44,6 +44,7 @@ struct Common {
 
 struct LearnArgs {
   std::string cls, dims, engine, out, shard = "0/1", world;  // world: empty (the learner's trials), point or arm
+  double yaw_spread_deg = -1;  // with world: < 0: 15 in the point world, 0 in the arm world
   int trials = 0, threads = 1;
 };
 
@@ -153,9 +154,13 @@ int learnInWorld(const Common& common, const Loaded& l, const LearnArgs& a, cons
       throw std::invalid_argument("--world " + a.world + " --engine " + pg::physics::engineName(engine) + ": " + why);
   }
   const int trials = a.trials > 0 ? a.trials : l.learner.push.trials_per_part;
-  // the point world starts each push anywhere in its orientation's yaw bin (as bench-learning's
-  // world model); the arm world resets at the bin's yaw
-  const double spread = kind == ex::WorldKind::Point ? M_PI / 12 : 0.0;
+  // the point world starts each push anywhere in its orientation's yaw bin by default (as
+  // bench-learning's world model); the arm world resets at the bin's yaw only (a spread is refused)
+  const double spread_deg = a.yaw_spread_deg >= 0 ? a.yaw_spread_deg : kind == ex::WorldKind::Point ? 15.0 : 0.0;
+  if (kind != ex::WorldKind::Point && spread_deg > 0)
+    throw std::invalid_argument("--yaw-spread " + json(a.yaw_spread_deg).dump() + ": the " + a.world +
+                                " world places the box at its orientation's yaw only (give 0 or leave it out)");
+  const double spread = spread_deg * M_PI / 180;
   pg::core::Progress progress("push " + pg::core::className(obj.cls) + " " + pg::physics::engineName(engine) + " " + a.world +
                                   " world (executor pushes)",
                               ex::worldModelPushCount(obj, l.cfg.table, trials), !common.quiet && !common.json);
@@ -169,7 +174,8 @@ int learnInWorld(const Common& common, const Loaded& l, const LearnArgs& a, cons
   const double per_s = st.seconds > 0 ? st.pushes / st.seconds : 0.0;
   json j = {{"class", pg::core::className(obj.cls)}, {"engine", pg::physics::engineName(engine)}, {"world", a.world},
             {"trials", st.pushes}, {"counted", st.counted}, {"fell_off", st.fell_off}, {"refused", st.refused},
-            {"world_refused", st.world_refused}, {"seconds", st.seconds}, {"trials_per_s", per_s},
+            {"world_refused", st.world_refused}, {"yaw_spread_deg", spread_deg}, {"seconds", st.seconds},
+            {"trials_per_s", per_s},
             {"sim_seconds", st.sim_time_s}, {"real_time_factor", st.seconds > 0 ? st.sim_time_s / st.seconds : 0.0},
             {"out", out.string()}, {"kept", kept_grasp ? "grasp" : ""}};
   if (common.json) {
@@ -193,6 +199,8 @@ int cmdLearn(const Common& common, const LearnArgs& a, bool push) {
   const std::string engine_name = engineOf(l, a);
   const auto engine = pg::physics::engineFromName(engine_name);
   const auto opt = runOptions(common, a);
+  if (a.world.empty() && a.yaw_spread_deg >= 0)
+    throw std::invalid_argument("--yaw-spread: only with --world (the learner's own trials start at the bin's yaw)");
   if (!a.world.empty() && opt.shard.n > 1)
     throw std::invalid_argument("--shard " + a.shard + ": --world learns in one world, push after push (no shards)");
   const auto out = a.out.empty() ? defaultOut(l, obj, engine_name, push ? "push" : "grasp", opt.shard)
@@ -600,9 +608,14 @@ int main(int argc, char** argv) {
                      "robot of config/robot.yaml from its URDF, pushing with its hand through the executor's motions) "
                      "or point (the executor's pushes with the free pusher)")
         ->check(CLI::IsMember({"point", "arm"}));
+    push->add_option("--yaw-spread", la.yaw_spread_deg,
+                     "with --world: each push starts with the box turned by a uniform yaw within +-this many degrees of "
+                     "its row's orientation (default 15 in the point world: anywhere in the 30 deg bin; the arm world "
+                     "places the box at the bin's yaw only: 0)")
+        ->check(CLI::Range(0.0, 15.0));
     push->footer("Examples:\n"
                  "  pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel\n"
-                 "  pushgrasp-learn push --class SSL --world arm --trials 2 --out ssl-arm.pgmodel   # the arm's own hand\n"
+                 "  pushgrasp-learn push --class SSL --world arm --trials 1 --out ssl-arm.pgmodel   # the arm's own hand\n"
                  "With --world: the object at the table's centre in each canonical orientation, pushed as the executor\n"
                  "pushes (facet centre of the seen box, straight in, the first table III roll with feasible arm motions),\n"
                  "the outcome between two noisy observations; one world, push after push (--threads has no effect).");

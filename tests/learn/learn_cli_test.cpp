@@ -293,7 +293,10 @@ TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
   for (const std::string args : {"push --class XYZ --trials 1", "push --trials 1", "push --class SSL --engine havok",
                                  "push --class SSL --shard 2/2", "info /nonexistent.pgmodel", "frobnicate",
                                  "push --class SSL --trials 1 --seed -1", "push --class SSL --trials 1 --seed 1e23",
-                                 "push --class SSL --trials 1 --threads -5", "push --class SSL --config /dev/zero"}) {
+                                 "push --class SSL --trials 1 --threads -5", "push --class SSL --config /dev/zero",
+                                 "push --class SSL --trials 1 --yaw-spread 5", "push --class SSL --world moon --trials 1",
+                                 "push --class SSL --world point --trials 1 --yaw-spread 20",
+                                 "push --class SSL --world arm --trials 1 --yaw-spread 5"}) {
     const auto r = run(args);
     INFO(args << ": " << r.err);
     CHECK(r.code == 2);
