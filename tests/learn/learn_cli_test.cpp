@@ -330,7 +330,11 @@ TEST_CASE("learn push --world arm: the push model learned with the arm's own han
   for (const std::string bad : {"--engine ode --trials 1", "--trials 1 --shard 0/2"}) {
     const auto b = run("push --class SSL --world arm " + bad + " --quiet --out " + path("bad-arm.pgmodel"));
     INFO(bad << ": " << b.err);
-    if (bad.find("ode") != std::string::npos && b.code == 0) continue;  // the ODE arm world, once it is built
+    if (bad.find("ode") != std::string::npos && b.code == 0) {  // ODE's arm world: learned there
+      CHECK(messaging::loadPushModel(path("bad-arm.pgmodel")).provenance.engine == "ode+arm");
+      fs::remove(path("bad-arm.pgmodel"));
+      continue;
+    }
     CHECK(b.code == 2);
     CHECK(b.err.rfind("error: ", 0) == 0);
     CHECK(std::count(b.err.begin(), b.err.end(), '\n') == 1);
