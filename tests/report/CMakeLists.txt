@@ -10,7 +10,7 @@ pushgrasp_add_test(report_figures_test
 if(TARGET pushgrasp-report)
   pushgrasp_add_test(report_cli_test
     SOURCES cli_test.cpp
-    LIBS pushgrasp::messaging pushgrasp::core
+    LIBS pushgrasp::messaging pushgrasp::kinematics pushgrasp::core
     LABELS integration)
   add_dependencies(report_cli_test pushgrasp-report)
 endif()

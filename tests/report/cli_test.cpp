@@ -5,6 +5,11 @@
 #include "pushgrasp/messaging/convert.hpp"
 #include "pushgrasp/messaging/files.hpp"
 
+#include "pushgrasp/core/config.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
+
+#include "pushgrasp/arm_command_t.hpp"
+#include "pushgrasp/arm_state_t.hpp"
 #include "pushgrasp/exec_status_t.hpp"
 #include "pushgrasp/object_state_t.hpp"
 #include "pushgrasp/plan_request_t.hpp"
@@ -208,8 +213,42 @@ void logEvent(lcm::LogFile& log, std::int64_t t, const char* channel, const Msg&
   REQUIRE(log.writeEvent(&ev) == 0);
 }
 
-/// A captured run: task 5 with a plan, a replan, two observed states and the final status.
-void writeRunLog(const fs::path& file) {
+/// What a driver logs of one motion of task 5's action `action`: the command, a tracking state
+/// and its first DONE state at posture `q` (joint names `names`).
+void logMotion(lcm::LogFile& log, std::int64_t& t, std::int64_t id, int action, const std::string& motion,
+               const std::vector<std::string>& names, const std::vector<double>& q) {
+  pushgrasp::arm_command_t c{};
+  c.command_id = id;
+  c.task_id = 5;
+  c.action_index = action;
+  c.motion = motion;
+  c.robot = "iCubLisboa01";
+  c.num_joints = static_cast<int>(names.size());
+  c.joint_names = names;
+  c.num_points = 1;
+  c.time = {0.5};
+  c.positions = {q};
+  logEvent(log, ++t, messaging::kChannelArmCommand, c);
+  const int statuses[] = {pushgrasp::arm_state_t::TRACKING, pushgrasp::arm_state_t::DONE, pushgrasp::arm_state_t::DONE};
+  for (int status : statuses) {
+    pushgrasp::arm_state_t s{};
+    s.robot = "iCubLisboa01";
+    s.num_joints = static_cast<int>(names.size());
+    s.joint_names = names;
+    s.position = q;
+    if (status == pushgrasp::arm_state_t::TRACKING) s.position.assign(q.size(), 0.0);  // not where it ends
+    s.velocity.assign(q.size(), 0.0);
+    s.effort.assign(q.size(), 0.0);
+    s.command_id = id;
+    s.status = status;
+    logEvent(log, ++t, messaging::kChannelArmState, s);
+  }
+}
+
+/// A captured run: task 5 with a plan, a replan, two observed states and the final status; with
+/// `arm`, the driver's messages of the first plan's first action too: its contact motion done at
+/// posture `q` of the iCub's chain (and a retreat elsewhere, which is not drawn).
+void writeRunLog(const fs::path& file, const std::vector<double>* arm = nullptr) {
   lcm::LogFile log(file.string(), "w");
   REQUIRE(log.good());
   core::ObjectSpec spec;
@@ -238,6 +277,14 @@ void writeRunLog(const fs::path& file) {
   pushgrasp::plan_t pm = messaging::toMsg(p);
   pm.task_id = 5;
   logEvent(log, 3, messaging::kChannelPlan, pm);
+  if (arm) {
+    const core::Config cfg = core::loadConfig(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / "pushgrasp.yaml");
+    const kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
+    std::int64_t t = 3;
+    logMotion(log, t, 7, 0, "contact", robot.chain.jointNames(), *arm);
+    const Eigen::VectorXd lo = robot.chain.lowerLimits();
+    logMotion(log, t, 8, 0, "retreat", robot.chain.jointNames(), std::vector<double>(lo.data(), lo.data() + lo.size()));
+  }
   pushgrasp::object_state_t st{};
   st.task_id = 5;
   st.action_index = 1;
@@ -268,7 +315,7 @@ void writeRunLog(const fs::path& file) {
 }
 }  // namespace
 
-TEST_CASE("report: report run writes a page per plan and an index.html; plan --log picks a request", "[report][cli]") {
+TEST_CASE("report: report run writes a page per plan and an index.html, plan --log picks a request", "[report][cli]") {
   const fs::path d = scratch("run");
   writeRunLog(d / "run.lcmlog");
   const Run r = run("run " + (d / "run.lcmlog").string() + " --out " + (d / "out").string(), d);
@@ -291,6 +338,33 @@ TEST_CASE("report: report run writes a page per plan and an index.html; plan --l
   checkUsageError(run("run " + (d / "junk.lcmlog").string() + " --out " + (d / "p").string(), d));
 }
 
+TEST_CASE("report: report run draws the arm at an action's measured posture (ARM_STATE)", "[report][cli][arm]") {
+  const fs::path d = scratch("run-arm");
+  writeRunLog(d / "none.lcmlog");
+  const core::Config cfg = core::loadConfig(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / "pushgrasp.yaml");
+  const kinematics::Robot robot = kinematics::loadRobot(cfg.robot_file, cfg.table);
+  const Eigen::VectorXd mid = robot.chain.midLimits();
+  std::vector<double> q(mid.data(), mid.data() + mid.size());
+  writeRunLog(d / "arm.lcmlog", &q);
+  q[3] += 0.6;  // another shoulder pitch
+  writeRunLog(d / "bent.lcmlog", &q);
+  for (const char* name : {"none", "arm", "bent"}) {
+    const Run r = run(std::string("run ") + (d / (std::string(name) + ".lcmlog")).string() + " --out " + (d / name).string(), d);
+    INFO(name << ": " << r.err);
+    REQUIRE(r.code == 0);
+  }
+  const auto page = [&](const char* run, int plan) {
+    return core::readFile(d / run / ("task_5_plan_" + std::to_string(plan) + ".png"));
+  };
+  // the arm is drawn on the page of the plan whose action it executed, at the measured posture
+  CHECK(page("arm", 1) != page("none", 1));
+  CHECK(page("bent", 1) != page("arm", 1));
+  CHECK(page("arm", 2) == page("none", 2));
+  // the same log, the same pages
+  REQUIRE(run("run " + (d / "arm.lcmlog").string() + " --out " + (d / "again").string(), d).code == 0);
+  CHECK(page("again", 1) == page("arm", 1));
+}
+
 TEST_CASE("report: report --help teaches with examples", "[report][cli]") {
   const fs::path d = scratch("help");
   const Run r = run("--help", d);
@@ -299,7 +373,7 @@ TEST_CASE("report: report --help teaches with examples", "[report][cli]") {
   CHECK(r.out.find("model") != std::string::npos);
 }
 
-TEST_CASE("report: report robot draws the collision model at a posture; bad postures exit 2", "[report][cli][robot]") {
+TEST_CASE("report: report robot draws the collision model at a posture, bad postures exit 2", "[report][cli][robot]") {
   const fs::path d = scratch("robot");
   const Run a = run("robot --out " + (d / "a").string(), d);
   INFO(a.err);

@@ -20,6 +20,16 @@ struct ArmDrawing {
   int unsolved = 0;                                // actions whose IK found no solution
 };
 
+/// The robot's collision capsules posed in W at joint vector `q` (chain order), and the tool
+/// frame G1 in W.
+std::vector<render::Capsule> armCapsules(const kinematics::Robot& robot, kinematics::ChainData& data,
+                                         const Eigen::VectorXd& q, Eigen::Isometry3d* tool_W);
+
+/// A measured posture (joint names and positions as a driver sends them) as the chain's joint
+/// vector; false when a moving joint of the chain is not among the names or a value is not finite.
+bool chainPosture(const kinematics::ChainModel& chain, const std::vector<std::string>& names,
+                  const std::vector<double>& positions, Eigen::VectorXd& q);
+
 /// Poses the arm for every action of `plan` (only action `only` when >= 0). IK uses the robot's
 /// home seeds, then random restarts from `seed` (same seed, same drawing); the tool may turn
 /// about its push axis as in the reach maps (robot.yaml reach.free_angle_deg).

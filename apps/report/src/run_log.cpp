@@ -4,6 +4,8 @@
 #include "pushgrasp/messaging/convert.hpp"
 #include "pushgrasp/messaging/log_file.hpp"
 
+#include "pushgrasp/arm_command_t.hpp"
+#include "pushgrasp/arm_state_t.hpp"
 #include "pushgrasp/exec_status_t.hpp"
 #include "pushgrasp/object_state_t.hpp"
 #include "pushgrasp/plan_request_t.hpp"
@@ -15,6 +17,8 @@
 namespace pushgrasp::report {
 
 namespace {
+
+constexpr std::size_t kMaxArmCommands = 1'000'000;  // a log of garbage ids cannot grow the map further
 
 template <class Msg>
 bool decode(const void* data, int size, Msg& m) {
@@ -73,9 +77,31 @@ RunLogChange RunLogBuilder::add(const std::string& ch, const void* data, int siz
       planning::Plan p = fromMsg(m);
       log.plans.push_back(p);
       if (m.task_id != 0) {
-        taskFor(log, m.task_id).plans.push_back(p);
+        LoggedTask& t = taskFor(log, m.task_id);
+        t.plans.push_back(p);
+        t.arm_postures.emplace_back();
         id = m.task_id;
         change = RunLogChange::NewPlan;
+      }
+    } else if (ch == kChannelArmCommand) {
+      pushgrasp::arm_command_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("arm command");
+      if (m.command_id > 0 && m.task_id != 0 && log.arm_commands.size() < kMaxArmCommands)
+        log.arm_commands[m.command_id] = {m.task_id, m.action_index, m.motion, false};
+    } else if (ch == kChannelArmState) {
+      pushgrasp::arm_state_t m;
+      if (!decode(data, size, m)) throw std::invalid_argument("arm state");
+      const auto it = log.arm_commands.find(m.command_id);
+      if (m.status == pushgrasp::arm_state_t::DONE && it != log.arm_commands.end() && !it->second.done &&
+          it->second.motion == "contact" && it->second.action >= 0 &&
+          m.joint_names.size() == m.position.size()) {
+        it->second.done = true;
+        LoggedTask& t = taskFor(log, it->second.task_id);
+        if (!t.arm_postures.empty()) {  // the motion executes an action of the task's last plan
+          t.arm_postures.back().push_back({it->second.action, m.robot, m.joint_names, m.position});
+          id = t.task_id;
+          change = RunLogChange::Task;
+        }
       }
     } else if (ch == kChannelObjectState) {
       pushgrasp::object_state_t m;

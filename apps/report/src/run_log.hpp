@@ -24,6 +24,15 @@ struct LoggedStatus {
   double planned_probability = 0;
 };
 
+/// The arm as its driver measured it (PUSHGRASP_ARM_STATE) when an action's contact motion was
+/// done: the hand at the object, at the end of a push or in a grasp.
+struct ArmPosture {
+  int action = -1;                        // 0-based, in the plan being executed
+  std::string robot;
+  std::vector<std::string> joint_names;   // URDF names, as the driver sent them
+  std::vector<double> position;           // rad (m for prismatic joints)
+};
+
 struct LoggedTask {
   std::int64_t task_id = 0;
   bool has_task = false;        // the PUSHGRASP_TASK message was in the log
@@ -32,6 +41,7 @@ struct LoggedTask {
   core::ObjectPose start, goal;
   std::string mode, engine;
   std::vector<planning::Plan> plans;           // in log order
+  std::vector<std::vector<ArmPosture>> arm_postures;  // per plan (same index): its actions' measured postures
   std::vector<core::ObjectPose> observed;      // after each action, in log order
   std::optional<LoggedStatus> last_status;
 };
@@ -40,6 +50,13 @@ struct RunLog {
   std::vector<LoggedTask> tasks;               // in order of first appearance
   std::vector<planning::Plan> plans;           // every plan, in log order
   std::map<std::int64_t, core::ObjectSpec> request_objects;  // request_id -> object
+  struct ArmMotion {
+    std::int64_t task_id = 0;
+    int action = -1;
+    std::string motion;   // "approach", "contact", ... (arm_command_t.motion)
+    bool done = false;    // its first DONE state was taken
+  };
+  std::map<std::int64_t, ArmMotion> arm_commands;  // command_id -> what it moved the arm for
   int events = 0;
   int undecodable = 0;                         // events on our channels that did not decode
 };

@@ -1,5 +1,6 @@
 #include "run_report.hpp"
 
+#include "arm.hpp"
 #include "report_io.hpp"
 
 #include "pushgrasp/core/util.hpp"
@@ -95,6 +96,8 @@ std::vector<fs::path> RunReportWriter::renderTask(const LoggedTask& t) {
                                 std::to_string(s.replans) + " replans, final error " + cm(s.distance_m));
       opt.extra_lines.push_back("observed final: " + poseText(s.pose));
     }
+    if (k < t.arm_postures.size() && !t.arm_postures[k].empty())
+      opt.extra_lines.push_back(drawPostures(t.arm_postures[k], opt));
     const PlanFigure f = drawPlan(plan, opt);
     const std::string name = "task_" + std::to_string(t.task_id) + "_plan_" + std::to_string(k + 1) + ".png";
     written.push_back(writePng(out_, name, render::encodePng(f.page)));
@@ -106,6 +109,33 @@ std::vector<fs::path> RunReportWriter::renderTask(const LoggedTask& t) {
   if (t.plans.empty()) h << "<p>No plan was logged for this task.</p>\n";
   sections_[t.task_id] = h.str();
   return written;
+}
+
+std::string RunReportWriter::drawPostures(const std::vector<ArmPosture>& postures, PlanFigureOptions& opt) {
+  if (!robot_ && robot_error_.empty()) {
+    try {
+      robot_ = std::make_shared<const kinematics::Robot>(kinematics::loadRobot(cfg_.robot_file, cfg_.table));
+    } catch (const std::exception& e) {
+      robot_error_ = e.what();
+    }
+  }
+  if (!robot_) return "arm postures logged, not drawn: " + robot_error_;
+  kinematics::ChainData data(robot_->chain);
+  std::string drawn, skipped;
+  for (const ArmPosture& p : postures) {
+    Eigen::VectorXd q;
+    const std::string n = std::to_string(p.action + 1);
+    if ((!p.robot.empty() && p.robot != robot_->name) || !chainPosture(robot_->chain, p.joint_names, p.position, q)) {
+      skipped += (skipped.empty() ? "" : ",") + n;  // another robot's joints, or not all of this chain's
+      continue;
+    }
+    Eigen::Isometry3d tool_W;
+    opt.arm_at_action.push_back(armCapsules(*robot_, data, q, &tool_W));
+    opt.tool_frames_W.push_back(tool_W);
+    drawn += (drawn.empty() ? "" : ",") + n;
+  }
+  return "arm (" + robot_->name + ") as measured (ARM_STATE) at the end of the contact of action(s) " +
+         (drawn.empty() ? "none" : drawn) + (skipped.empty() ? "" : "; not " + robot_->name + "'s joints: " + skipped);
 }
 
 fs::path RunReportWriter::writeIndex(const RunLog& log) {

@@ -6,10 +6,12 @@
 #include "run_log.hpp"
 
 #include "pushgrasp/core/config.hpp"
+#include "pushgrasp/kinematics/robot.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,9 @@ namespace pushgrasp::report {
 PlanFigureOptions planOptions(const core::Config& cfg, const core::ObjectSpec& spec, int width, int height,
                               bool no_tree);
 
-/// Writes a run's pages into one folder. Each task's pages are rendered when renderTask is
+/// Writes a run's pages into one folder. A plan page draws the arm (the configured robot's
+/// collision capsules) at each action whose contact motion the log shows done, in the posture
+/// the driver measured then (PUSHGRASP_ARM_STATE; runs with `--world lcm`). Each task's pages are rendered when renderTask is
 /// called for it; writeIndex writes index.html over every task rendered so far. Every file is
 /// written atomically, so a browser reloading the folder never sees half a page.
 class RunReportWriter {
@@ -42,6 +46,12 @@ class RunReportWriter {
   std::string source_;
   int width_, height_;
   std::map<std::int64_t, std::string> sections_;  // task id -> its part of index.html
+  // the configured robot, loaded for the first task whose log holds measured arm postures
+  std::shared_ptr<const kinematics::Robot> robot_;
+  std::string robot_error_;  // why it could not be loaded (said on the pages instead of the arm)
+
+  /// The arm drawing of one plan's measured postures, and the line saying what was drawn.
+  std::string drawPostures(const std::vector<ArmPosture>& postures, PlanFigureOptions& opt);
 };
 
 /// pushgrasp-report run: every task of the log rendered, then the index. Throws

@@ -36,7 +36,8 @@ WatchResult watchRun(const core::Config& cfg, const core::ObjectSpec& fallback, 
   WatchResult result;
   std::set<std::int64_t> dirty;  // tasks whose pages must be rendered again
   for (const char* ch : {messaging::kChannelTask, messaging::kChannelPlanRequest, messaging::kChannelPlan,
-                         messaging::kChannelObjectState, messaging::kChannelExecStatus}) {
+                         messaging::kChannelObjectState, messaging::kChannelExecStatus,
+                         messaging::kChannelArmCommand, messaging::kChannelArmState}) {
     const std::string channel = ch;
     bus.subscribeRaw(channel, [&, channel](const void* data, int size) {
       ++builder.log().events;
