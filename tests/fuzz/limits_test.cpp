@@ -453,7 +453,7 @@ TEST_CASE("a spoofed plan cannot size the executor's work: poses off the table a
   CHECK(planning::planOutsideTable(high, cfg.table).empty());
 }
 
-TEST_CASE("every shipped config file has no unknown key; a typo in any of them is refused with its path", "[limits][config]") {
+TEST_CASE("every shipped config file has no unknown key, a typo in any of them is refused with its path", "[limits][config]") {
   const fs::path src = PUSHGRASP_SOURCE_DIR "/config";
   const core::Config cfg = core::loadConfig(src / "pushgrasp.yaml");
   CHECK_NOTHROW(kinematics::loadRobot(cfg.robot_file, cfg.table));
@@ -461,7 +461,9 @@ TEST_CASE("every shipped config file has no unknown key; a typo in any of them i
   CHECK_NOTHROW(physics::loadLearnerConfig(cfg.learner_file));
   CHECK_NOTHROW(exec::loadExecSettings(src / "executor.yaml"));
   CHECK_NOTHROW(kinematics::loadRobot(PUSHGRASP_SOURCE_DIR "/tests/data/test_arm_robot.yaml", cfg.table));
-  // a typo in each: the message names the file and the dotted key
+  // a typo in each: the message names the file and the dotted key. The copies live outside the
+  // checkout, where no .venv is found above them: the URDF comes from the build's environment.
+  ::setenv("PUSHGRASP_VENV", fs::path(PUSHGRASP_PYTHON).parent_path().parent_path().c_str(), 0);
   const fs::path dir = scratch("typos");
   fs::create_directories(dir);
   const auto typo = [&](const std::string& file, const std::string& from, const std::string& to) {

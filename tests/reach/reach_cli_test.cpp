@@ -109,7 +109,7 @@ void requireError(const Run& r, const std::string& needle) {
 
 }  // namespace
 
-TEST_CASE("reach --help teaches with examples; bad usage is exit 2", "[reach][cli]") {
+TEST_CASE("reach --help teaches with examples, bad usage is exit 2", "[reach][cli]") {
   const Run h = reach("--help", "help");
   CHECK(h.code == 0);
   CHECK(h.out.find("Examples:") != std::string::npos);
@@ -161,7 +161,7 @@ TEST_CASE("reach fk and ik on the iCub: JSON keys, round trip, unreachable", "[r
   CHECK(json::parse(far.out)["status"] == "unreachable");
 }
 
-TEST_CASE("reach build, shards + merge equal a one-shot build; info", "[reach][cli]") {
+TEST_CASE("reach build, shards + merge equal a one-shot build, info", "[reach][cli]") {
   const fs::path cfg = armConfig("build");
   const fs::path dir = cfg.parent_path();
   const Run one = reach("build --quiet --threads 2 --json --config " + q(cfg) + " --out " + q(dir / "one.pgmap"), "build_one");

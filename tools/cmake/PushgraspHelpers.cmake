@@ -51,7 +51,10 @@ function(pushgrasp_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # one ctest test per TEST_CASE; "-w NoTests": a name the discovery mangles (CMake splits names
+  # at ';') matches no test case and fails instead of passing without running anything
   catch_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600
+    EXTRA_ARGS -w NoTests
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 

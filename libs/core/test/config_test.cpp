@@ -316,7 +316,7 @@ TEST_CASE("an unknown key anywhere is refused with its path", "[config][keys]") 
   CHECK(errorOf([&] { o.checkAllRead(); }) == "o.yaml: objects[0].mas_kg: unknown key");
 }
 
-TEST_CASE("the shipped table and objects files have no unknown key; a typo is refused by loadConfig", "[config][keys]") {
+TEST_CASE("the shipped table and objects files have no unknown key, a typo is refused by loadConfig", "[config][keys]") {
   CHECK_NOTHROW(loadConfig(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / "pushgrasp.yaml"));
   test::TempDir dir("core_config_");
   for (const char* f : {"pushgrasp.yaml", "robot.yaml", "planner.yaml", "learner.yaml", "objects.yaml"})
@@ -377,7 +377,7 @@ TEST_CASE("a config that is a device, a FIFO or too big is refused without readi
   CHECK_THAT(errorOf([&] { ConfigReader::load(big); }), Catch::Contains("more than the limit of 1048576"));
 }
 
-TEST_CASE("table quantities have upper bounds; the grid has a size limit", "[config][limits]") {
+TEST_CASE("table quantities have upper bounds, the grid has a size limit", "[config][limits]") {
   CHECK_THAT(errorOf([] { table(replaced(kTable, "size_x_m: 0.30", "size_x_m: 1.0e9")); }),
              Catch::StartsWith("config/table.yaml: table.size_x_m: expected a number in [0.01, 10]"));
   CHECK_THAT(errorOf([] { table(replaced(kTable, "cell_size_m: 0.03", "cell_size_m: 0.0001")); }),

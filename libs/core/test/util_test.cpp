@@ -190,7 +190,7 @@ TEST_CASE("guardedMain: exactly one error line and exit code 2", "[util]") {
   }
 }
 
-TEST_CASE("Progress: a line per 10% without a terminal, one \\r bar with one", "[util]") {
+TEST_CASE("Progress: a line per 10% without a terminal, one carriage-return bar with one", "[util]") {
   CaptureCerr cap;
   {
     Progress p("build", 100);

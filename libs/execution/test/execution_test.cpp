@@ -98,7 +98,7 @@ TEST_CASE("the point world places the object at the task's start and observes it
   CHECK(oa.pose.ori == t.start.ori);
 }
 
-TEST_CASE("a push in the point world moves the object along the push; the same seed gives the same run", "[execution]") {
+TEST_CASE("a push in the point world moves the object along the push, the same seed gives the same run", "[execution]") {
   Fixture f;
   const execution::TaskSpec t = f.task();
   ScriptedPlans plans(0, 1);  // part 0: on facet X+, pushed towards -x

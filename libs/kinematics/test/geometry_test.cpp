@@ -154,7 +154,7 @@ TEST_CASE("iCub: every link's URDF mesh is read, placed as the URDF says and enc
   CHECK(shapes[0]->gripper);
 }
 
-TEST_CASE("fitted capsules enclose random point clouds; split capsules enclose their mesh's surface", "[kinematics][geometry]") {
+TEST_CASE("fitted capsules enclose random point clouds, split capsules enclose their mesh's surface", "[kinematics][geometry]") {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0, 1);
   for (int k = 0; k < 20; ++k) {
@@ -253,7 +253,7 @@ TEST_CASE("package:// resolution: robot.package_paths, ROS_PACKAGE_PATH, the fol
   CHECK_THROWS_AS(resolveMeshUri("package://fold_pkg", o), std::invalid_argument);
 }
 
-TEST_CASE("fold arm: box, cylinder, sphere and a package:// mesh below the tip; self-collision of a folded posture", "[kinematics][geometry][self]") {
+TEST_CASE("fold arm: box, cylinder, sphere and a package:// mesh below the tip, self-collision of a folded posture", "[kinematics][geometry][self]") {
   TempDir dir("fold");
   write(dir.path / "pkgs/fold_pkg/meshes/palm.obj", kObj);
   const Robot r = foldArm(dir, "  package_paths: [pkgs]\n  collision: {self_samples: 2000}\n");
@@ -303,7 +303,7 @@ TEST_CASE("fold arm: box, cylinder, sphere and a package:// mesh below the tip; 
   CHECK(!selfHit(foldArm(dir, "  package_paths: [pkgs]\n  collision: {self_collision: false}\n"), 0.0, 2.5));
 }
 
-TEST_CASE("refusals: a missing or unreadable mesh names the file; no geometry unless collision.none", "[kinematics][geometry][errors]") {
+TEST_CASE("refusals: a missing or unreadable mesh names the file, no geometry unless collision.none", "[kinematics][geometry][errors]") {
   TempDir dir("refuse");
   auto message = [&](const std::string& extra, const std::string& urdf) {
     try {

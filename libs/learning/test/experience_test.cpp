@@ -95,7 +95,7 @@ TEST_CASE("outcomes for another object, row or index are refused and counted, th
     }
 }
 
-TEST_CASE("a prior of another object is refused by name; rows' total variation", "[learning]") {
+TEST_CASE("a prior of another object is refused by name, rows' total variation", "[learning]") {
   learning::PushModel push(ssl(), 0.03, 0.01);
   CHECK_NOTHROW(learning::checkModelObject(push, {0.10, 0.03, 0.03}, "--prior"));
   try {

@@ -68,7 +68,7 @@ TEST_CASE("an arm command with a bad structure is refused naming the field", "[m
   CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("positions"));
 }
 
-TEST_CASE("an arm state survives the wire; unknown statuses and NaN measurements are refused", "[messaging][arm]") {
+TEST_CASE("an arm state survives the wire, unknown statuses and NaN measurements are refused", "[messaging][arm]") {
   physics::ArmState s;
   s.time_s = 1.25;
   s.q = Eigen::Vector2d(0.1, -0.2);
@@ -108,7 +108,7 @@ TEST_CASE("an arm state survives the wire; unknown statuses and NaN measurements
   CHECK_THROWS_WITH(messaging::fromMsg(m), Catch::Contains("tool_quaternion"));
 }
 
-TEST_CASE("gripper commands and states survive the wire; unknown modes are refused", "[messaging][arm]") {
+TEST_CASE("gripper commands and states survive the wire, unknown modes are refused", "[messaging][arm]") {
   physics::GripperCommand c;
   c.id = 2;
   c.mode = physics::GripperMode::Width;
@@ -137,7 +137,7 @@ TEST_CASE("gripper commands and states survive the wire; unknown modes are refus
   CHECK_THROWS_WITH(messaging::fromMsg(sm), Catch::Contains("width"));
 }
 
-TEST_CASE("a world reset survives the wire; bad objects, poses and postures are refused", "[messaging][arm]") {
+TEST_CASE("a world reset survives the wire, bad objects, poses and postures are refused", "[messaging][arm]") {
   physics::WorldReset r;
   r.id = 5;
   r.task_id = 11;

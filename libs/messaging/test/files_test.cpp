@@ -252,7 +252,7 @@ TEST_CASE("an LCM log written here is read back by liblcm's format, event by eve
   CHECK_FALSE(r.truncated());
 }
 
-TEST_CASE("a damaged header is skipped to the next sync word and counted; a cut-short tail is counted", "[messaging][files]") {
+TEST_CASE("a damaged header is skipped to the next sync word and counted, a cut-short tail is counted", "[messaging][files]") {
   const fs::path dir = tempDir("resync");
   std::vector<std::size_t> starts;
   std::string bytes;
@@ -299,7 +299,7 @@ TEST_CASE("a log event claiming 2 GB is refused from the file's size, before any
   }
 }
 
-TEST_CASE("a map is not written over a FIFO or device; a failed write keeps the old map", "[messaging][files]") {
+TEST_CASE("a map is not written over a FIFO or device, a failed write keeps the old map", "[messaging][files]") {
   const fs::path dir = tempDir("special");
   const fs::path fifo = dir / "fifo.pgmap";
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);

@@ -454,7 +454,7 @@ Eigen::Vector3d descendToGrasp(physics::ArmWorld& w, const core::ObjectSpec& box
 
 }  // namespace
 
-TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it; opening drops it", "[physics][arm]") {
+TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it, opening drops it", "[physics][arm]") {
   const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
   INFO("engine " << physics::engineName(engine));
   const core::Config c = projectConfig();

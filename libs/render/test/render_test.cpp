@@ -167,7 +167,7 @@ TEST_CASE("render: the same scene renders to byte-identical PNGs", "[render]") {
   CHECK(encodePng(renderScene(other, cam, {320, 240, 2})) != a);
 }
 
-TEST_CASE("render: PNG encode and decode round trip; bad bytes are rejected", "[render]") {
+TEST_CASE("render: PNG encode and decode round trip, bad bytes are rejected", "[render]") {
   Image im = Image::filled(7, 5, Color::rgb8(10, 20, 30));
   im.rgba[4 * 8 + 1] = 200;
   const std::string png = encodePng(im);
