@@ -518,7 +518,7 @@ TEST_CASE("a gripper command that never comes to rest ends after its travel time
   CHECK_FALSE(w.busy());
 }
 
-TEST_CASE("in ODE a revolute joint whose limits leave the hinge angle's range [-pi, pi] is refused; Bullet takes it", "[physics][arm]") {
+TEST_CASE("in ODE a revolute joint whose limits leave the hinge angle's range [-pi, pi] is refused, Bullet takes it", "[physics][arm]") {
   const core::Config c = projectConfig();
   std::string urdf = kGantryUrdf;
   const std::string yaw = R"(lower="-3.1" upper="3.1")";
