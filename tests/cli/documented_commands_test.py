@@ -112,8 +112,9 @@ def runnable(words):
     takes_subcommand = words[0].startswith("pushgrasp-") or words[0] in (CLIENT, "tools/cluster/submit")
     if placeholder(words) or takes_subcommand and len(words) < 3:
         return False  # `pushgrasp-report run`, `pushgrasp-plan serve`: a subcommand named in passing
-    if any(re.fullmatch(r"[A-Z][A-Z0-9_]*(\.\w+)?|\w*K/N\w*", w) for w in words[1:]):
-        return False  # FILE, DIR, RESULT.json, K/N: to be filled in
+    if any(re.fullmatch(r"[A-Z][A-Z0-9_]*(\.\w+)?|\w*K/N\w*", w) and words[i] not in ("--class", "--object")
+           for i, w in enumerate(words[1:])):
+        return False  # FILE, DIR, RESULT.json, K/N: to be filled in (an object class, --class SSL, is a value)
     first = words[0]
     if first.startswith("pushgrasp-"):
         return os.path.exists(os.path.join(BIN, first))
