@@ -162,15 +162,7 @@ class OdeArmBackend final : public ArmBackend {
     destroy();
     initOdeForThread();  // the thread that builds the world steps it (ODE's collision data is per thread)
     const EngineSettings& e = m_.settings.engine;
-    world_ = dWorldCreate();
-    threading_ = dThreadingAllocateSelfThreadedImplementation();
-    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
-    dWorldSetGravity(world_, 0, 0, -e.gravity_m_s2);
-    dWorldSetERP(world_, e.ode_erp);
-    dWorldSetCFM(world_, e.ode_cfm);
-    dWorldSetContactSurfaceLayer(world_, e.ode_surface_layer_m);
-    dWorldSetContactMaxCorrectingVel(world_, e.ode_max_correcting_vel_m_s);
-    dWorldSetAutoDisableFlag(world_, 0);
+    world_ = detail::createOdeWorld(e, threading_);
     space_ = dSimpleSpaceCreate(nullptr);
     dSpaceSetCleanup(space_, 1);
     contacts_ = dJointGroupCreate(0);

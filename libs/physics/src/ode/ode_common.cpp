@@ -35,6 +35,19 @@ void initOdeForThread() {
   }
 }
 
+dWorldID createOdeWorld(const EngineSettings& s, dThreadingImplementationID& threading) {
+  const dWorldID world = dWorldCreate();
+  threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
+  dWorldSetGravity(world, 0, 0, -s.gravity_m_s2);
+  dWorldSetERP(world, s.ode_erp);
+  dWorldSetCFM(world, s.ode_cfm);
+  dWorldSetContactSurfaceLayer(world, s.ode_surface_layer_m);
+  dWorldSetContactMaxCorrectingVel(world, s.ode_max_correcting_vel_m_s);
+  dWorldSetAutoDisableFlag(world, 0);
+  return world;
+}
+
 void toOde(const Eigen::Matrix3d& R, dMatrix3 m) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) m[i * 4 + j] = R(i, j);

@@ -2,6 +2,8 @@
 // What the two ODE worlds share (internal to libs/physics): ODE's per-thread setup, rotations
 // into ODE's layout and the friction direction of a contact.
 
+#include "pushgrasp/physics/settings.hpp"
+
 #include <Eigen/Core>
 #include <ode/ode.h>
 
@@ -10,6 +12,11 @@ namespace pushgrasp::physics::detail {
 /// dInitODE2 once per process (with a message handler that counts dWorldStep's LCP messages
 /// instead of printing them, odeMessageCount) and ODE's data for the calling thread.
 void initOdeForThread();
+
+/// A new ODE world with the engine settings (gravity, ERP, CFM, surface layer, correcting
+/// velocity, no auto-disable) and a threading implementation of its own (`threading`): ODE's
+/// default one is shared by all worlds and not safe to step from several threads at once.
+dWorldID createOdeWorld(const EngineSettings& s, dThreadingImplementationID& threading);
 
 /// R into ODE's 3x4 row-major layout.
 void toOde(const Eigen::Matrix3d& R, dMatrix3 m);

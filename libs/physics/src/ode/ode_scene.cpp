@@ -41,17 +41,7 @@ class OdeScene final : public Scene {
  public:
   OdeScene(const SceneSpec& spec, const EngineSettings& s) : spec_(spec), dt_(s.timestep_s), max_contacts_(s.ode_max_contacts) {
     initOdeForThread();
-    world_ = dWorldCreate();
-    // a threading implementation of its own: ODE's default one is shared by all worlds and not
-    // safe to step from several threads at once
-    threading_ = dThreadingAllocateSelfThreadedImplementation();
-    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
-    dWorldSetGravity(world_, 0, 0, -s.gravity_m_s2);
-    dWorldSetERP(world_, s.ode_erp);
-    dWorldSetCFM(world_, s.ode_cfm);
-    dWorldSetContactSurfaceLayer(world_, s.ode_surface_layer_m);
-    dWorldSetContactMaxCorrectingVel(world_, s.ode_max_correcting_vel_m_s);
-    dWorldSetAutoDisableFlag(world_, 0);
+    world_ = detail::createOdeWorld(s, threading_);
     space_ = dSimpleSpaceCreate(nullptr);
     contacts_ = dJointGroupCreate(0);
     contact_buf_.resize(std::size_t(max_contacts_));
