@@ -88,7 +88,9 @@ class System:
         if rd:
             self.lc.handle()
 
-    def collect(self, channel, cls, seconds, until=None):
+    def collect(self, channel, cls, seconds, until=None, send=None):
+        """Messages on `channel` for `seconds` (or until `until(got)`); `send()` is called once
+        subscribed, so that an answer faster than this process cannot arrive unheard."""
         got = []
 
         def on(_c, data):
@@ -98,6 +100,8 @@ class System:
                 pass
 
         sub = self.lc.subscribe(channel, on)
+        if send:
+            send()
         deadline = time.time() + seconds
         while time.time() < deadline and not (until and until(got)):
             self.handle(0.1)
@@ -324,8 +328,8 @@ def plan_trials(s, rid):
     req.goal.x, req.goal.y, req.goal.ori = 0.09, 0.15, 0
     req.mode, req.rule = "push", "paper"
     for _ in range(3):
-        s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
-        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 5, until=lambda g: any(p.request_id == rid for p in g))
+        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 5, until=lambda g: any(p.request_id == rid for p in g),
+                          send=lambda: s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode()))
         plans = [p for p in plans if p.request_id == rid]
         if plans:
             return plans[0].model_trials
@@ -657,8 +661,8 @@ def case_mismatch(s):
     req.object.class_name = "XYZ"
     answered = []
     for _ in range(5):
-        s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode())
-        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 515151 for p in g))
+        plans = s.collect("PUSHGRASP_PLAN", pushgrasp.plan_t, 3, until=lambda g: any(p.request_id == 515151 for p in g),
+                          send=lambda: s.lc.publish("PUSHGRASP_PLAN_REQUEST", req.encode()))
         answered = [p for p in plans if p.request_id == 515151]
         if answered:
             break
