@@ -48,6 +48,22 @@ Run run(const std::string& args) {
 
 std::string path(const std::string& name) { return (kDir / name).string(); }
 
+/// An executed push outcome of the SSL box (height `dz`), encoded as on the wire.
+std::string sslOutcome(int action, int part, double dz = 0.10) {
+  pushgrasp::action_outcome_t o{};
+  o.task_id = 1;
+  o.action_index = action;
+  o.class_name = "SSL";
+  o.dims[0] = 0.03;
+  o.dims[1] = 0.03;
+  o.dims[2] = dz;
+  o.part = static_cast<std::int16_t>(part);
+  o.cell = 4;
+  std::string data(static_cast<std::size_t>(o.getEncodedSize()), '\0');
+  o.encode(data.data(), 0, static_cast<int>(data.size()));
+  return data;
+}
+
 bool sameCounts(const learning::PushModel& a, const learning::PushModel& b) {
   for (int c = 0; c < learning::kCanonical; ++c)
     for (int p = 0; p < a.parts(); ++p)
@@ -129,21 +145,10 @@ TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
     std::string log;
     std::vector<std::size_t> starts;
     for (int i = 0; i < 14; ++i) {
-      pushgrasp::action_outcome_t o{};
-      o.task_id = 1;
-      o.action_index = i;
-      o.class_name = "SSL";
-      o.dims[0] = 0.03;
-      o.dims[1] = 0.03;
-      o.dims[2] = 0.10;
-      o.part = static_cast<std::int16_t>(part);
-      o.cell = 4;
-      std::string data(static_cast<std::size_t>(o.getEncodedSize()), '\0');
-      o.encode(data.data(), 0, static_cast<int>(data.size()));
       messaging::LogEvent ev;
       ev.eventnum = i;
       ev.channel = "PUSHGRASP_ACTION_OUTCOME";
-      ev.data = data;
+      ev.data = sslOutcome(i, part);
       starts.push_back(log.size());
       log += messaging::encodeLogEvent(ev);
     }
@@ -170,18 +175,7 @@ TEST_CASE("learn push/info/compare/merge on the SSL box", "[cli]") {
     const auto outcomeLog = [&](double dz, int n) {
       std::string log;
       for (int i = 0; i < n; ++i) {
-        pushgrasp::action_outcome_t o{};
-        o.task_id = 1;
-        o.action_index = i;
-        o.class_name = "SSL";
-        o.dims[0] = 0.03;
-        o.dims[1] = 0.03;
-        o.dims[2] = dz;
-        o.part = static_cast<std::int16_t>(part);
-        o.cell = 4;
-        std::string data(static_cast<std::size_t>(o.getEncodedSize()), '\0');
-        o.encode(data.data(), 0, static_cast<int>(data.size()));
-        log += messaging::encodeLogEvent({i, 0, "PUSHGRASP_ACTION_OUTCOME", data});
+        log += messaging::encodeLogEvent({i, 0, "PUSHGRASP_ACTION_OUTCOME", sslOutcome(i, part, dz)});
         log += messaging::encodeLogEvent({i, 0, "PUSHGRASP_EXEC_STATUS", "not an outcome"});
       }
       return log;

@@ -63,6 +63,20 @@ class OtherWorld : public execution::World {
   }
 };
 
+/// The task of the world-model learner's trial `k` of orientation row `row`: the box at the
+/// table's centre, the seed the learner gives that trial, one push, no replanning.
+execution::TaskSpec rowTask(const Setup& s, int row, int k) {
+  execution::TaskSpec t;
+  t.task_id = 1;
+  t.seed = 5 + 7919u * static_cast<std::uint64_t>(k);
+  t.object = s.object;
+  t.start = {0.5 * s.cfg.table.size_x_m, 0.5 * s.cfg.table.size_y_m, row};
+  t.goal = {0.02, 0.02, row};
+  t.replanning = false;
+  t.engine = physics::Engine::Bullet;
+  return t;
+}
+
 double yawOf(const Eigen::Isometry3d& X) {
   const Eigen::Vector3d x = X.linear().col(0);
   return std::atan2(x.y(), x.x());
@@ -88,14 +102,7 @@ TEST_CASE("a model learned with the executor's pushes holds what the executor re
     for (int p = 0; p < m.parts(); ++p) {
       if (!m.pushable(12 * c, p)) continue;
       CHECK(m.trials(12 * c, p) == 1.0);
-      execution::TaskSpec t;
-      t.task_id = 1;
-      t.seed = 5 + 7919u * static_cast<std::uint64_t>(k++);
-      t.object = s.object;
-      t.start = {0.5 * s.cfg.table.size_x_m, 0.5 * s.cfg.table.size_y_m, 12 * c};
-      t.goal = {0.02, 0.02, 12 * c};
-      t.replanning = false;
-      t.engine = physics::Engine::Bullet;
+      const execution::TaskSpec t = rowTask(s, 12 * c, k++);
       OnePush plans(p);
       std::vector<pushgrasp::action_outcome_t> outs;
       execution::ExecEvents ev;
@@ -229,14 +236,7 @@ TEST_CASE("a push model learned in the arm world: the arm's own pushes, as the e
   REQUIRE(first_row >= 0);
   // the executor's own push of that row in the arm world (trial k: the same start and seed)
   // reports the outcome the model holds
-  execution::TaskSpec t;
-  t.task_id = 1;
-  t.seed = 5 + 7919u * static_cast<std::uint64_t>(first_k);
-  t.object = s.object;
-  t.start = {0.5 * s.cfg.table.size_x_m, 0.5 * s.cfg.table.size_y_m, 12 * first_row};
-  t.goal = {0.02, 0.02, 12 * first_row};
-  t.replanning = false;
-  t.engine = physics::Engine::Bullet;
+  const execution::TaskSpec t = rowTask(s, 12 * first_row, first_k);
   OnePush plans(first_part);
   std::vector<pushgrasp::action_outcome_t> outs;
   execution::ExecEvents ev;
