@@ -284,6 +284,17 @@ void writeRunLog(const fs::path& file, const std::vector<double>* arm = nullptr)
     logMotion(log, t, 7, 0, "contact", robot.chain.jointNames(), *arm);
     const Eigen::VectorXd lo = robot.chain.lowerLimits();
     logMotion(log, t, 8, 0, "retreat", robot.chain.jointNames(), std::vector<double>(lo.data(), lo.data() + lo.size()));
+    // garbage on both driver channels: counted and skipped, the rest of the log still read
+    std::string junk = "not a message";
+    for (const char* ch : {messaging::kChannelArmCommand, messaging::kChannelArmState}) {
+      lcm::LogEvent ev;
+      ev.eventnum = 0;
+      ev.timestamp = ++t;
+      ev.channel = ch;
+      ev.datalen = static_cast<int32_t>(junk.size());
+      ev.data = junk.data();
+      REQUIRE(log.writeEvent(&ev) == 0);
+    }
   }
   pushgrasp::object_state_t st{};
   st.task_id = 5;
@@ -360,6 +371,7 @@ TEST_CASE("report: report run draws the arm at an action's measured posture (ARM
   CHECK(page("arm", 1) != page("none", 1));
   CHECK(page("bent", 1) != page("arm", 1));
   CHECK(page("arm", 2) == page("none", 2));
+  CHECK(core::readFile(d / "arm" / "index.html").find("2 undecodable messages skipped") != std::string::npos);
   // the same log, the same pages
   REQUIRE(run("run " + (d / "arm.lcmlog").string() + " --out " + (d / "again").string(), d).code == 0);
   CHECK(page("again", 1) == page("arm", 1));
