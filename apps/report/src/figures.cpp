@@ -19,6 +19,7 @@ using render::Color;
 constexpr double kPi = 3.14159265358979323846;
 const Color kInk = Color::rgb8(30, 30, 30);
 const Color kWhite{1, 1, 1, 1};
+constexpr float kArmAlpha = 0.45f;  // an arm drawn over a plan (report plan --arm, a run's measured postures)
 
 std::string fmt(const char* f, double v) {
   char buf[96];
@@ -216,8 +217,12 @@ render::Scene planScene(const planning::Plan& plan, const PlanFigureOptions& o) 
   w.radius_m = 0.0012;
   w.on_top = false;
   s.triads.push_back(w);
+  // the arm translucent: the plan, the boxes and the paths under its forearm stay readable
   for (const auto& arm : o.arm_at_action)
-    for (const auto& cap : arm) s.capsules.push_back(cap);
+    for (render::Capsule cap : arm) {
+      cap.color.a = std::min(cap.color.a, kArmAlpha);
+      s.capsules.push_back(cap);
+    }
   for (const auto& X : o.tool_frames_W) {
     render::Triad tr;
     tr.X_WF = X;

@@ -401,7 +401,8 @@ Image renderScene(const Scene& scene, const Camera& camera, const RenderOptions&
 
   // solid geometry
   if (scene.table) drawTable(*scene.table, ss);
-  for (const auto& c : scene.capsules) drawCapsule(c);
+  for (const auto& c : scene.capsules)
+    if (c.color.a >= 1.0f) drawCapsule(c);
   if (!scene.meshes.empty()) {
     glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // mesh windings vary between files
     for (const auto& m : scene.meshes) drawMesh(m);
@@ -446,6 +447,23 @@ Image renderScene(const Scene& scene, const Camera& camera, const RenderOptions&
     drawBoxEdges(scene.boxes[i], ss, &facing);
   }
   glDepthMask(GL_TRUE);
+
+  // translucent capsules (an arm drawn over a plan): their nearest surface only, blended once over
+  // whatever is behind it: a depth-only pass, then the colour where the depth is the capsules' own
+  bool translucent = false;
+  for (const auto& c : scene.capsules) translucent |= c.color.a < 1.0f;
+  if (translucent) {
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const auto& c : scene.capsules)
+      if (c.color.a < 1.0f) drawCapsule(c);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_EQUAL);
+    for (const auto& c : scene.capsules)
+      if (c.color.a < 1.0f) drawCapsule(c);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_TRUE);
+  }
 
   // overlays: a fresh depth buffer, so they hide each other but nothing else hides them
   glClear(GL_DEPTH_BUFFER_BIT);

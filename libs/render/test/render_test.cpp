@@ -155,6 +155,49 @@ TEST_CASE("render: arrows on top stay visible inside a solid box, capsules and l
   CHECK(blockHue(im, projectToPixel(cam, 300, 300, {0.15, 0.25, 0.03})) == Hue::Green);
 }
 
+TEST_CASE("render: a translucent capsule lets the box under it show, an opaque one hides it", "[render]") {
+  auto scene = [](float alpha) {
+    Scene s;
+    s.table = TableDraw{};
+    Box b = boxAt(0.15, 0.15, kRed);
+    b.edges = false;
+    s.boxes.push_back(b);
+    Capsule cap;  // across the box, above it, and over bare table
+    cap.from_W = {0.05, 0.15, 0.05};
+    cap.to_W = {0.25, 0.15, 0.05};
+    cap.radius_m = 0.01;
+    cap.color = Color::rgb8(40, 60, 220, alpha);
+    s.capsules.push_back(cap);
+    return s;
+  };
+  const Camera cam = Camera::topDown(0, 0.3, 0, 0.3);
+  const Image opaque = renderScene(scene(1.0f), cam, {300, 300, 1});
+  const Image glass = renderScene(scene(0.45f), cam, {300, 300, 1});
+  const Eigen::Vector3d over_box = projectToPixel(cam, 300, 300, {0.15, 0.15, 0.06});
+  const Eigen::Vector3d over_table = projectToPixel(cam, 300, 300, {0.07, 0.15, 0.06});
+  const auto o = opaque.at(int(over_box.x()), int(over_box.y()));
+  const auto g = glass.at(int(over_box.x()), int(over_box.y()));
+  CHECK(int(o[2]) > int(o[0]) + 60);  // blue: the opaque capsule hides the red box
+  CHECK(int(g[0]) > int(o[0]) + 50);  // the red box shows through the translucent one
+  CHECK(int(g[2]) > 60);              // still tinted by the capsule
+  const auto gt = glass.at(int(over_table.x()), int(over_table.y()));
+  const auto ot = opaque.at(int(over_table.x()), int(over_table.y()));
+  CHECK(int(gt[0]) > int(ot[0]) + 40);  // over the table: the table shows through
+  // the nearest surface only, blended once: where a second translucent capsule crosses under the
+  // first (over bare table), the pixel is the first's alone, not two layers of tint
+  Scene crossed = scene(0.45f);
+  Capsule under = crossed.capsules.front();
+  under.from_W = {0.07, 0.05, 0.02};
+  under.to_W = {0.07, 0.25, 0.02};
+  crossed.capsules.push_back(under);
+  const Image two = renderScene(crossed, cam, {300, 300, 1});
+  const auto gx = two.at(int(over_table.x()), int(over_table.y()));
+  for (int c = 0; c < 3; ++c) CHECK(std::abs(int(gx[c]) - int(gt[c])) <= 2);
+  // off the capsule nothing changed
+  const auto a = opaque.at(150, 40), b = glass.at(150, 40);
+  for (int c = 0; c < 3; ++c) CHECK(int(a[c]) == int(b[c]));
+}
+
 TEST_CASE("render: the same scene renders to byte-identical PNGs", "[render]") {
   const Camera cam = Camera::orbit({0.15, 0.15, 0.0}, 0.6, -120, 45);
   const std::string a = encodePng(renderScene(knownScene(), cam, {320, 240, 2}));

@@ -55,7 +55,7 @@ struct Capsule {
   Eigen::Vector3d from_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d to_W = Eigen::Vector3d::UnitZ() * 0.1;
   double radius_m = 0.02;
-  Color color = Color::rgb8(200, 200, 205);
+  Color color = Color::rgb8(200, 200, 205);  // alpha < 1: its nearest surface blended over what is behind
 };
 
 /// A triangle mesh posed in W (e.g. a link's collision mesh): vertices in the mesh frame M, faces
