@@ -11,6 +11,10 @@ sim:
                                  # frames' 0.1 kg below (4 ms also held them but gives no 100 Hz; at 5 ms an arm push
                                  # moved the box 6.4 mm off the point pusher's, the test allows 4 mm)
     bullet_solver_iterations: 30 # learner.yaml's: 15 let a grasped box turn 0.28 rad in the pads (test)
+    bullet_free_solver_iterations: 10  # steps in which no arm link or pad has a contact point and the
+                                 # object is at rest (rest_* below): the joint motors' rows, warm-started
+                                 # from the step before (pushgrasp-sim bench hold 48x -> 70x; the iCub
+                                 # tracking test's mean tool error 0.25 mm -> 0.17 mm; 5 gave 0.32 mm)
   ode:                           # the ODE arm world (--engine ode: bodies joined by hinges and sliders, dWorldStep);
                                  # the keys of learner.yaml's engines.ode, the same values and reasons:
     erp: 0.2                     # fraction of contact and joint error fixed per step

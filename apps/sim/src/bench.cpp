@@ -23,8 +23,9 @@ struct Timer {
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
 };
 
+// contact_steps0: w.contactSteps() when the timer started
 nlohmann::json row(const std::string& scenario, const std::string& what, const physics::ArmWorld& w, double sim_s,
-                   const Timer& t, std::int64_t steps) {
+                   const Timer& t, std::int64_t steps, std::int64_t contact_steps0) {
   const double cpu = t.cpu(), wall = t.wall();
   return {{"scenario", scenario},
           {"what", what},
@@ -38,6 +39,7 @@ nlohmann::json row(const std::string& scenario, const std::string& what, const p
           {"object_links", w.contacts().object_links},
           {"table_links", w.contacts().table_links},
           {"end_stops", w.endStopCount()},
+          {"contact_steps", w.contactSteps() - contact_steps0},
           {"max_limit_excess_rad", w.maxLimitExcess()}};
 }
 
@@ -69,11 +71,12 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
   {
     physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     w.runUntilIdle(1.0);
+    const std::int64_t c0 = w.contactSteps();
     Timer t;
     const double t0 = w.time_s();
     w.advance(o.seconds);
     results.push_back(row("hold", "the arm holds its posture, the object rests on the table", w, w.time_s() - t0, t,
-                          steps(w.time_s() - t0, w)));
+                          steps(w.time_s() - t0, w), c0));
   }
 
   // track: random joint trajectories (10 waypoints, at most 1 rad/s per joint) across the middle
@@ -86,6 +89,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
     w.runUntilIdle(1.0);
     std::mt19937_64 rng = physics::trialRng(o.seed, 0x7a);
     const Eigen::VectorXd lo = w.lowerLimits(), hi = w.upperLimits();
+    const std::int64_t c0 = w.contactSteps();
     Timer t;
     const double t0 = w.time_s();
     std::int64_t id = 0;
@@ -118,7 +122,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
       ++commands;
     }
     nlohmann::json r = row("track", "random joint trajectories (<= 1 rad/s), contacts with the table and the object included",
-                           w, w.time_s() - t0, t, steps(w.time_s() - t0, w));
+                           w, w.time_s() - t0, t, steps(w.time_s() - t0, w), c0);
     r["commands"] = commands;
     r["refused"] = refused;
     r["first_refusal"] = refusal;
@@ -131,6 +135,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
   {
     physics::ArmWorld w(robot, config.table, object, settings, o.seed, o.engine);
     w.runUntilIdle(1.0);
+    const std::int64_t c0 = w.contactSteps();
     Timer t;
     const double t0 = w.time_s();
     std::int64_t id = 0;
@@ -143,7 +148,7 @@ nlohmann::json runBench(const core::Config& config, const kinematics::Robot& rob
       w.advance(0.1);
     }
     results.push_back(row("gripper", "the pads close and open in turn, the arm holds", w, w.time_s() - t0, t,
-                          steps(w.time_s() - t0, w)));
+                          steps(w.time_s() - t0, w), c0));
   }
   return {{"robot", robot.name},
           {"engine", physics::engineName(o.engine)},
@@ -164,14 +169,17 @@ std::string benchTable(const nlohmann::json& j) {
       out << std::fixed << std::setprecision(2) << "  construct " << r["construct_ms"].get<double>() << " ms, reset "
           << r["reset_ms"].get<double>() << " ms\n";
   out << std::left << std::setw(10) << "scenario" << std::right << std::setw(9) << "sim s" << std::setw(9) << "cpu s"
-      << std::setw(10) << "step us" << std::setw(12) << "x real time" << std::setw(11) << "end stops" << "\n";
+      << std::setw(10) << "step us" << std::setw(12) << "x real time" << std::setw(11) << "end stops" << std::setw(10)
+      << "contact" << "\n";
   for (const auto& r : j["results"]) {
     if (r["scenario"] == "setup") continue;
     out << std::left << std::setw(10) << r["scenario"].get<std::string>() << std::right << std::fixed
         << std::setprecision(1) << std::setw(9) << r["sim_s"].get<double>() << std::setprecision(2) << std::setw(9)
         << r["cpu_s"].get<double>() << std::setprecision(1) << std::setw(10) << r["step_us"].get<double>()
         << std::setprecision(0) << std::setw(12) << r["real_time_factor"].get<double>() << std::setw(11)
-        << r["end_stops"].get<std::int64_t>() << "\n";
+        << r["end_stops"].get<std::int64_t>() << std::setw(9)
+        << (r["steps"].get<std::int64_t>() > 0 ? 100.0 * double(r["contact_steps"].get<std::int64_t>()) / double(r["steps"].get<std::int64_t>()) : 0.0)
+        << "%\n";
     if (r.value("refused", 0) > 0)
       out << "  " << r["refused"].get<int>() << " commands refused, the first: " << r["first_refusal"].get<std::string>() << "\n";
   }

@@ -70,6 +70,7 @@ struct StepReport {
   std::uint64_t object_mask = 0, table_mask = 0;  // slots touching the object / the table
   double limit_excess = 0;   // the largest excess past an arm joint's limit the solver left (rad or m)
   int end_stops = 0;         // arm joints put back on a limit in this step
+  bool arm_contact = false;  // an arm link or pad had contact points (Bullet: solved with the full iterations)
 };
 
 class ArmBackend {

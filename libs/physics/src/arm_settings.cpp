@@ -42,6 +42,7 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     num(e, "gravity_m_s2", c.engine.gravity_m_s2, 0, 100);
     num(e, "bullet_margin_m", c.engine.bullet_margin_m, 0, 0.005);
     integer(e, "bullet_solver_iterations", c.engine.bullet_solver_iterations, 1, 1000);
+    integer(e, "bullet_free_solver_iterations", c.engine.bullet_free_solver_iterations, 1, 1000);
     num(e, "bullet_erp", c.engine.bullet_erp, 0, 1);
   }
   if (r.has("ode")) {  // the ODE arm world (learner.yaml's engines.ode keys and ranges)

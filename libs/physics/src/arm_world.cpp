@@ -238,6 +238,7 @@ struct ArmWorld::Impl {
   // end stops: steps that put a joint back on a limit, the largest excess seen
   std::int64_t end_stops = 0;
   double max_limit_excess = 0;
+  std::int64_t contact_steps = 0;  // steps with an arm link or pad in contact
   // camera
   std::int64_t frame = 0;
   ObjectObservation seen;
@@ -399,6 +400,7 @@ struct ArmWorld::Impl {
     fallen = false;
     end_stops = 0;
     max_limit_excess = 0;
+    contact_steps = 0;
     object_mask = table_mask = 0;
     thumb_on = finger_on = false;
     Eigen::Isometry3d X_WO = core::objectInWorld(pose, object.dims);
@@ -468,6 +470,7 @@ struct ArmWorld::Impl {
     time = double(steps) * dt;
     max_limit_excess = std::max(max_limit_excess, r.limit_excess);
     end_stops += r.end_stops;
+    if (r.arm_contact || r.object_mask != 0 || r.table_mask != 0) ++contact_steps;
     object_mask |= r.object_mask;
     cmd_object_mask |= r.object_mask;
     table_mask |= r.table_mask;
@@ -673,6 +676,7 @@ bool ArmWorld::objectOnTable() const { return impl_->onTable(); }
 ObjectObservation ArmWorld::observation() const { return impl_->seen; }
 std::int64_t ArmWorld::endStopCount() const { return impl_->end_stops; }
 double ArmWorld::maxLimitExcess() const { return impl_->max_limit_excess; }
+std::int64_t ArmWorld::contactSteps() const { return impl_->contact_steps; }
 ContactReport ArmWorld::contacts() const { return impl_->report(impl_->object_mask, impl_->table_mask); }
 void ArmWorld::clearContacts() { impl_->object_mask = impl_->table_mask = 0; }
 Eigen::Isometry3d ArmWorld::linkPose(int link) const {

@@ -253,6 +253,7 @@ TEST_CASE("the iCub tracks a joint trajectory within 5 mm at the tool and ends w
   CHECK(spent < 1.5);  // the rest of the 1.5 s, plus settling
   CHECK(s.max_tool_error_m < 0.005);
   CHECK(s.mean_tool_error_m < 0.002);
+  CHECK(w.contactSteps() == 0);  // in the air: Bullet solved every step with bullet_free_solver_iterations
   CHECK((s.q - cmd.positions.back()).cwiseAbs().maxCoeff() <= w.settings().drive.goal_tolerance_rad);
 }
 
@@ -474,6 +475,7 @@ TEST_CASE("a grasp closes the pads on the box, lifts it 3 cm and holds it, openi
   CHECK(g.status == physics::GripperStatus::Done);
   CHECK(g.holding);
   CHECK(g.width_m == Approx(dice.dims.y).margin(0.002));
+  CHECK(w.contactSteps() > 0);  // the pads on the box: solved with the full iterations
   const double z0 = w.objectPose().translation().z();
   REQUIRE(w.commandTrajectory(gantryPath(2, grasp, {grasp + Eigen::Vector3d(0, 0, 0.03)}, 0.1)).accepted());
   w.runUntilIdle(2.0);

@@ -26,6 +26,17 @@
 //   caches and solver state that would make a run depend on the one before.
 // - Friction combines as a product: the table has table_friction (1), the object its objects.yaml
 //   coefficient, arm links arm_friction, pads pad_friction.
+// - Solver iterations by contact (ContactIterationsWorld): a step in which no arm link or pad has
+//   a contact point and the object is at rest (settings' rest thresholds) solves the joint
+//   motors' rows and the resting object, with bullet_free_solver_iterations (sim.yaml: 10) and
+//   the motors warm-started from the step before (SOLVER_USE_ARTICULATED_WARMSTARTING: the
+//   drives' impulses change little from step to step); any other step keeps
+//   bullet_solver_iterations (30) without that warm start (warm-started contact rows left a box
+//   squeezed by the pads jittering: test "a gripper command that never comes to rest"). A box
+//   still sliding after a push gets the learning scene's 30 iterations: with 10 there the
+//   executor's arm bench reached 5 random tasks fewer of 50. perf put 84 % of a step in the
+//   multibody solver, about 1 us per iteration and 40 us fixed; the free arm tracks better this
+//   way than with 30 cold iterations (iCub test trajectory: mean tool error 0.17 mm, before 0.25).
 
 #include "../arm_backend.hpp"
 
@@ -65,6 +76,37 @@ Eigen::Isometry3d eig(const btTransform& T) {
 
 constexpr int kGroupTable = 1, kGroupObject = 2, kGroupArm = 4;
 
+// the multibody world whose solver iterations depend on the step (after the collision pass,
+// before the solve): `full` cold iterations where a manifold between an arm collider and anything
+// holds contact points or the object moves, `free` warm-started ones otherwise
+class ContactIterationsWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  int full = 30, free = 30;
+  const btRigidBody* object = nullptr;
+  double rest_linear_m_s = 0, rest_angular_rad_s = 0;
+  bool arm_contact = false;  // in the last step
+  void solveConstraints(btContactSolverInfo& info) override {
+    arm_contact = false;
+    btDispatcher* d = getDispatcher();
+    for (int i = 0, m = d->getNumManifolds(); i < m && !arm_contact; ++i) {
+      const btPersistentManifold* man = d->getManifoldByIndexInternal(i);
+      arm_contact = man->getNumContacts() > 0 &&
+                    (btMultiBodyLinkCollider::upcast(man->getBody0()) || btMultiBodyLinkCollider::upcast(man->getBody1()));
+    }
+    const bool object_moves = object && object->isInWorld() &&
+                              (double(object->getLinearVelocity().length()) >= rest_linear_m_s ||
+                               double(object->getAngularVelocity().length()) >= rest_angular_rad_s);
+    const bool all = arm_contact || object_moves;
+    info.m_numIterations = all ? full : free;
+    if (all)
+      info.m_solverMode &= ~SOLVER_USE_ARTICULATED_WARMSTARTING;
+    else
+      info.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
+    btMultiBodyDynamicsWorld::solveConstraints(info);
+  }
+};
+
 class BulletArmBackend final : public ArmBackend {
  public:
   explicit BulletArmBackend(const ArmModel& model) : m_(model) {}
@@ -73,7 +115,10 @@ class BulletArmBackend final : public ArmBackend {
     w.reset();
     w = std::make_unique<World>();
     World& wd = *w;
-    wd.world = std::make_unique<btMultiBodyDynamicsWorld>(&wd.dispatcher, &wd.broadphase, &wd.solver, &wd.config);
+    wd.world = std::make_unique<ContactIterationsWorld>(&wd.dispatcher, &wd.broadphase, &wd.solver, &wd.config);
+    wd.world->full = settings.engine.bullet_solver_iterations;
+    wd.world->free = settings.engine.bullet_free_solver_iterations > 0 ? settings.engine.bullet_free_solver_iterations
+                                                                       : settings.engine.bullet_solver_iterations;
     wd.world->setGravity(btVector3(0, 0, btScalar(-settings.engine.gravity_m_s2)));
     btContactSolverInfo& info = wd.world->getSolverInfo();
     info.m_numIterations = settings.engine.bullet_solver_iterations;
@@ -104,6 +149,9 @@ class BulletArmBackend final : public ArmBackend {
     wd.object_body->setRestitution(0);
     wd.object_body->setActivationState(DISABLE_DEACTIVATION);
     wd.world->addRigidBody(wd.object_body.get(), kGroupObject, kGroupTable | kGroupArm);
+    wd.world->object = wd.object_body.get();
+    wd.world->rest_linear_m_s = settings.rest_linear_m_s;
+    wd.world->rest_angular_rad_s = settings.rest_angular_rad_s;
 
     // the arm: base fixed at X_W_B, one link per moving joint, then thumb and finger pads
     const kinematics::ChainModel& chain = robot.chain;
@@ -175,6 +223,7 @@ class BulletArmBackend final : public ArmBackend {
     w->world->stepSimulation(btScalar(dt), 0, btScalar(dt));
     StepReport r;
     r.limit_excess = endStops(r);
+    r.arm_contact = w->world->arm_contact;
     collectContacts(r);
     return r;
   }
@@ -215,7 +264,7 @@ class BulletArmBackend final : public ArmBackend {
     btCollisionDispatcher dispatcher{&config};
     btDbvtBroadphase broadphase;
     btMultiBodyConstraintSolver solver;
-    std::unique_ptr<btMultiBodyDynamicsWorld> world;
+    std::unique_ptr<ContactIterationsWorld> world;
     std::vector<std::unique_ptr<btCollisionShape>> shapes;
     std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
     std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;

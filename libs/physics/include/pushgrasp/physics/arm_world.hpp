@@ -306,6 +306,10 @@ class ArmWorld {
   /// excess (rad) the solver left before that. The measured posture is never further out than 2 mrad.
   std::int64_t endStopCount() const;
   double maxLimitExcess() const;
+  /// Steps since the last reset in which an arm link or pad had a contact point (with the table,
+  /// the object; in Bullet also one within the collision margin). Bullet solves those with
+  /// bullet_solver_iterations, the others with bullet_free_solver_iterations.
+  std::int64_t contactSteps() const;
   /// Contacts since the last reset or clearContacts().
   ContactReport contacts() const;
   void clearContacts();

@@ -19,6 +19,10 @@ struct EngineSettings {
   // Bullet
   double bullet_margin_m = 0.0005;    // collision margin of boxes (default 0.04 m is > the object)
   int bullet_solver_iterations = 30;
+  // the arm world's steps in which no arm link or pad has a contact point (its joint motors are
+  // then the arm's only rows, warm-started from the step before); 0: bullet_solver_iterations.
+  // Not used by the learning scene.
+  int bullet_free_solver_iterations = 0;
   double bullet_erp = 0.2;
   bool bullet_split_impulse = true;
   // ODE
