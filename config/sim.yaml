@@ -19,6 +19,13 @@ sim:
     surface_layer_m: 0.0002      # allowed overlap: resting contacts stay in touch instead of chattering
     max_correcting_vel_m_s: 0.1  # overlaps are removed without kicking the object
     max_contacts: 4              # per geom pair: a face on a face (the box on the table, a pad on the box) needs 4
+    stop_fudge_factor: 0.1       # not a learner.yaml key (the learning scene has no joints): ODE solves a joint's stop
+                                 # and motor in one row, and a joint past its stop driven back gets the motor's whole
+                                 # force limit (URDF effort) outside the solve for one step, times this. ODE's default 1
+                                 # spun an iCub shoulder joint to 19 rad/s at the end of a carry that ended on its limit
+                                 # and threw the grasped box off the table; 0.3: 5.5 rad/s, 0.1 and 0.03: 3.4 rad/s
+                                 # (the 3 rad/s drive limit), the task reached; 0: 4.4 rad/s. With 0.1 the exec bench's
+                                 # random tasks in ODE reach 82 % (64 % with 1), 4 of 50 off the table (11 with 1)
   state_rate_hz: 100             # ARM_STATE / GRIPPER_STATE per second of simulated time
   arm_friction: 0.5              # arm link - object Coulomb coefficient (multiplied by the object's, both engines)
   table_friction: 1.0            # 1: the object's objects.yaml coefficient rules object-table friction

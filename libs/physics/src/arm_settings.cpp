@@ -51,6 +51,7 @@ ArmWorldSettings fromReader(const core::ConfigReader& top, const std::string& te
     num(o, "surface_layer_m", c.engine.ode_surface_layer_m, 0, 0.005);
     num(o, "max_correcting_vel_m_s", c.engine.ode_max_correcting_vel_m_s, 0, 100);
     integer(o, "max_contacts", c.engine.ode_max_contacts, 1, 64);
+    num(o, "stop_fudge_factor", c.ode_stop_fudge_factor, 0, 1);
   }
   pos(r, "state_rate_hz", c.state_rate_hz, 10000);
   num(r, "arm_friction", c.arm_friction, 0, 10);

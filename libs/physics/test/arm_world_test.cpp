@@ -162,6 +162,12 @@ TEST_CASE("sim.yaml loads, and its bad values are refused naming the key", "[phy
   CHECK(physics::parseArmWorldSettings("sim: {ode: {erp: 0.5}}", "s.yaml", {}).engine.ode_erp == 0.5);
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {max_contacts: 0}}", "s.yaml", {}), Catch::Contains("sim.ode.max_contacts"));
   CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {stepper: quick}}", "s.yaml", {}), Catch::Contains("sim.ode.stepper"));
+  CHECK(s.ode_stop_fudge_factor == 0.1);
+  CHECK(physics::parseArmWorldSettings("sim: {ode: {stop_fudge_factor: 0.5}}", "s.yaml", {}).ode_stop_fudge_factor == 0.5);
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {stop_fudge_factor: 1.5}}", "s.yaml", {}),
+                    Catch::Contains("sim.ode.stop_fudge_factor"));
+  CHECK_THROWS_WITH(physics::parseArmWorldSettings("sim: {ode: {stop_fudge_factor: .nan}}", "s.yaml", {}),
+                    Catch::Contains("sim.ode.stop_fudge_factor"));
 }
 
 TEST_CASE("the iCub multibody puts every link where the chain's FK does", "[physics][arm]") {
@@ -278,6 +284,40 @@ TEST_CASE("a trajectory the arm cannot follow ends by the clock, with the joint 
   ok.runUntilIdle(3);
   CHECK(ok.armState().status == physics::ArmStatus::Done);
   CHECK(ok.armState().reason.empty());
+}
+
+TEST_CASE("a trajectory that ends on a joint limit stops there without a jump", "[physics][arm]") {
+  // ODE's joint stop and motor share one row: a joint past its stop whose motor drives it back
+  // gets the motor's force limit as a force outside the solve for one step (times ODE's fudge
+  // factor); with ODE's default (1) the gantry's x slide (200 N on 1.8 kg) jumped back at
+  // 0.4 m/s, and the iCub's shoulder threw a grasped box off the table at the end of a carry
+  const physics::Engine engine = GENERATE(physics::Engine::Bullet, physics::Engine::Ode);
+  INFO("engine " << physics::engineName(engine));
+  const core::Config c = projectConfig();
+  physics::ArmWorld w(gantry(true), c.table, c.object(core::ObjectClass::SSS), defaultSettings(c), 1, engine);
+  const Eigen::Vector3d from(-0.05, 0.15, 0.10), to(-0.10, 0.15, 0.10);  // x's lower limit is -0.1
+  w.reset(c.object(core::ObjectClass::SSS), {0.15, 0.15, 0}, gantryQ(from), 1);
+  w.runUntilIdle(1.0);
+  const double speed = 0.1;
+  REQUIRE(w.commandTrajectory(gantryPath(1, from, {to}, speed)).accepted());
+  double fastest = 0;
+  for (int k = 0; k < 300 && (k < 10 || w.armState().status == physics::ArmStatus::Tracking); ++k) {
+    w.step();
+    fastest = std::max(fastest, std::abs(w.armState().qdot[0]));
+  }
+  for (int k = 0; k < 60; ++k) {  // holding on the limit
+    w.step();
+    fastest = std::max(fastest, std::abs(w.armState().qdot[0]));
+  }
+  INFO("fastest x " << fastest << " m/s, x " << w.armState().q[0]);
+  CHECK(w.armState().status == physics::ArmStatus::Done);
+  CHECK(fastest < 1.5 * speed);
+  CHECK(std::abs(w.armState().q[0] - to.x()) < 0.002);
+  // and a motion away from the limit leaves it (ODE's factor 0 would leave the joint on its stop)
+  REQUIRE(w.commandTrajectory(gantryPath(2, to, {from}, speed)).accepted());
+  w.runUntilIdle(2.0);
+  CHECK(w.armState().status == physics::ArmStatus::Done);
+  CHECK(std::abs(w.armState().q[0] - from.x()) < 0.002);
 }
 
 TEST_CASE("commands outside the limits, too fast, with NaN or off the measured posture are refused and nothing moves", "[physics][arm]") {

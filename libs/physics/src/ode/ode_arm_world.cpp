@@ -16,6 +16,10 @@
 //   exactly with the contacts); a joint the stops still leave more than 2 mrad out is put back
 //   on its limit (every body moved to the clamped posture), as the Bullet world does.
 //   ODE's hinge angle lives in (-pi, pi]: a revolute joint whose limits leave it is refused.
+//   ODE solves a joint's stop and motor in one row: a joint past its stop that the motor drives
+//   back gets the motor's force limit outside the solve for one step, times dParamFudgeFactor
+//   (ode_stop_fudge_factor, sim.yaml: 0.1; ODE's default 1 spun the iCub's shoulder to 19 rad/s
+//   when a trajectory ended on its limit).
 // - dWorldStep (the exact LCP solver), as the learning scene: dWorldQuickStep reorders the rows
 //   with ODE's global random generator, which would make a run depend on other threads.
 // - Collision shapes: the robot's collision shapes (kinematics::CollisionModel::shapesOf, as the
@@ -240,6 +244,7 @@ class OdeArmBackend final : public ArmBackend {
         dJointSetHingeParam(jj, dParamLoStop, m_.lower[j]);
         dJointSetHingeParam(jj, dParamHiStop, m_.upper[j]);
         dJointSetHingeParam(jj, dParamFMax, m_.elimit[j]);
+        dJointSetHingeParam(jj, dParamFudgeFactor, m_.settings.ode_stop_fudge_factor);
       } else {
         jj = dJointCreateSlider(world_, nullptr);
         dJointAttach(jj, child, parent);
@@ -247,6 +252,7 @@ class OdeArmBackend final : public ArmBackend {
         dJointSetSliderParam(jj, dParamLoStop, m_.lower[j]);
         dJointSetSliderParam(jj, dParamHiStop, m_.upper[j]);
         dJointSetSliderParam(jj, dParamFMax, m_.elimit[j]);
+        dJointSetSliderParam(jj, dParamFudgeFactor, m_.settings.ode_stop_fudge_factor);
       }
       dJointSetFeedback(jj, &feedback_[static_cast<std::size_t>(j)]);
       joints_[static_cast<std::size_t>(j)] = jj;
@@ -262,6 +268,7 @@ class OdeArmBackend final : public ArmBackend {
     dJointSetSliderParam(finger_joint_, dParamLoStop, g.min_width_m - g.max_width_m);
     dJointSetSliderParam(finger_joint_, dParamHiStop, 0);
     dJointSetSliderParam(finger_joint_, dParamFMax, g.max_force_n);
+    dJointSetSliderParam(finger_joint_, dParamFudgeFactor, m_.settings.ode_stop_fudge_factor);
     dJointSetFeedback(finger_joint_, &feedback_[static_cast<std::size_t>(n)]);
 
     // geoms: the collision shapes per link, the base's (static), the pads

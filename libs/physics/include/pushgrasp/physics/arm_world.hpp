@@ -112,6 +112,12 @@ struct ArmWorldSettings {
   /// rest, or this long after they stopped when it is not (pressed against the hand, rocking):
   /// pushgrasp-sim --rate max stops its clock there, as the in-process world does.
   double settle_limit_s = 5.0;
+  /// ODE's dParamFudgeFactor of the arm's joints and the finger's slider (sim.yaml
+  /// `ode.stop_fudge_factor`, 0..1). ODE solves a joint's stop and motor in one row: a joint past
+  /// a stop whose motor drives it back gets, for that step, the motor's whole force limit (the
+  /// URDF effort) as a force outside the solve, times this factor. ODE's default 1 spun an iCub
+  /// shoulder joint to 19 rad/s when a carry ended on its limit, and the grasped box flew off the table.
+  double ode_stop_fudge_factor = 0.1;
   std::string hash;                  // of sim.yaml's text
 };
 
