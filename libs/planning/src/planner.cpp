@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,13 @@ using detail::uniformInt;
 namespace {
 
 using Quad = std::array<Eigen::Vector2d, 4>;
+
+// a probability in a plan's reason: two decimals
+std::string riskText(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", p);
+  return buf;
+}
 
 // separating axis test for two convex quadrilaterals; touching is not overlapping
 bool quadsOverlap(const Quad& a, const Quad& b) {
@@ -519,23 +527,42 @@ Plan Planner::solve(const core::ObjectPose& start, const core::ObjectPose& goal,
   plan = run(s);
   // a start where every push was left out for the edge risk and nothing else leads on (a box
   // pushed close to an edge, where no grasp reaches it) is a dead end under that limit: the
-  // object stays there and the task fails. A push that risks the edge is then the only way on,
-  // so the search runs again without the limit (the plan's probability counts the risk: each
-  // step's probability is its outcome's). The time limit is the same, shared by both searches.
+  // object stays there and the task fails. A push that risks the edge is then the only way on.
+  // The rescue takes as little risk as it can: first only the start's least risky pushes, then
+  // any push from the start, every later state keeping the limit (a plan made without the limit
+  // everywhere walked the box along the edge, push after risky push: 8 of the 11 tasks of the
+  // learning bench's seed 1 that were not reached fell off that way); only when neither finds a
+  // plan, the search runs without the limit. The plan's probability counts the risk (each step's
+  // probability is its outcome's). The time limit is the same, shared by every search.
   if (plan.status == PlanStatus::Failed && plan.actions.empty() && w.edge_refused_at_start && search.max_edge_risk < 1) {
-    PlannerParams lifted = search;
-    lifted.max_edge_risk = 1;
-    Scratch w2(gx_ * gy_, parts_);
-    w2.start = start;
-    w2.refused = refused;
-    Plan again = run(Search{lifted, until, rng, seed, actionSelector(lifted.rule), w2});
-    if (!again.actions.empty()) {
-      again.targets += plan.targets;
-      again.reason = "every push from the start risked the table edge beyond max_edge_risk " +
-                     std::to_string(search.max_edge_risk) + ": planned without that limit";
-      plan = std::move(again);
-    } else {
+    const double least = w.start_min_edge_risk;
+    const std::string limit = "every push from the start risked the table edge beyond max_edge_risk " + std::to_string(search.max_edge_risk);
+    struct Rescue {
+      double start_limit;  // the limit of the pushes from the start
+      bool everywhere;     // the limit lifted at every state
+      std::string reason;
+    };
+    const Rescue rescues[] = {
+        {least, false, limit + ": planned with the least risky push from the start (risk " + riskText(least) + "), the limit kept after it"},
+        {1, false, limit + ": planned with any push from the start, the limit kept after it"},
+        {1, true, limit + ": planned without that limit"}};
+    for (const Rescue& r : rescues) {
+      if (r.start_limit < least) continue;
+      PlannerParams lifted = search;
+      if (r.everywhere) lifted.max_edge_risk = 1;
+      Scratch w2(gx_ * gy_, parts_);
+      w2.start = start;
+      w2.refused = refused;
+      w2.start_edge_limit = r.start_limit;
+      Plan again = run(Search{lifted, until, rng, seed, actionSelector(lifted.rule), w2});
+      if (!again.actions.empty()) {
+        again.targets += plan.targets;
+        again.reason = r.reason;
+        plan = std::move(again);
+        break;
+      }
       plan.targets += again.targets;
+      if (until.stop()) break;
     }
   }
   plan.seed = seed;

@@ -167,18 +167,24 @@ void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const c
   // a push whose observed outcomes put the footprint off the table top with more than
   // max_edge_risk probability is not taken: the executed push may land on any of them
   // (an outcome moves the centre by at most 1.5 L per axis: far from the edges, none can)
+  // (a dead-end start's rescue sets the start's own limit; every other state keeps max_edge_risk)
   const double margin = 1.5 * L_ + footprint_radius_;
   const bool near_edge = cur.x < margin || cur.y < margin || cur.x > problem_.table.size_x_m - margin ||
                          cur.y > problem_.table.size_y_m - margin;
+  const bool at_start = cur.x == s.w.start.x && cur.y == s.w.start.y && cur.ori == s.w.start.ori;
+  const double limit = at_start && s.w.start_edge_limit >= 0 ? s.w.start_edge_limit : s.p.max_edge_risk;
   for (int p : cand) {
     if (s.w.allowed[p] < 0) continue;
     const Support& sup = support_[c * parts_ + p];
     double off = 0;
     for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
       if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
-    if (off > s.p.max_edge_risk) {
+    if (off > limit + 1e-12) {
       s.w.allowed[p] = -1;
-      if (cur.x == s.w.start.x && cur.y == s.w.start.y && cur.ori == s.w.start.ori) s.w.edge_refused_at_start = true;
+      if (at_start) {
+        s.w.edge_refused_at_start = true;
+        s.w.start_min_edge_risk = std::min(s.w.start_min_edge_risk, off);
+      }
       continue;
     }
     for (std::size_t k = 0; k < sup.p.size(); ++k) consider(p, sup.cell[k], sup.ori[k], sup.p[k]);

@@ -630,7 +630,7 @@ TEST_CASE("our rules refuse pushes whose observed outcomes leave the table", "[p
   CHECK(pushesAlongY(1.0) > 0);    // the same search without the limit takes them
 }
 
-TEST_CASE("a start where every push risks the edge is planned without the edge risk limit", "[planning]") {
+TEST_CASE("a start where every push risks the edge is planned with the least risky push from it", "[planning]") {
   // every push moves the object one cell along it (p 0.6) or one cell in +x (0.4). A lying SSL
   // 3 cm from the x = 0.30 edge: each push from there puts 0.4 or more off the table, so with
   // max_edge_risk 0.05 none is taken and the object would stay there for good; one cell further
@@ -650,14 +650,67 @@ TEST_CASE("a start where every push risks the edge is planned without the edge r
     INFO("seed " << seed << ": " << plan.reason);
     REQUIRE_FALSE(plan.actions.empty());
     CHECK(plan.status == PlanStatus::Solved);
-    CHECK(plan.reason.find("planned without that limit") != std::string::npos);
+    CHECK(plan.reason.find("the least risky push from the start (risk 0.40), the limit kept after it") != std::string::npos);
     checkPlan(plan, pm, map);
+    // only the first push is taken from the risky column; every later one keeps the limit
+    CHECK(plan.actions.front().before.x == Approx(start.x));
+    for (std::size_t k = 1; k < plan.actions.size(); ++k) CHECK(plan.actions[k].before.x < 0.26);
   }
   // away from the edge the limit holds as before: no push from there is planned differently
   const ObjectPose inner{0.21, 0.15, 12};
   const auto plan = planner.solve(inner, {0.12, 0.15, 12}, PlanMode::Push, 1);
   CHECK(plan.status == PlanStatus::Solved);
   CHECK(plan.reason.empty());
+}
+
+TEST_CASE("a dead-end start's rescue takes the least risky push and keeps the edge limit after it", "[planning]") {
+  // a lying SSL 3 cm from the x = 0.30 edge, to be moved 9 cm along it (+y). Pushes along y move
+  // it one cell along (p 0.5) or one cell in +x (0.5); pushes along -x one cell along (0.6) or in
+  // +x (0.4); pushes along +x one cell in +x. From the start every push risks 0.4 or more: a dead
+  // end under max_edge_risk 0.05. Without the limit anywhere the plan would push along the edge,
+  // risking half of the mass at every push; the rescue steps away from the edge first (risk 0.4)
+  // and then pushes along it one cell in, where no outcome leaves the table.
+  const auto pm = lyingModel([](const Eigen::Vector3d& d) {
+    if (std::abs(d.y()) > 0.5) return Outcomes{{cellAlong(d), 5}, {5, 5}};
+    if (d.x() < -0.5) return Outcomes{{3, 6}, {5, 4}};
+    return Outcomes{{5, 10}};
+  });
+  const auto map = ubiquitous();
+  planning::PlannerParams ours;
+  ours.rule = planning::ActionRule::Progress;
+  ours.max_targets = 300;
+  ours.max_edge_risk = 0.05;
+  const ObjectPose start{0.27, 0.10, 12}, goal{0.27, 0.19, 12};
+  Planner planner(problem(pm, map), ours);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+    INFO("seed " << seed << ": " << plan.reason);
+    REQUIRE_FALSE(plan.actions.empty());
+    CHECK(plan.reason.find("least risky push from the start (risk 0.40)") != std::string::npos);
+    checkPlan(plan, pm, map);
+    CHECK(plan.actions.front().push_direction_W.x() < -0.5);  // away from the edge
+    for (std::size_t k = 1; k < plan.actions.size(); ++k) CHECK(plan.actions[k].before.x < 0.26);
+  }
+  // along the edge only (only pushes along y are observed): after the first push the object is
+  // at the edge again, where every push keeps the limit; the rescue's plan is that one push
+  // towards the goal (approximate: the executor takes it and plans again from where it lands),
+  // not a walk along the edge risking 0.4 at every push
+  const auto along = lyingModel([](const Eigen::Vector3d& d) {
+    if (std::abs(d.y()) > 0.5) return Outcomes{{cellAlong(d), 6}, {5, 4}};
+    return Outcomes{};
+  });
+  Planner edge(problem(along, map), ours);
+  const auto plan = edge.solve(start, goal, PlanMode::Push, 1);
+  INFO(plan.reason);
+  REQUIRE(plan.actions.size() == 1);
+  CHECK(plan.status == PlanStatus::Approximate);
+  CHECK(plan.actions.front().push_direction_W.y() > 0.5);
+  CHECK(plan.reason.find("least risky push from the start (risk 0.40)") != std::string::npos);
+  ours.max_edge_risk = 1;  // without the limit, the same search walks along the edge to the goal
+  Planner free(problem(along, map), ours);
+  const auto walk = free.solve(start, goal, PlanMode::Push, 1);
+  CHECK(walk.status == PlanStatus::Solved);
+  CHECK(walk.actions.size() >= 2);
 }
 
 TEST_CASE("mixed plans do not depend on what the planner solved before", "[planning]") {

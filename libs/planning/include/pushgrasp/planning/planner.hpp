@@ -189,6 +189,9 @@ class Planner {
     core::ObjectPose start;                // the request's start, where `refused` applies
     std::vector<RefusedAction> refused;    // actions the robot cannot make at `start`
     bool edge_refused_at_start = false;    // a push from `start` was left out for max_edge_risk
+    double start_min_edge_risk = 1;        // the least edge risk of the pushes left out at `start`
+    double start_edge_limit = -1;          // >= 0: the edge-risk limit of the pushes from `start`
+                                           // (a dead-end start's rescue), max_edge_risk elsewhere
   };
   // one search: its parameters, its termination (the request's, handed down), its RNG, its
   // action selector, its data
