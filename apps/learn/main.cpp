@@ -44,7 +44,7 @@ struct Common {
 
 struct LearnArgs {
   std::string cls, dims, engine, out, shard = "0/1", world;  // world: empty (the learner's trials), point or arm
-  double yaw_spread_deg = -1;  // with world: < 0: 15 in the point world, 0 in the arm world
+  double yaw_spread_deg = -1;  // with world: < 0: 15 (anywhere in the orientation's yaw bin)
   int trials = 0, threads = 1;
 };
 
@@ -154,12 +154,8 @@ int learnInWorld(const Common& common, const Loaded& l, const LearnArgs& a, cons
       throw std::invalid_argument("--world " + a.world + " --engine " + pg::physics::engineName(engine) + ": " + why);
   }
   const int trials = a.trials > 0 ? a.trials : l.learner.push.trials_per_part;
-  // the point world starts each push anywhere in its orientation's yaw bin by default (as
-  // bench-learning's world model); the arm world resets at the bin's yaw only (a spread is refused)
-  const double spread_deg = a.yaw_spread_deg >= 0 ? a.yaw_spread_deg : kind == ex::WorldKind::Point ? 15.0 : 0.0;
-  if (kind != ex::WorldKind::Point && spread_deg > 0)
-    throw std::invalid_argument("--yaw-spread " + json(a.yaw_spread_deg).dump() + ": the " + a.world +
-                                " world places the box at its orientation's yaw only (give 0 or leave it out)");
+  // each push starts anywhere in its orientation's yaw bin by default (as bench-learning's world model)
+  const double spread_deg = a.yaw_spread_deg >= 0 ? a.yaw_spread_deg : 15.0;
   const double spread = spread_deg * M_PI / 180;
   pg::core::Progress progress("push " + pg::core::className(obj.cls) + " " + pg::physics::engineName(engine) + " " + a.world +
                                   " world (executor pushes)",
@@ -610,8 +606,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"point", "arm"}));
     push->add_option("--yaw-spread", la.yaw_spread_deg,
                      "with --world: each push starts with the box turned by a uniform yaw within +-this many degrees of "
-                     "its row's orientation (default 15 in the point world: anywhere in the 30 deg bin; the arm world "
-                     "places the box at the bin's yaw only: 0)")
+                     "its row's orientation (default 15: anywhere in the 30 deg bin, where the executor meets the box "
+                     "after a push; 0: exactly at the bin's yaw)")
         ->check(CLI::Range(0.0, 15.0));
     push->footer("Examples:\n"
                  "  pushgrasp-learn push --class SSL --engine ode --threads 2 --out ssl-ode.pgmodel\n"

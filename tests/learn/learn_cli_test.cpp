@@ -290,7 +290,7 @@ TEST_CASE("learn reports bad input as one error line and exit 2", "[cli]") {
                                  "push --class SSL --trials 1 --threads -5", "push --class SSL --config /dev/zero",
                                  "push --class SSL --trials 1 --yaw-spread 5", "push --class SSL --world moon --trials 1",
                                  "push --class SSL --world point --trials 1 --yaw-spread 20",
-                                 "push --class SSL --world arm --trials 1 --yaw-spread 5"}) {
+                                 "push --class SSL --world arm --trials 1 --yaw-spread -5"}) {
     const auto r = run(args);
     INFO(args << ": " << r.err);
     CHECK(r.code == 2);

@@ -133,9 +133,9 @@ with tempfile.TemporaryDirectory() as tmp:
         check("not implemented" in r.stderr, f"the refusal does not say why: {r.stderr!r}")
     else:
         check(json.loads(r.stdout)["engine"] == "ode", "arm world in ODE: engine")
-    # the arm world resets the box at its bin's yaw: a start yaw spread is refused
-    r = subprocess.run(arm[:-1] + ["--world-yaw-spread", "5"], capture_output=True, text=True, timeout=120)
-    usage_error(r, "yaw spread in the arm world")
+    # a start yaw spread beyond half a yaw bin is refused in the arm world as in the point world
+    r = subprocess.run(arm[:-1] + ["--world-yaw-spread", "20"], capture_output=True, text=True, timeout=120)
+    usage_error(r, "yaw spread beyond the bin in the arm world")
 
     # a prior of another class
     other = os.path.join(tmp, "MMM.pgmodel")

@@ -43,8 +43,8 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       ->check(CLI::Range(1, 100000));
   b->add_option("--world-yaw-spread", a.world_yaw_spread_deg,
                 "the world's own model starts each push turned by a uniform yaw within +-this many degrees of its "
-                "row's orientation (15, the point world's default: anywhere in the orientation's 30 deg bin, as the "
-                "executor meets the box after a push; 0: exactly at the bin's yaw, the only start the arm world places)")
+                "row's orientation (default 15: anywhere in the orientation's 30 deg bin, as the executor meets the box "
+                "after a push; 0: exactly at the bin's yaw)")
       ->check(CLI::Range(0.0, 15.0));
   b->add_option("--trials-model", a.trials_model,
                 "the learner's trial model of --engine, reported beside (default: learned now with config/learner.yaml's "
@@ -83,7 +83,7 @@ CLI::App* addBenchLearning(CLI::App& app, BenchLearningArgs& a) {
       "(--world-grasp-trials per orientation, part and roll; null when --world-model has no grasp section).\n"
       "--world arm: every task and the world's own model are made by the arm's motions (approach, push, retreat;\n"
       "the first table III roll with feasible motions; a push with none is not made: world_model_stats.refused);\n"
-      "the arm world places the box at its bin's yaw only (--world-yaw-spread 0) and learns no grasp yardstick\n"
+      "its starts are turned within the yaw bin as the point world's (--world-yaw-spread); it learns no grasp yardstick\n"
       "(grasp_error_to_world null unless --world-model has a grasp section); an engine it is not built in is\n"
       "refused before anything runs.");
   return b;
@@ -148,10 +148,7 @@ int benchLearning(const core::Config& cfg, const ExecSettings& settings, const B
   const physics::Engine engine = physics::engineFromName(a.engine);
   const WorldKind world_kind = worldFromName(a.world);
   if (world_kind == WorldKind::Lcm) throw std::invalid_argument("--world lcm: not a bench world (point or arm)");
-  const double spread_deg = a.world_yaw_spread_deg >= 0 ? a.world_yaw_spread_deg : world_kind == WorldKind::Point ? 15.0 : 0.0;
-  if (world_kind != WorldKind::Point && spread_deg > 0)
-    throw std::invalid_argument("--world-yaw-spread " + numberText(spread_deg) + ": the " + a.world +
-                                " world places the box at its orientation's yaw only (give 0 or leave it out)");
+  const double spread_deg = a.world_yaw_spread_deg >= 0 ? a.world_yaw_spread_deg : 15.0;
   physics::LearnerConfig learner = physics::loadLearnerConfig(cfg.learner_file);
   planning::parseMode(a.mode);
   planning::withRuleName({}, a.rule);  // validates

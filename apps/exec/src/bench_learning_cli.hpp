@@ -15,8 +15,7 @@ struct BenchLearningArgs {
   int world_grasp_trials = 0;                                   // 0: learner.grasp.trials_per_roll
   std::uint64_t seed = 1;
   double push_weight = -1, grasp_weight = -1;  // < 0: learner.yaml's
-  double world_yaw_spread_deg = -1;  // the world model's starts: < 0: anywhere in their yaw bin (15) in the
-                                     // point world, at the bin's yaw (0) in the arm world
+  double world_yaw_spread_deg = -1;  // the world model's starts: < 0: anywhere in their yaw bin (15)
   bool no_control = false, json = false, allow_map_mismatch = false;
 };
 

@@ -33,12 +33,13 @@ ArmDriverWorld::ArmDriverWorld(std::unique_ptr<ArmDriver> driver, const kinemati
     if (l.joint == robot.chain.dof() - 1) allowed_links_.push_back(l.name);
 }
 
-WorldStatus ArmDriverWorld::reset(const TaskSpec& task, std::string& why) {
+WorldStatus ArmDriverWorld::resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why) {
   physics::WorldReset r;
   r.id = next_id_++;
   r.task_id = task.task_id;
   r.object = task.object;
   r.pose = task.start;
+  r.yaw_offset_rad = yaw_offset_rad;
   r.seed = task.seed;
   task_id_ = task.task_id;
   action_ = 0;
@@ -180,7 +181,7 @@ bool InProcessArmDriver::reset(const physics::WorldReset& r, physics::Engine eng
       engine_ = engine;
       object_ = r.object;
     }
-    world_->reset(r.object, r.pose, r.q, r.seed);
+    world_->reset(r.object, r.pose, r.q, r.seed, r.yaw_offset_rad);
   } catch (const std::invalid_argument& e) {
     why = e.what();
     return false;

@@ -66,6 +66,11 @@ bool LcmArmDriver::waitFor(const std::function<bool()>& done, const std::functio
 }
 
 bool LcmArmDriver::reset(const physics::WorldReset& r, physics::Engine engine, std::string& why) {
+  // SIM_CONTROL's reset names a pose of the 72 orientations: a turned start has no field there
+  if (r.yaw_offset_rad != 0) {
+    why = "the lcm world resets the object at its orientation's yaw only (SIM_CONTROL has no yaw offset)";
+    return false;
+  }
   const pushgrasp::sim_control_t msg = messaging::toMsg(r);
   const auto send = [&] { bus_.publish(messaging::kChannelSimControl, msg); };
   send();

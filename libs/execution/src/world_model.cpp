@@ -88,8 +88,8 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
                                           double start_yaw_spread_rad, double prior_alpha, std::uint64_t seed,
                                           const std::function<void()>& progress, WorldModelStats* stats,
                                           MotionPlanner* motions) {
-  // the point world places a turned start; a world with an arm is driven through the executor's
-  // own push motions (makePushCommand) and resets at the orientation's yaw
+  // both worlds place a turned start; a world with an arm is driven through the executor's own
+  // push motions (makePushCommand)
   auto* point = dynamic_cast<PointWorld*>(&world);
   if (world.needsArmMotions() && !motions)
     throw std::invalid_argument("world model: the " + world.name() + " world needs arm motions: give a motion planner");
@@ -100,9 +100,6 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
   if (!(start_yaw_spread_rad >= 0 && start_yaw_spread_rad <= M_PI / 12 + 1e-12))
     throw std::invalid_argument("world model: the start yaw spread must be 0..15 deg, got " +
                                 std::to_string(start_yaw_spread_rad * 180 / M_PI) + " deg");
-  if (!point && start_yaw_spread_rad > 0)
-    throw std::invalid_argument("world model: the " + world.name() +
-                                " world resets the object at its orientation's yaw only: give a start yaw spread of 0");
   learning::PushModel model(object.dims, table.D_m, prior_alpha);
   // a model of a world with an arm names it ("bullet+arm"); the point world's, its engine only
   model.provenance.engine = physics::engineName(engine);
@@ -127,7 +124,7 @@ learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& 
         Observation before, after;
         std::mt19937_64 rng = physics::trialRng(t.seed, 0x7a3);
         const double yaw = start_yaw_spread_rad * (2 * physics::uniform01(rng) - 1);
-        const WorldStatus placed = point ? point->resetTurned(t, yaw, why) : world.reset(t, why);
+        const WorldStatus placed = world.resetTurned(t, yaw, why);
         if (placed != WorldStatus::Done || world.observe(before, why) != WorldStatus::Done)
           throw std::runtime_error("world model: the " + world.name() + " world did not answer: " + why);
         if (motions) motions->reset(t.seed);

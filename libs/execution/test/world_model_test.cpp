@@ -245,10 +245,17 @@ TEST_CASE("a push model learned in the arm world: the arm's own pushes, as the e
   REQUIRE(outs.size() == 1);
   CHECK(m.probability(outs[0].ori, first_part, outs[0].cell, outs[0].outcome_ori) == Approx((1 + 0.01) / (1 + 648 * 0.01)));
 
-  // the arm world places the object at its bin's yaw only; it needs the arm's motion planner
-  CHECK_THROWS_AS(execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1,
-                                                   0.1, 0.01, 5, {}, nullptr, ws.motions.get()),
-                  std::invalid_argument);
+  // the arm world places the object turned within its yaw bin, as the point world, and refuses
+  // an offset beyond it
+  execution::TaskSpec turned = rowTask(s, 0, 0);
+  std::string why;
+  REQUIRE(ws.world->resetTurned(turned, 0.2, why) == execution::WorldStatus::Done);
+  CHECK(yawOf(ws.world->truePose()) == Approx(0.2).margin(1e-3));
+  REQUIRE(ws.world->reset(turned, why) == execution::WorldStatus::Done);
+  CHECK(yawOf(ws.world->truePose()) == Approx(0.0).margin(1e-3));
+  CHECK(ws.world->resetTurned(turned, 0.3, why) == execution::WorldStatus::Failed);
+  CHECK(why.find("15 deg") != std::string::npos);
+  // it needs the arm's motion planner
   CHECK_THROWS_AS(execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1,
                                                    0.0, 0.01, 5),
                   std::invalid_argument);

@@ -161,6 +161,8 @@ ArmModel buildArmModel(const kinematics::Robot& robot, const core::TableConfig& 
 
 namespace {
 
+constexpr double kHalfYawBinRad = M_PI / 12 + 1e-12;  // half of a 30 deg yaw step
+
 double gauss(std::mt19937_64& rng) {
   const double u1 = std::max(uniform01(rng), 1e-300);
   const double u2 = uniform01(rng);
@@ -364,13 +366,17 @@ struct ArmWorld::Impl {
   }
 
   // -------------------------------------------------------------------------------------------
-  void reset(const core::ObjectSpec& obj, const core::ObjectPose& pose, const Eigen::VectorXd& q_in, std::uint64_t sd) {
+  void reset(const core::ObjectSpec& obj, const core::ObjectPose& pose, const Eigen::VectorXd& q_in, std::uint64_t sd,
+             double yaw_offset_rad) {
     if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || pose.ori < 0 || pose.ori >= 72)
       throw std::invalid_argument("arm world reset: pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) + ", " +
                                   std::to_string(pose.ori) + ") is not a pose");
     if (pose.x < 0 || pose.y < 0 || pose.x > table.size_x_m || pose.y > table.size_y_m)
       throw std::invalid_argument("arm world reset: pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
                                   ") is off the table");
+    if (!(std::abs(yaw_offset_rad) <= kHalfYawBinRad))
+      throw std::invalid_argument("arm world reset: yaw offset " + std::to_string(yaw_offset_rad) +
+                                  " rad is not within +-15 deg of the orientation's yaw");
     Eigen::VectorXd q = q_in.size() == 0 ? homePosture() : q_in;
     if (q.size() != n)
       throw std::invalid_argument("arm world reset: posture of " + std::to_string(q.size()) + " joints, the chain has " + std::to_string(n));
@@ -402,6 +408,7 @@ struct ArmWorld::Impl {
     object_mask = table_mask = 0;
     thumb_on = finger_on = false;
     Eigen::Isometry3d X_WO = core::objectInWorld(pose, object.dims);
+    if (yaw_offset_rad != 0) X_WO.linear() = Eigen::AngleAxisd(yaw_offset_rad, Eigen::Vector3d::UnitZ()) * X_WO.linear();
     X_WO.translation().z() += 1e-4;
     w->build(object, X_WO, q);
     frame = 0;
@@ -608,17 +615,17 @@ ArmWorld::ArmWorld(const kinematics::Robot& robot, const core::TableConfig& tabl
                    const ArmWorldSettings& settings, std::uint64_t seed, Engine engine)
     : impl_(std::make_unique<Impl>(robot, table, object, settings, seed, engine)) {
   const core::ObjectPose centre{0.5 * table.size_x_m, 0.5 * table.size_y_m, 0};
-  impl_->reset(object, centre, Eigen::VectorXd(), seed);
+  impl_->reset(object, centre, Eigen::VectorXd(), seed, 0.0);
 }
 
 ArmWorld::~ArmWorld() = default;
 
 void ArmWorld::reset(const core::ObjectSpec& object, const core::ObjectPose& pose, const Eigen::VectorXd& q,
-                     std::uint64_t seed) {
-  impl_->reset(object, pose, q, seed);
+                     std::uint64_t seed, double yaw_offset_rad) {
+  impl_->reset(object, pose, q, seed, yaw_offset_rad);
 }
 void ArmWorld::reset(const core::ObjectPose& pose, const Eigen::VectorXd& q) {
-  impl_->reset(impl_->object, pose, q, impl_->seed);
+  impl_->reset(impl_->object, pose, q, impl_->seed, 0.0);
 }
 CommandResult ArmWorld::commandTrajectory(const ArmCommand& cmd) { return impl_->command(cmd); }
 CommandResult ArmWorld::checkTrajectory(const ArmCommand& cmd) const { return impl_->check(cmd); }

@@ -45,7 +45,10 @@ class ArmDriverWorld : public World {
   ArmDriverWorld(std::unique_ptr<ArmDriver> driver, const kinematics::Robot& robot);
   std::string name() const override { return driver_->name(); }
   std::string engine() const override { return driver_->engine(); }
-  WorldStatus reset(const TaskSpec& task, std::string& why) override;
+  WorldStatus reset(const TaskSpec& task, std::string& why) override { return resetTurned(task, 0.0, why); }
+  /// The driver's reset with the object turned (physics::WorldReset::yaw_offset_rad); a driver
+  /// that cannot turn it (pushgrasp-sim over LCM) refuses any offset but 0.
+  WorldStatus resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why) override;
   WorldStatus observe(Observation& seen, std::string& why) override;
   Eigen::Isometry3d truePose() const override { return driver_->objectPose(); }
   ActionReport push(const Observation& seen, const PushCommand& cmd) override;

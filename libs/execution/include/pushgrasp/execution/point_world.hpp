@@ -26,7 +26,7 @@ class PointWorld : public World {
   /// reset, with the start turned about the vertical by `yaw_offset_rad` from its orientation's
   /// yaw: a start inside the orientation's 30 deg bin, as the executor meets the object after a
   /// push (execution::learnPushModelInWorld).
-  WorldStatus resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why);
+  WorldStatus resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why) override;
   WorldStatus observe(Observation& seen, std::string& why) override;
   Eigen::Isometry3d truePose() const override;
   /// The pusher sphere starts its radius and the contact gap behind the contact point (above

@@ -113,6 +113,15 @@ class World {
   /// Puts the world at the task's start: the object at rest at `task.start`, the arm at home,
   /// sensing noise seeded from `task.seed`. Failed (with `why`) when the world did not answer.
   virtual WorldStatus reset(const TaskSpec& task, std::string& why) = 0;
+  /// reset, with the object turned about the vertical by `yaw_offset_rad` (within +-15 deg)
+  /// from its orientation's yaw: anywhere in the orientation's yaw bin, where the executor meets
+  /// the object after a push (the world-model learner's starts). A world that cannot place a
+  /// turned object answers Failed with `why` for any offset but 0 (this default).
+  virtual WorldStatus resetTurned(const TaskSpec& task, double yaw_offset_rad, std::string& why) {
+    if (yaw_offset_rad == 0) return reset(task, why);
+    why = "the " + name() + " world places the object at its orientation's yaw only";
+    return WorldStatus::Failed;
+  }
   /// The object as a camera reports it now. Failed (with `why`) when no report came.
   virtual WorldStatus observe(Observation& seen, std::string& why) = 0;
   /// The object's true pose in W (benchmarks judge end states without noise; a world without

@@ -32,12 +32,13 @@ class MotionPlanner;
 /// motions as the executor makes them (makePushCommand on the observation: the first table III
 /// row of the facet with feasible motions; a push with none is not made and counted `refused`),
 /// the outcome as the executor reports it (core::toLocalOutcome of the observed poses before and
-/// after). The point world turns each start about the vertical by a uniform offset within
-/// +-`start_yaw_spread_rad` (half a 30 deg yaw step: anywhere in the orientation's bin, where the
-/// executor meets the object after a push; 0: exactly at the bin's yaw, where only a task's first
-/// push starts); a world with an arm (`motions` required: the arm's motion planner) resets the
-/// arm at home and the object at the bin's yaw, so its spread must be 0. Throws
-/// std::invalid_argument for a world that is neither, a spread outside 0..pi/12, or no trials.
+/// after). Each start is turned about the vertical by a uniform offset within
+/// +-`start_yaw_spread_rad` (World::resetTurned; half a 30 deg yaw step: anywhere in the
+/// orientation's bin, where the executor meets the object after a push; 0: exactly at the bin's
+/// yaw, where only a task's first push starts); a world with an arm (`motions` required: the
+/// arm's motion planner) resets the arm at home. Throws std::invalid_argument for a world that
+/// is neither, a spread outside 0..pi/12, or no trials; std::runtime_error when the world does
+/// not answer (or cannot place a turned start: the lcm world).
 /// The model's prior is `prior_alpha`. `progress` gets one call a trial.
 learning::PushModel learnPushModelInWorld(World& world, const core::ObjectSpec& object, const core::TableConfig& table,
                                           const ExecSettings& settings, physics::Engine engine, int trials_per_row,

@@ -233,6 +233,8 @@ struct WorldReset {
   std::int64_t task_id = 0;
   core::ObjectSpec object;
   core::ObjectPose pose;                  // resting on the table
+  double yaw_offset_rad = 0;              // the object turned about the vertical by this much from
+                                          // pose.ori's yaw (|offset| <= 15 deg: inside its yaw bin)
   std::vector<std::string> joint_names;   // empty with q: the home posture
   Eigen::VectorXd q;                      // rad, chain order (empty: home)
   std::uint64_t seed = 1;                 // the camera's noise stream
@@ -255,10 +257,13 @@ class ArmWorld {
 
   /// Restarts the world: clock at 0, the object `object` at rest at `pose` (on the table), the
   /// arm at rest at `q` (empty: homePosture(); clamped to the joint limits), the gripper open,
-  /// commands, contacts and camera forgotten; the camera's noise stream from `seed`. Throws
-  /// std::invalid_argument for a pose off the table, a posture of the wrong size or not finite.
+  /// commands, contacts and camera forgotten; the camera's noise stream from `seed`. The object
+  /// is turned about the vertical through its centre by `yaw_offset_rad` from the orientation's
+  /// yaw (anywhere in its 30 deg yaw bin, where an executor meets it after a push). Throws
+  /// std::invalid_argument for a pose off the table, an offset beyond +-15 deg or not finite, a
+  /// posture of the wrong size or not finite.
   void reset(const core::ObjectSpec& object, const core::ObjectPose& pose, const Eigen::VectorXd& q,
-             std::uint64_t seed);
+             std::uint64_t seed, double yaw_offset_rad = 0);
   /// As above with the object of construction (or of the last reset).
   void reset(const core::ObjectPose& pose, const Eigen::VectorXd& q = {});
 
