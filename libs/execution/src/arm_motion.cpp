@@ -109,11 +109,13 @@ ArmMotionPlanner::ArmMotionPlanner(kinematics::Robot robot, MotionSettings setti
   finger_pad_ = static_cast<int>(robot_.collision.capsules.size()) - 1;
 }
 
-void ArmMotionPlanner::padsClosed(bool closed) {
-  // the finger's pad: its inner face at x_G = -open_width_m (open) or at x_G = 0 against the thumb's (closed)
+void ArmMotionPlanner::padsClosed(bool closed) { padsAt(closed ? 0.0 : settings_.open_width_m); }
+
+void ArmMotionPlanner::padsAt(double width_m) {
+  // the finger's pad: its inner face at x_G = -width_m (open_width_m: open, 0: against the thumb's)
   kinematics::Capsule& c = robot_.collision.capsules.at(static_cast<std::size_t>(finger_pad_));
   const Eigen::Isometry3d X_GT = robot_.chain.X_tip_tool.inverse();
-  const double x = -(closed ? 0.0 : settings_.open_width_m) - 0.5 * settings_.pad_thickness_m;
+  const double x = -width_m - 0.5 * settings_.pad_thickness_m;
   Eigen::Vector3d a = X_GT * c.from_L, b = X_GT * c.to_L;
   a.x() = x;
   b.x() = x;
@@ -162,8 +164,7 @@ bool ArmMotionPlanner::escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle&
     JointPath up = cartesian(JointPath::Kind::Approach, q0, way.poses, closed, way.tolerance);
     bool ok = up.feasible;
     for (std::size_t i = 1; ok && i < up.q.size(); ++i) ok = segmentFree(up.q[i - 1], up.q[i], nullptr);
-    padsClosed(closed_after);
-    if (!ok || !collisionFree(up.q.back(), &object)) continue;
+    if (!ok || !padsSwitchFree(up.q.back(), &object, closed, closed_after)) continue;
     q_end = up.q.back();
     out.push_back(std::move(up));
     return true;
@@ -207,8 +208,7 @@ bool ArmMotionPlanner::escapeUp(const Eigen::VectorXd& q0, const ObjectObstacle&
       continue;
     }
     inside = false;
-    padsClosed(closed_after);
-    const bool clear = collisionFree(q, &object);
+    const bool clear = padsSwitchFree(q, &object, closed, closed_after);
     padsClosed(closed);
     if (clear) {
       line.push_back(q);
@@ -247,6 +247,23 @@ bool ArmMotionPlanner::collisionFree(const Eigen::VectorXd& q, const ObjectObsta
                                               object->half_extents + Eigen::Vector3d::Constant(settings_.object_margin_m)) >= 0)
     return false;
   return true;
+}
+
+bool ArmMotionPlanner::padsSwitchFree(const Eigen::VectorXd& q, const ObjectObstacle* object, bool closed_now,
+                                      bool closed_next) {
+  if (closed_now == closed_next) {
+    padsClosed(closed_now);
+    return collisionFree(q, object);
+  }
+  // the finger's pad sweeps the whole opening: checked every pad thickness of it
+  const int n = std::max(1, static_cast<int>(std::ceil(settings_.open_width_m / settings_.pad_thickness_m)));
+  bool free = true;
+  for (int k = 0; free && k <= n; ++k) {
+    padsAt(settings_.open_width_m * static_cast<double>(k) / n);
+    free = collisionFree(q, object);
+  }
+  padsClosed(closed_next);
+  return free;
 }
 
 bool ArmMotionPlanner::segmentFree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const ObjectObstacle* object) {
@@ -468,7 +485,7 @@ JointPath ArmMotionPlanner::approach(const Eigen::VectorXd& q_from, const Eigen:
   return p;
 }
 
-std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, const Observation& seen,
+std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, bool pads_closed_now, const Observation& seen,
                                               const core::ObjectSpec& object, const PushCommand& cmd) {
   ObjectObstacle obstacle;
   obstacle.X_WO = Eigen::Isometry3d::Identity();
@@ -476,15 +493,17 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   obstacle.X_WO.translation() = seen.position_W;
   obstacle.half_extents = 0.5 * Eigen::Vector3d(object.dims.x, object.dims.y, object.dims.z);
   const Eigen::VectorXd q0 = q_now.size() == robot_.chain.dof() ? q_now : home();
-  padsClosed(settings_.push_closed);  // checked as they push
 
   // the tool at the contact point, tip (-Y_G) into the facet
   const Eigen::Isometry3d& X_contact = cmd.X_WG;
   const Eigen::Isometry3d X_pre = translated(X_contact, -settings_.standoff_m * cmd.direction_W);
   std::vector<JointPath> out;
   Eigen::VectorXd q_start = q0;
-  // touching the object where the last action left the hand: straight up out of it first
-  if (!collisionFree(q0, &obstacle)) escapeUp(q0, obstacle, settings_.push_closed, settings_.push_closed, out, q_start);
+  // touching the object where the last action left the hand, or the pads would close on it (open
+  // around it after a grasp's release): up out of it first with the pads as they are
+  bool start_ok = padsSwitchFree(q0, &obstacle, pads_closed_now, settings_.push_closed) ||
+                  escapeUp(q0, obstacle, pads_closed_now, settings_.push_closed, out, q_start);
+  padsClosed(settings_.push_closed);  // checked as they push
   Eigen::VectorXd q_pre;
   const bool reached = solve(X_pre, q_start, &obstacle, q_pre);
   if (!reached && !solve(X_pre, q_start, nullptr, q_pre)) q_pre = q_start;
@@ -494,6 +513,10 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   if (!reached) {
     out.back().feasible = false;
     out.back().why = "no collision-free IK at the pre-contact pose";
+  }
+  if (!start_ok) {
+    out.back().feasible = false;
+    out.back().why = "the start posture touches the object, or its pads would close on it, and no way out is free";
   }
   // contact: the standoff and the push length along the push direction
   const Eigen::Isometry3d X_end = translated(X_contact, cmd.length_m * cmd.direction_W);
@@ -506,7 +529,8 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, cons
   return out;
 }
 
-std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_now, const Observation& seen,
+std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_now, bool pads_closed_now,
+                                                       const Observation& seen,
                                                        const core::ObjectSpec& object, const GraspCommand& cmd) {
   ObjectObstacle obstacle;
   obstacle.X_WO = Eigen::Isometry3d::Identity();
@@ -522,11 +546,12 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
   const Eigen::Isometry3d X_in = translated(X_grasp, settings_.grasp_clearance_m * x_W);
   const Eigen::Isometry3d X_pre = translated(X_in, settings_.standoff_m * y_W);
   std::vector<JointPath> out;
-  padsClosed(false);  // the pads open for the approach
   Eigen::VectorXd q_start = q0;
   // touching the object where the last action left the hand, or the pads (closed from a push)
-  // would open into it: straight up with them as they are, open where they are clear
-  if (!collisionFree(q0, &obstacle)) escapeUp(q0, obstacle, settings_.push_closed, false, out, q_start);
+  // would open into it: up with them as they are, open where they are clear
+  const bool start_ok =
+      padsSwitchFree(q0, &obstacle, pads_closed_now, false) || escapeUp(q0, obstacle, pads_closed_now, false, out, q_start);
+  padsClosed(false);  // the pads open for the approach
   Eigen::VectorXd q_pre;
   const bool reached = solve(X_pre, q_start, &obstacle, q_pre);
   if (!reached && !solve(X_pre, q_start, nullptr, q_pre)) q_pre = q_start;
@@ -536,6 +561,10 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
     out.back().feasible = false;
     out.back().why = "no collision-free IK at the pre-grasp pose";
   }
+  if (!start_ok) {
+    out.back().feasible = false;
+    out.back().why = "the start posture touches the object, or its pads would open into it, and no way out is free";
+  }
   if (!out.back().feasible && settings_.push_closed) {
     // travelling open failed (the open finger's pad reaches open_width_m beside the hand): with
     // the pads closed, as a push has them, to a pose behind the object along the tip's reverse
@@ -543,8 +572,9 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
     // pre-grasp pose with the pads open, every waypoint free of the object
     std::vector<JointPath> alt;
     Eigen::VectorXd a_start = q0;
+    const bool escaped = padsSwitchFree(q0, &obstacle, pads_closed_now, true) ||
+                         escapeUp(q0, obstacle, pads_closed_now, true, alt, a_start);
     padsClosed(true);
-    const bool escaped = collisionFree(q0, &obstacle) || escapeUp(q0, obstacle, true, true, alt, a_start);
     double back = 0;
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d corner((k & 1 ? 1 : -1) * obstacle.half_extents.x(), (k & 2 ? 1 : -1) * obstacle.half_extents.y(),

@@ -114,11 +114,11 @@ std::string makePushCommand(const core::ObjectSpec& object, const Observation& s
   if (!motions) throw std::invalid_argument("the " + world.name() + " world needs a motion planner for the arm");
   // the given roll first, then the facet's other table III rows (a push's outcome in the model
   // does not depend on the roll): the first whose motions are all feasible
-  cmd.arm = motions->push(world.armPosture(), seen, object, cmd);
+  cmd.arm = motions->push(world.armPosture(), world.padsClosed(), seen, object, cmd);
   for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
     if (r == gripper_roll) continue;
     PushCommand other = withRow(r);
-    other.arm = motions->push(world.armPosture(), seen, object, other);
+    other.arm = motions->push(world.armPosture(), world.padsClosed(), seen, object, other);
     if (armFeasible(other.arm)) cmd = std::move(other);
   }
   if (!armFeasible(cmd.arm)) return "push part " + std::to_string(part) + ": " + infeasibleWhy(cmd.arm);
@@ -377,7 +377,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
       if (world.needsArmMotions()) {
         // the plan's roll first, then the part's other grasp rolls: the first whose motions are
         // all feasible
-        cmd.arm = motions->graspAndPlace(world.armPosture(), before, task.object, cmd);
+        cmd.arm = motions->graspAndPlace(world.armPosture(), world.padsClosed(), before, task.object, cmd);
         const auto rows = core::admissibleGripperOrientations(core::ActionType::Grasp, partOf(task.object, a.part).facet);
         for (int r = 0; r < 4 && !armFeasible(cmd.arm); ++r) {
           if (r == a.gripper_roll) continue;
@@ -387,7 +387,7 @@ TaskResult runTask(const TaskSpec& task, const ExecSettings& settings, World& wo
           other.contact_W = other.X_WG.translation();
           other.gripper_world_ori = core::gripperInWorld(before.pose, task.object.dims, partOf(task.object, a.part),
                                                          rows[static_cast<std::size_t>(r)]).world_ori;
-          other.arm = motions->graspAndPlace(world.armPosture(), before, task.object, other);
+          other.arm = motions->graspAndPlace(world.armPosture(), world.padsClosed(), before, task.object, other);
           if (armFeasible(other.arm)) cmd = std::move(other);
         }
         if (!armFeasible(cmd.arm)) refused = "grasp part " + std::to_string(a.part) + ": " + infeasibleWhy(cmd.arm);

@@ -1,6 +1,7 @@
 // libs/execution: the arm's motions on the iCub (config/robot.yaml): approaches free of the table,
 // the object and the arm itself; contact motions that follow the push and the lift.
 #include "pushgrasp/execution/arm_motion.hpp"
+#include "pushgrasp/execution/worlds.hpp"
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/core/object.hpp"
@@ -132,7 +133,7 @@ TEST_CASE("a push's motions: approach, contact along the push, retreat", "[execu
   cmd.contact_W = pre[0].X_WG.translation();
   cmd.direction_W = f.obstacle().X_WO.linear() * -parts[static_cast<std::size_t>(cmd.part)].normal;
   cmd.length_m = 0.03;
-  const std::vector<execution::JointPath> m = planner.push(planner.home(), f.seen(), f.object, cmd);
+  const std::vector<execution::JointPath> m = planner.push(planner.home(), false, f.seen(), f.object, cmd);
   REQUIRE(m.size() == 3);
   CHECK(m[0].kind == execution::JointPath::Kind::Approach);
   CHECK(m[1].kind == execution::JointPath::Kind::Contact);
@@ -185,7 +186,7 @@ TEST_CASE("a held box is carried only where the arm is free and the box stays ab
       cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
       cmd.contact_W = cmd.X_WG.translation();
       cmd.place = {xy.x(), xy.y(), family + (core::yawStep(f.pose.ori) + k / 4) % 12};
-      const std::vector<execution::JointPath> m = planner.graspAndPlace(q, f.seen(), f.object, cmd);
+      const std::vector<execution::JointPath> m = planner.graspAndPlace(q, false, f.seen(), f.object, cmd);
       const auto carry = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
         return j.kind == execution::JointPath::Kind::Carry;
       });
@@ -233,7 +234,7 @@ TEST_CASE("a grasp's approach is free with the pads as each of its paths has the
       cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
       cmd.contact_W = cmd.X_WG.translation();
       cmd.place = f.pose;
-      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), f.seen(), f.object, cmd);
+      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), false, f.seen(), f.object, cmd);
       const auto contact = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
         return j.kind == execution::JointPath::Kind::Contact;
       });
@@ -291,7 +292,7 @@ TEST_CASE("a posture inside the object's margin or pressed into it escapes along
     cmd.contact_W = cmd.X_WG.translation();
     cmd.direction_W = dir;
     cmd.length_m = 0.03;
-    const std::vector<execution::JointPath> m = planner.push(p.q, seen, f.object, cmd);
+    const std::vector<execution::JointPath> m = planner.push(p.q, planner.settings().push_closed, seen, f.object, cmd);  // the pads as a push has them
     if (m.size() == 3) {  // no free way out: the approach is infeasible, with its reason
       CHECK(!m[0].feasible);
       CHECK(!m[0].why.empty());
@@ -324,4 +325,60 @@ TEST_CASE("a posture inside the object's margin or pressed into it escapes along
   }
   WARN(escaped << " of " << 2 * pre.size() << " postures escaped");
   CHECK(escaped >= 2);
+}
+
+TEST_CASE("pads left open around the object (a grasp's release) are not closed on it: the next push rises with them open first", "[execution][arm][escape]") {
+  // the arm world's own motion planner (the pads replace the fingers, pushes with them closed)
+  ArmFixture f;
+  execution::WorldSetup ws =
+      execution::makeWorld(execution::WorldKind::Arm, f.cfg, physics::loadLearnerConfig(f.cfg.learner_file), {});
+  execution::ArmMotionPlanner& planner = *ws.motions;
+  planner.reset(13);
+  REQUIRE(planner.settings().push_closed);
+  const std::vector<core::Part> parts = core::objectParts(f.object.dims);
+  const execution::ObjectObstacle ob = f.obstacle();
+  // a posture with the open pads around a part: where a grasp's contact motion ends before closing
+  Eigen::VectorXd q_in;
+  for (std::size_t p = 0; p < parts.size() && q_in.size() == 0; ++p) {
+    if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;
+    for (int g : core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)) {
+      execution::GraspCommand cmd;
+      cmd.part = static_cast<int>(p);
+      cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
+      cmd.contact_W = cmd.X_WG.translation();
+      cmd.place = f.pose;
+      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), false, f.seen(), f.object, cmd);
+      const auto contact = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
+        return j.kind == execution::JointPath::Kind::Contact;
+      });
+      if (contact == m.end() || !contact->feasible || contact->gripper_closed) continue;
+      planner.padsClosed(false);
+      if (!planner.collisionFree(contact->q.back(), nullptr)) continue;
+      q_in = contact->q.back();
+      break;
+    }
+  }
+  REQUIRE(q_in.size() > 0);
+  // there the open pads straddle the box: closing them would take it
+  CHECK_FALSE(planner.padsSwitchFree(q_in, &ob, false, true));
+
+  const std::vector<ArmFixture::Pre> pre = f.prePushes(planner, 1);
+  REQUIRE(pre.size() == 1);
+  execution::PushCommand cmd;
+  cmd.part = pre[0].part;
+  cmd.X_WG = pre[0].X_WG;
+  cmd.contact_W = pre[0].X_WG.translation();
+  cmd.direction_W = ob.X_WO.linear() * -parts[static_cast<std::size_t>(cmd.part)].normal;
+  cmd.length_m = 0.03;
+  const std::vector<execution::JointPath> m = planner.push(q_in, false, f.seen(), f.object, cmd);
+  REQUIRE(m.size() == 4);  // out with the pads open, then the push's approach, contact and retreat
+  CHECK(m[0].kind == execution::JointPath::Kind::Approach);
+  CHECK(m[0].feasible);
+  CHECK_FALSE(m[0].gripper_closed);
+  CHECK((m[0].q.front() - q_in).norm() < 1e-12);
+  // the world closes the pads where the first closed path starts: there they sweep free of the object
+  REQUIRE(m[1].gripper_closed);
+  CHECK((m[1].q.front() - m[0].q.back()).norm() < 1e-12);
+  CHECK(planner.padsSwitchFree(m[1].q.front(), &ob, false, true));
+  CHECK(m[1].feasible);
 }

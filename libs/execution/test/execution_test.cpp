@@ -202,7 +202,7 @@ class ArmLikeWorld : public execution::PointWorld {
 class RefusingMotions : public execution::MotionPlanner {
  public:
   explicit RefusingMotions(int infeasible) : infeasible_(infeasible) {}
-  std::vector<execution::JointPath> push(const Eigen::VectorXd&, const execution::Observation&, const core::ObjectSpec&,
+  std::vector<execution::JointPath> push(const Eigen::VectorXd&, bool, const execution::Observation&, const core::ObjectSpec&,
                                          const execution::PushCommand& cmd) override {
     asked.push_back(cmd.X_WG);
     execution::JointPath approach;
@@ -212,7 +212,7 @@ class RefusingMotions : public execution::MotionPlanner {
     if (!approach.feasible) approach.why = "no collision-free path";
     return {approach};
   }
-  std::vector<execution::JointPath> graspAndPlace(const Eigen::VectorXd&, const execution::Observation&,
+  std::vector<execution::JointPath> graspAndPlace(const Eigen::VectorXd&, bool, const execution::Observation&,
                                                   const core::ObjectSpec&, const execution::GraspCommand&) override {
     return {};
   }

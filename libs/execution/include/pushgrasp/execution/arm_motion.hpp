@@ -74,9 +74,9 @@ class ArmMotionPlanner : public MotionPlanner {
   ArmMotionPlanner(kinematics::Robot robot, MotionSettings settings = {}, std::uint64_t seed = 1);
 
   void reset(std::uint64_t seed) override;
-  std::vector<JointPath> push(const Eigen::VectorXd& q_now, const Observation& seen, const core::ObjectSpec& object,
-                              const PushCommand& cmd) override;
-  std::vector<JointPath> graspAndPlace(const Eigen::VectorXd& q_now, const Observation& seen,
+  std::vector<JointPath> push(const Eigen::VectorXd& q_now, bool pads_closed_now, const Observation& seen,
+                              const core::ObjectSpec& object, const PushCommand& cmd) override;
+  std::vector<JointPath> graspAndPlace(const Eigen::VectorXd& q_now, bool pads_closed_now, const Observation& seen,
                                        const core::ObjectSpec& object, const GraspCommand& cmd) override;
 
   /// A collision-free joint path from q_from to q_to (see the header comment); `method` says
@@ -101,6 +101,13 @@ class ArmMotionPlanner : public MotionPlanner {
   /// The finger's pad capsule in the checks from here on: open (the approach of a grasp) or
   /// closed (a push with the pads closed).
   void padsClosed(bool closed);
+  /// The finger's pad capsule at an opening of width_m (inner faces; 0: closed, open_width_m: open).
+  void padsAt(double width_m);
+  /// Whether posture q is free (collisionFree) with the pads closed_now and, where the next
+  /// motion wants them otherwise, at every opening the finger's pad sweeps on the way (checked
+  /// every pad_thickness_m): the world opens or closes them there before it moves. Leaves the
+  /// checks with the pads closed_next.
+  bool padsSwitchFree(const Eigen::VectorXd& q, const ObjectObstacle* object, bool closed_now, bool closed_next);
 
   const kinematics::Robot& robot() const { return robot_; }
   const MotionSettings& settings() const { return settings_; }

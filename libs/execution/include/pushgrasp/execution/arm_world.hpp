@@ -52,6 +52,7 @@ class ArmDriverWorld : public World {
   ActionReport graspAndPlace(const Observation& seen, const GraspCommand& cmd) override;
   bool needsArmMotions() const override { return true; }
   Eigen::VectorXd armPosture() const override { return driver_->armState().q; }
+  bool padsClosed() const override { return gripper_closed_; }
   ArmDriver& driver() { return *driver_; }
 
  private:

@@ -124,6 +124,8 @@ class World {
   virtual bool needsArmMotions() const { return false; }
   /// The arm's measured joint positions (rad; the chain's moving joints), empty without an arm.
   virtual Eigen::VectorXd armPosture() const { return {}; }
+  /// Whether the gripper's pads are closed (as last commanded; open at a reset), false without an arm.
+  virtual bool padsClosed() const { return false; }
 };
 
 /// "point", "arm" or "lcm"; throws std::invalid_argument for any other name.
