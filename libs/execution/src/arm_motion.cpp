@@ -503,13 +503,30 @@ std::vector<JointPath> ArmMotionPlanner::push(const Eigen::VectorXd& q_now, bool
   // around it after a grasp's release): up out of it first with the pads as they are
   bool start_ok = padsSwitchFree(q0, &obstacle, pads_closed_now, settings_.push_closed) ||
                   escapeUp(q0, obstacle, pads_closed_now, settings_.push_closed, out, q_start);
+  // open pads beside the object with no way out that closes them (a release at the arm's reach:
+  // no Cartesian way up, the joint line sweeps a pad into it): the approach travels with them
+  // open, free of the object, and they close at the pre-contact pose where their sweep is free
+  padsClosed(false);
+  const bool travel_open = !start_ok && !pads_closed_now && settings_.push_closed && collisionFree(q0, &obstacle);
+  if (travel_open) start_ok = true;
   padsClosed(settings_.push_closed);  // checked as they push
   Eigen::VectorXd q_pre;
   const bool reached = solve(X_pre, q_start, &obstacle, q_pre);
   if (!reached && !solve(X_pre, q_start, nullptr, q_pre)) q_pre = q_start;
   TransitMethod method = TransitMethod::None;
-  out.push_back(approach(q_start, q_pre, &obstacle, method));
-  out.back().gripper_closed = settings_.push_closed;
+  if (travel_open) {
+    padsClosed(false);
+    out.push_back(approach(q_start, q_pre, &obstacle, method));
+    out.back().gripper_closed = false;
+    if (out.back().feasible && !padsSwitchFree(q_pre, &obstacle, false, settings_.push_closed)) {
+      out.back().feasible = false;
+      out.back().why = "the pads, open beside the object, would close on it at the pre-contact pose";
+    }
+    padsClosed(settings_.push_closed);
+  } else {
+    out.push_back(approach(q_start, q_pre, &obstacle, method));
+    out.back().gripper_closed = settings_.push_closed;
+  }
   if (!reached) {
     out.back().feasible = false;
     out.back().why = "no collision-free IK at the pre-contact pose";
@@ -624,9 +641,12 @@ std::vector<JointPath> ArmMotionPlanner::graspAndPlace(const Eigen::VectorXd& q_
       out.back() = jointLine(JointPath::Kind::Carry, {q_lifted, q_over}, true);
   }
   out.push_back(cartesian(JointPath::Kind::Place, out.back().q.back(), {X_place}, true));
-  // open, back off the facet and up (it only leaves the object, as a push's retreat)
+  // open, the thumb off the facet (grasp_clearance_m along +X_G, as it came in: at the arm's reach
+  // the way back and up is often not solved, and the thumb would stay against the object), back
+  // and up (it only leaves the object, as a push's retreat)
+  const Eigen::Isometry3d X_off = translated(X_place, settings_.grasp_clearance_m * X_place.linear().col(0));
   out.push_back(cartesian(JointPath::Kind::Release, out.back().q.back(),
-                          {translated(X_place, settings_.retreat_m * X_place.linear().col(1) + up)}, false));
+                          {X_off, translated(X_off, settings_.retreat_m * X_place.linear().col(1) + up)}, false));
   keepSolvedPrefix(out.back());
   return out;
 }

@@ -355,6 +355,17 @@ TEST_CASE("pads left open around the object (a grasp's release) are not closed o
       planner.padsClosed(false);
       if (!planner.collisionFree(contact->q.back(), nullptr)) continue;
       q_in = contact->q.back();
+      // the release opens, takes the thumb off the facet (1 cm along +X_G, solved every 5 mm),
+      // then backs off and up
+      const execution::JointPath& release = m.back();
+      REQUIRE(release.kind == execution::JointPath::Kind::Release);
+      CHECK_FALSE(release.gripper_closed);
+      REQUIRE(release.q.size() >= 3);
+      const Eigen::Isometry3d X_0 = planner.toolPose(release.q[0]);
+      const Eigen::Vector3d first = planner.toolPose(release.q[1]).translation() - X_0.translation();
+      CHECK(first.norm() > 0.002);
+      CHECK(first.dot(X_0.linear().col(0)) > 0.8 * first.norm());  // first off the facet, along +X_G (IK within its tolerance)
+      CHECK(planner.toolPose(release.q.back()).translation().z() > X_0.translation().z() + 0.02);
       break;
     }
   }
@@ -370,15 +381,39 @@ TEST_CASE("pads left open around the object (a grasp's release) are not closed o
   cmd.contact_W = pre[0].X_WG.translation();
   cmd.direction_W = ob.X_WO.linear() * -parts[static_cast<std::size_t>(cmd.part)].normal;
   cmd.length_m = 0.03;
-  const std::vector<execution::JointPath> m = planner.push(q_in, false, f.seen(), f.object, cmd);
-  REQUIRE(m.size() == 4);  // out with the pads open, then the push's approach, contact and retreat
-  CHECK(m[0].kind == execution::JointPath::Kind::Approach);
-  CHECK(m[0].feasible);
-  CHECK_FALSE(m[0].gripper_closed);
-  CHECK((m[0].q.front() - q_in).norm() < 1e-12);
-  // the world closes the pads where the first closed path starts: there they sweep free of the object
-  REQUIRE(m[1].gripper_closed);
-  CHECK((m[1].q.front() - m[0].q.back()).norm() < 1e-12);
-  CHECK(planner.padsSwitchFree(m[1].q.front(), &ob, false, true));
-  CHECK(m[1].feasible);
+  // with the Cartesian ways out (up with the pads open) and without them (the joint line, or an
+  // approach that travels open and closes them at the pre-contact pose)
+  int escaped = 0;
+  for (const bool cartesian_ways : {true, false}) {
+    execution::MotionSettings s = planner.settings();
+    s.escape_cartesian = cartesian_ways;
+    execution::ArmMotionPlanner p(planner.robot(), s, 13);
+    const std::vector<execution::JointPath> m = p.push(q_in, false, f.seen(), f.object, cmd);
+    INFO((cartesian_ways ? "with" : "without") << " the Cartesian ways out");
+    REQUIRE(m.size() >= 3);
+    CHECK(m[0].kind == execution::JointPath::Kind::Approach);
+    if (!m[0].feasible) {  // no way out with the pads open: refused with its reason, nothing moves
+      CHECK(!m[0].why.empty());
+      continue;
+    }
+    CHECK_FALSE(m[0].gripper_closed);  // the pads stay open at the start
+    CHECK((m[0].q.front() - q_in).norm() < 1e-12);
+    // the world closes the pads where the first closed path starts: there they sweep free of the object
+    const auto closed = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) { return j.gripper_closed; });
+    REQUIRE(closed != m.end());
+    REQUIRE(closed != m.begin());
+    CHECK((closed->q.front() - (closed - 1)->q.back()).norm() < 1e-12);
+    bool all = true;
+    for (auto it = m.begin(); it != closed; ++it) all = all && it->feasible;
+    REQUIRE(all);
+    CHECK(p.padsSwitchFree(closed->q.front(), &ob, false, true));
+    // an approach that travels open is free of the object with them open
+    if (m.size() == 3) {
+      p.padsClosed(false);
+      for (std::size_t k = 1; k < m[0].q.size(); ++k) CHECK(p.segmentFree(m[0].q[k - 1], m[0].q[k], &ob));
+    }
+    if (cartesian_ways) CHECK(m.size() == 4);  // up with them open, then the push
+    ++escaped;
+  }
+  CHECK(escaped >= 1);
 }
