@@ -471,7 +471,9 @@ def run(tree, services, where, cmd, n):
         cmd = shlex.join(words[:1] + ["--no-build"] + [w for w in words[1:] if w != "--no-build"])
         code, out, err, cpu = shell(cmd, tree.dir, env, 900)
         outcome = next((l for l in out.splitlines() if l.startswith("outcome:")), None)
-        if code != 0 or outcome is None:
+        # the system ran end to end: the task was planned and at least one action executed (a task
+        # the world refuses, say a sim in another engine than the task's, executes none)
+        if code != 0 or outcome is None or "[executing ]" not in out:
             return False, f"exit {code}\n{out[-3000:]}\n{err[-3000:]}"
         return True, f"{outcome}; {time.time() - t0:.1f} s wall, {cpu:.1f} s CPU"
     if k == "submit":
