@@ -50,6 +50,12 @@ with tempfile.TemporaryDirectory() as tmp:
     for key in ("windows", "control", "final", "experience", "engine", "world", "tasks"):
         check(key in res, f"missing {key}")
     check(res["experience"]["push_weight"] == 20, f"experience {res['experience']}")
+    # the --help names every structured part of the JSON (and every key of final)
+    help_text = " ".join(subprocess.run([EXEC, "bench-learning", "--help"], capture_output=True, text=True).stdout.split())
+    for key in [k for k, v in res.items() if isinstance(v, (dict, list))] + ["world_model_stats"]:
+        check(key in help_text, f"bench-learning --help does not name the JSON's {key}")
+    for key in ("last_tasks", "success_rate", "control_success_rate", "tv_to_world", "tv_ratio"):
+        check(key in help_text, f"bench-learning --help does not name final's {key}")
     for part in (res["windows"], res["control"]["windows"]):
         check([w["first_task"] for w in part] == [0, 4] and all(w["tasks"] == 4 for w in part), f"windows {part}")
         for w in part:
