@@ -62,7 +62,22 @@ struct ArmFixture {
     }
     return out;
   }
+  /// A grasp of part p with gripper orientation g, placed back where the object is.
+  execution::GraspCommand grasp(const std::vector<core::Part>& parts, std::size_t p, int g) const {
+    execution::GraspCommand cmd;
+    cmd.part = static_cast<int>(p);
+    cmd.X_WG = obstacle().X_WO * core::gripperInObject(parts[p], g);
+    cmd.contact_W = cmd.X_WG.translation();
+    cmd.place = pose;
+    return cmd;
+  }
 };
+
+/// The first path of a kind (end() when there is none).
+std::vector<execution::JointPath>::const_iterator firstOf(const std::vector<execution::JointPath>& m,
+                                                          execution::JointPath::Kind kind) {
+  return std::find_if(m.begin(), m.end(), [kind](const execution::JointPath& j) { return j.kind == kind; });
+}
 
 }  // namespace
 
@@ -229,15 +244,9 @@ TEST_CASE("a grasp's approach is free with the pads as each of its paths has the
   for (std::size_t p = 0; p < parts.size(); ++p) {
     if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;
     for (int g : core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)) {
-      execution::GraspCommand cmd;
-      cmd.part = static_cast<int>(p);
-      cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
-      cmd.contact_W = cmd.X_WG.translation();
-      cmd.place = f.pose;
-      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), false, f.seen(), f.object, cmd);
-      const auto contact = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
-        return j.kind == execution::JointPath::Kind::Contact;
-      });
+      const std::vector<execution::JointPath> m =
+          planner.graspAndPlace(planner.home(), false, f.seen(), f.object, f.grasp(parts, p, g));
+      const auto contact = firstOf(m, execution::JointPath::Kind::Contact);
       REQUIRE(contact != m.end());
       bool ok = true;
       for (auto it = m.begin(); it != contact; ++it) ok = ok && it->feasible;
@@ -342,15 +351,9 @@ TEST_CASE("pads left open around the object (a grasp's release) are not closed o
   for (std::size_t p = 0; p < parts.size() && q_in.size() == 0; ++p) {
     if (parts[p].normal.z() > 0.5 || parts[p].normal.z() < -0.5) continue;
     for (int g : core::admissibleGripperOrientations(core::ActionType::Grasp, parts[p].facet)) {
-      execution::GraspCommand cmd;
-      cmd.part = static_cast<int>(p);
-      cmd.X_WG = ob.X_WO * core::gripperInObject(parts[p], g);
-      cmd.contact_W = cmd.X_WG.translation();
-      cmd.place = f.pose;
-      const std::vector<execution::JointPath> m = planner.graspAndPlace(planner.home(), false, f.seen(), f.object, cmd);
-      const auto contact = std::find_if(m.begin(), m.end(), [](const execution::JointPath& j) {
-        return j.kind == execution::JointPath::Kind::Contact;
-      });
+      const std::vector<execution::JointPath> m =
+          planner.graspAndPlace(planner.home(), false, f.seen(), f.object, f.grasp(parts, p, g));
+      const auto contact = firstOf(m, execution::JointPath::Kind::Contact);
       if (contact == m.end() || !contact->feasible || contact->gripper_closed) continue;
       planner.padsClosed(false);
       if (!planner.collisionFree(contact->q.back(), nullptr)) continue;

@@ -45,6 +45,15 @@ int cellAlong(const Eigen::Vector3d& d) {
   return 3 * ry + cx;
 }
 
+/// Our rule with max_edge_risk 0.05 and a target budget: the edge tests' planner.
+planning::PlannerParams edgeLimited(int max_targets) {
+  planning::PlannerParams p;
+  p.rule = planning::ActionRule::Progress;
+  p.max_targets = max_targets;
+  p.max_edge_risk = 0.05;
+  return p;
+}
+
 // a model of the lying SSL whose every pushable facet (orientations 12 c) has the outcomes
 // `outcomes(d)` gives for its push direction d in W: (local cell, count) pairs; the orientation
 // never changes
@@ -637,10 +646,7 @@ TEST_CASE("a start where every push risks the edge is planned with the least ris
   // in, the +x outcome stays on the table.
   const auto pm = lyingModel([](const Eigen::Vector3d& d) { return Outcomes{{cellAlong(d), 6}, {5, 4}}; });
   const auto map = ubiquitous();
-  planning::PlannerParams ours;
-  ours.rule = planning::ActionRule::Progress;
-  ours.max_targets = 200;
-  ours.max_edge_risk = 0.05;
+  const planning::PlannerParams ours = edgeLimited(200);
   const ObjectPose start{0.27, 0.15, 12}, goal{0.18, 0.15, 12};
   Planner planner(problem(pm, map), ours);
   REQUIRE(planner.insideTable(start));
@@ -676,10 +682,7 @@ TEST_CASE("a dead-end start's rescue takes the least risky push and keeps the ed
     return Outcomes{{5, 10}};
   });
   const auto map = ubiquitous();
-  planning::PlannerParams ours;
-  ours.rule = planning::ActionRule::Progress;
-  ours.max_targets = 300;
-  ours.max_edge_risk = 0.05;
+  planning::PlannerParams ours = edgeLimited(300);
   const ObjectPose start{0.27, 0.10, 12}, goal{0.27, 0.19, 12};
   Planner planner(problem(pm, map), ours);
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
