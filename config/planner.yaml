@@ -22,6 +22,11 @@ planner:
                                         # observed one gets closer (sparse models, iCub map)
   max_edge_risk: 0.05                   # progress/probability: a push whose observed outcomes put more
                                         # than this probability mass off the table top is not taken
+  edge_fall_risk: false                 # progress/probability: true: max_edge_risk counts the share of an
+                                        # outcome's cell beyond the table's edges (where the box falls),
+                                        # false: an outcome whose footprint reaches over an edge
+  rescue_max_edge_risk: 1.0             # progress/probability: a dead-end start's rescue never takes a
+                                        # push whose edge risk is above this (1: any)
   approach_m: 0.03                      # pusher path checked from this far before the part
   gripper:                              # grippability (algorithm 6)
     finger_length_m: 0.06               # palm to finger tips: how deep a part may lie

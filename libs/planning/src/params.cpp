@@ -109,6 +109,10 @@ const std::vector<ParamSpec>& plannerParameters() {
                         "progress/probability: targets without progress before unobserved outcomes count"));
     t.push_back(real("max_edge_risk", 0, 1, false, S, &P::max_edge_risk,
                      "progress/probability: refuse a push with more outcome mass than this off the table"));
+    t.push_back(boolean("edge_fall_risk", S, &P::edge_fall_risk,
+                        "progress/probability: max_edge_risk counts the share of an outcome's cell beyond the table edge (else an outcome whose footprint reaches over it)"));
+    t.push_back(real("rescue_max_edge_risk", 0, 1, false, S, &P::rescue_max_edge_risk,
+                     "progress/probability: a dead-end start's rescue never takes a push whose edge risk is above this"));
     t.push_back(real("approach_m", 0, 1, false, M, &P::approach_m, "pusher path checked from this far before the part (m)"));
     t.push_back(real("gripper.finger_length_m", 0, 1, true, M, &P::finger_length_m, "palm to finger tips: how deep a grasped part may lie (m)"));
     t.push_back(real("gripper.opening_m", 0, 1, true, M, &P::gripper_opening_m, "widest thumb-to-finger gap: object thickness limit (m)"));

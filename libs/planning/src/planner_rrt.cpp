@@ -141,6 +141,32 @@ void Planner::selectSampled(const Search& s, const core::ObjectPose& cur, const 
   }
 }
 
+bool Planner::nearEdge(const core::ObjectPose& s) const {
+  // an outcome moves the centre by at most 1.5 L per axis: farther from the edges, none
+  // puts the footprint off the table top (nor any of its cell beyond the edge)
+  const double margin = 1.5 * L_ + std::max(footprint_radius_, 0.5 * L_);
+  return s.x < margin || s.y < margin || s.x > problem_.table.size_x_m - margin || s.y > problem_.table.size_y_m - margin;
+}
+
+double Planner::outcomeOffTable(const core::ObjectPose& o, bool fall) const {
+  if (!fall) return insideTable(o) ? 0 : 1;
+  // the executed push leaves the centre anywhere in the outcome's cell (side L, taken along
+  // the table's axes): the share of that square beyond the table's edges, where the box falls
+  const double h = 0.5 * L_;
+  const auto inside = [h](double c, double size) {
+    return std::clamp((std::min(c + h, size) - std::max(c - h, 0.0)) / (2 * h), 0.0, 1.0);
+  };
+  return 1 - inside(o.x, problem_.table.size_x_m) * inside(o.y, problem_.table.size_y_m);
+}
+
+double Planner::edgeRisk(const core::ObjectPose& s, int part, bool fall) const {
+  if (!nearEdge(s)) return 0;
+  const Support& sup = support_[core::canonicalOf(s.ori) / 12 * parts_ + part];
+  double off = 0;
+  for (std::size_t k = 0; k < sup.p.size(); ++k) off += sup.p[k] * outcomeOffTable(outcomeState(s, sup.cell[k], sup.ori[k]), fall);
+  return off;
+}
+
 void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const core::ObjectPose& target, double best,
                            bool unobserved, Step& step) const {
   // ours: every observed outcome of every pushable part is a candidate, scored by
@@ -164,21 +190,27 @@ void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const c
     step.score = score, step.d = d, step.part = p, step.state = s2;
     step.p = model.probability(cur.ori, p, cell, ori);
   };
-  // a push whose observed outcomes put the footprint off the table top with more than
-  // max_edge_risk probability is not taken: the executed push may land on any of them
+  // a push whose observed outcomes are off the table with more than max_edge_risk
+  // probability is not taken: the executed push may land on any of them
   // (an outcome moves the centre by at most 1.5 L per axis: far from the edges, none can)
-  // (a dead-end start's rescue sets the start's own limit; every other state keeps max_edge_risk)
-  const double margin = 1.5 * L_ + footprint_radius_;
-  const bool near_edge = cur.x < margin || cur.y < margin || cur.x > problem_.table.size_x_m - margin ||
-                         cur.y > problem_.table.size_y_m - margin;
+  // (a dead-end start's rescue sets the start's own limit; every other state keeps max_edge_risk).
+  // What of an outcome counts as off the table: with edge_fall_risk the share of its cell beyond
+  // the edges (the executed push leaves the centre anywhere in the cell; the box falls when its
+  // centre leaves the table top), else the whole outcome when its footprint reaches over an edge.
+  const bool near_edge = nearEdge(cur);
   const bool at_start = cur.x == s.w.start.x && cur.y == s.w.start.y && cur.ori == s.w.start.ori;
-  const double limit = at_start && s.w.start_edge_limit >= 0 ? s.w.start_edge_limit : s.p.max_edge_risk;
+  const bool rescue = at_start && s.w.start_edge_limit >= 0;
+  const double limit = rescue ? s.w.start_edge_limit : s.p.max_edge_risk;
   for (int p : cand) {
     if (s.w.allowed[p] < 0) continue;
     const Support& sup = support_[c * parts_ + p];
-    double off = 0;
-    for (std::size_t k = 0; near_edge && k < sup.p.size(); ++k)
-      if (!insideTable(outcomeState(cur, sup.cell[k], sup.ori[k]))) off += sup.p[k];
+    const double off = near_edge ? edgeRisk(cur, p, s.p.edge_fall_risk) : 0;
+    // even a rescue never takes a push whose observed outcomes leave the table more often
+    // than rescue_max_edge_risk: the executed push would most likely end the task there
+    if (rescue && off > s.p.rescue_max_edge_risk + 1e-12) {
+      s.w.allowed[p] = -1;
+      continue;
+    }
     if (off > limit + 1e-12) {
       s.w.allowed[p] = -1;
       if (at_start) {

@@ -716,6 +716,72 @@ TEST_CASE("a dead-end start's rescue takes the least risky push and keeps the ed
   CHECK(walk.actions.size() >= 2);
 }
 
+TEST_CASE("the edge risk counts the share of an outcome's cell beyond the edge, where the box falls", "[planning]") {
+  // the executed push leaves the box's centre anywhere in the outcome's cell (3 cm): an outcome
+  // centred on the x = 0.30 edge falls half of the time, one centred in the corner three
+  // quarters, one half a cell inside never; the footprint measure counts any overhang as a fall
+  const auto pm = stepper();
+  const auto map = ubiquitous();
+  Planner planner(problem(pm, map), {});
+  CHECK(planner.outcomeOffTable({0.30, 0.15, 12}, true) == Approx(0.5));
+  CHECK(planner.outcomeOffTable({0.30, 0.30, 12}, true) == Approx(0.75));
+  CHECK(planner.outcomeOffTable({0.0, 0.15, 12}, true) == Approx(0.5));
+  CHECK(planner.outcomeOffTable({0.285, 0.15, 12}, true) == Approx(0.0).margin(1e-12));
+  CHECK(planner.outcomeOffTable({0.2925, 0.15, 12}, true) == Approx(0.25));
+  CHECK(planner.outcomeOffTable({0.33, 0.15, 12}, true) == Approx(1.0));
+  CHECK(planner.outcomeOffTable({0.15, 0.15, 12}, true) == Approx(0.0).margin(1e-12));
+  // the lying SSL is 3 cm across in x, 10 cm along y: its footprint reaches over the edge
+  // beyond x = 0.285, and near y = 0.05
+  CHECK(planner.outcomeOffTable({0.2925, 0.15, 12}, false) == Approx(1.0));
+  CHECK(planner.outcomeOffTable({0.15, 0.04, 12}, false) == Approx(1.0));
+  CHECK(planner.outcomeOffTable({0.15, 0.04, 12}, true) == Approx(0.0).margin(1e-12));
+  CHECK(planner.outcomeOffTable({0.285, 0.15, 12}, false) == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("a dead-end start's rescue never takes a push whose observed outcomes fall off the table", "[planning]") {
+  // a lying SSL whose footprint already overhangs the x = 0.30 edge (centre 1 cm from it): every
+  // push was seen to move it one cell in +x, off the table. The goal is 9 cm back in. The prior
+  // gives the unobserved outcomes some mass, and once the search stalls they may be planned for:
+  // the -x cell, towards the goal. The rescue for a dead-end start used to take such a push for
+  // that outcome (the object fell off the table in every one of the arm world's five such
+  // failures of the exec bench, traced); with rescue_max_edge_risk it refuses a push whose
+  // observed outcomes leave the table more often than not, and the object stays where it is.
+  learning::PushModel pm(ssl(), 0.03, 0.5);
+  for (int c = 0; c < 6; ++c)
+    for (int p = 0; p < pm.parts(); ++p)
+      if (pm.pushable(12 * c, p)) pm.add(12 * c, p, 5, 12 * c, 10);
+  const auto map = ubiquitous();
+  planning::PlannerParams ours;
+  ours.rule = planning::ActionRule::Progress;
+  ours.max_targets = 200;
+  ours.unobserved_after = 0;
+  ours.max_edge_risk = 0.05;
+  const ObjectPose start{0.29, 0.15, 12}, goal{0.20, 0.15, 12};
+  ours.rescue_max_edge_risk = 1;  // as before: the rescue pushes for an unobserved outcome
+  {
+    Planner planner(problem(pm, map), ours);
+    REQUIRE_FALSE(planner.insideTable(start));
+    REQUIRE(planner.outcomeOffTable({0.32, 0.15, 12}, true) == Approx(1.0));
+    const auto plan = planner.solve(start, goal, PlanMode::Push, 1);
+    INFO(plan.reason);
+    REQUIRE_FALSE(plan.actions.empty());
+    CHECK(plan.reason.find("risk 1.00") != std::string::npos);
+    CHECK(plan.actions.front().probability < 0.05);
+  }
+  ours.rescue_max_edge_risk = 0.5;  // no push that falls more often than not
+  Planner planner(problem(pm, map), ours);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto plan = planner.solve(start, goal, PlanMode::Push, seed);
+    INFO("seed " << seed << ": " << plan.reason);
+    CHECK(plan.actions.empty());
+    CHECK(plan.status == PlanStatus::Failed);
+  }
+  // one cell further in the +x outcome stays on the table: planned as before, no rescue
+  const auto inner = planner.solve({0.23, 0.15, 12}, {0.17, 0.15, 12}, PlanMode::Push, 1);
+  CHECK_FALSE(inner.actions.empty());
+  CHECK(inner.reason.empty());
+}
+
 TEST_CASE("mixed plans do not depend on what the planner solved before", "[planning]") {
   const auto pm = learning::kinematicPushModel(ssl(), 0.03);
   const auto map = ubiquitous();

@@ -48,6 +48,13 @@ struct PlannerParams {
   double approach_m = 0.03;          // pusher path checked from this far before the part
   double max_edge_risk = 0.05;       // ours: a push is not taken when its observed outcomes put
                                      // more than this probability mass off the table top
+  bool edge_fall_risk = false;       // ours: what of an outcome counts off the table for
+                                     // max_edge_risk: false, the whole outcome when its footprint
+                                     // reaches over an edge; true, the share of its cell (the
+                                     // executed centre anywhere in it) beyond the edges, where
+                                     // the box falls
+  double rescue_max_edge_risk = 1;   // ours: a dead-end start's rescue never takes a push whose
+                                     // edge risk is above this (1: any push)
   // grasp (algorithm 6)
   double finger_length_m = 0.06;     // palm to finger tip
   double gripper_opening_m = 0.07;   // widest thumb-to-finger gap

@@ -115,6 +115,12 @@ class Planner {
   bool stateValid(const core::ObjectPose& s) const;
   /// Footprint inside the table top (obstacles aside).
   bool insideTable(const core::ObjectPose& s) const;
+  /// How much of a push outcome's state `o` counts as off the table for the edge risk
+  /// (max_edge_risk), 0..1. With `fall` (edge_fall_risk): the share of the outcome's cell, a
+  /// square of side push_length_m around o's centre along the table's axes (the executed push
+  /// leaves the centre anywhere in it), beyond the table's edges, where the box falls off.
+  /// Without: 1 when o's footprint leaves the table top (insideTable), else 0.
+  double outcomeOffTable(const core::ObjectPose& o, bool fall) const;
   /// Why a state is invalid (`obstacle`, when given, receives the obstacle's index).
   StateCheck checkState(const core::ObjectPose& s, int* obstacle = nullptr) const;
   /// checkState as a sentence ("" when valid).
@@ -232,6 +238,10 @@ class Planner {
   // each step is the one the search's action selector picks
   bool localPushPlanner(const Search& s, int near, const core::ObjectPose& target, const core::ObjectPose& goal,
                         bool unobserved) const;
+  // within 1.5 L plus the footprint's radius of an edge (where an outcome may leave the table)
+  bool nearEdge(const core::ObjectPose& s) const;
+  // the observed outcome mass of a push of `part` at `s` off the table (outcomeOffTable)
+  double edgeRisk(const core::ObjectPose& s, int part, bool fall) const;
   // the action selectors (algorithm 5) of a local planner step from `cur` towards `target`,
   // given the distance `best` still to beat: sampled pushes (the paper), every observed outcome
   // scored (ours; `unobserved`: then the unobserved ones when none gets closer), and a grasp,
