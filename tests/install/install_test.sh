@@ -18,9 +18,12 @@ done
 if grep -rIl -e "$build" -e "$src/" "$prefix/lib/cmake" "$prefix/share/pushgrasp/config" 2>/dev/null; then
   echo "installed files name the build or source tree" >&2; exit 1
 fi
-if strings "$prefix"/lib/libpushgrasp_*.a | grep -F -e "$src" | grep -v '\.cpp$\|\.hpp$' | head -3 | grep -q .; then
+# (in the code and data: a build with debug info, such as --sanitize's, names its folders there)
+mkdir "$work/nodebug"
+for a in "$prefix"/lib/libpushgrasp_*.a; do objcopy --strip-debug "$a" "$work/nodebug/$(basename "$a")"; done
+if strings "$work"/nodebug/*.a | grep -F -e "$src" | grep -v '\.cpp$\|\.hpp$' | head -3 | grep -q .; then
   echo "a library has a path of the checkout compiled in:" >&2
-  strings "$prefix"/lib/libpushgrasp_*.a | grep -F -e "$src" | grep -v '\.cpp$\|\.hpp$' | head -3 >&2
+  strings "$work"/nodebug/*.a | grep -F -e "$src" | grep -v '\.cpp$\|\.hpp$' | head -3 >&2
   exit 1
 fi
 cmake -S "$src/tests/install/consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \

@@ -13,6 +13,11 @@ function(pushgrasp_add_library name)
   target_compile_options(pushgrasp_${name} PRIVATE ${PUSHGRASP_WARNINGS})
   target_link_libraries(pushgrasp_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   set_target_properties(pushgrasp_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  # a sanitized build's libraries need the sanitizers' runtimes wherever they are linked, an
+  # installed consumer's too
+  if(PUSHGRASP_SANITIZE)
+    target_link_options(pushgrasp_${name} INTERFACE -fsanitize=address,undefined)
+  endif()
   # installed as pushgrasp::<name> (tools/cmake/pushgraspConfig.cmake.in)
   install(TARGETS pushgrasp_${name} EXPORT pushgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
