@@ -81,6 +81,25 @@ for row in rows:
 mixed = next(row for row in rows if row["tasks"] == "random10" and row["mode"] == "mixed")
 check(mixed["success_rate"] >= 0.9, f"the policy, mixed, on the ubiquitous map: {mixed}")
 
+# --failures: every task not reached is printed with its reason and the command that runs it alone;
+# that command, with the bench's map and model, ends the same way (the seed and the exact poses)
+fixture = ["--map", os.path.join(DATA, "reach.pgmap"), "--model", os.path.join(DATA, "SSL.pgmodel")]
+r = subprocess.run([os.path.join(BIN, "pushgrasp-exec"), "bench", "--runs", "1", "--random", "5", "--mode", "push",
+                    "--rule", "paper", "--replanning", "no", "--failures", "--no-progress", *fixture],
+                   capture_output=True, text=True, timeout=900)
+check(r.returncode == 0, f"bench --failures failed ({r.returncode}): {r.stderr[-2000:]}")
+lines = [l for l in r.stderr.splitlines() if not l.startswith("bench:")]
+pairs = [(lines[i], lines[i + 1]) for i in range(len(lines) - 1) if lines[i + 1].startswith("  rerun: ")]
+check(pairs and len(pairs) * 2 == len(lines), f"failure lines {lines}")
+for failure, rerun in pairs[:3]:
+    words = rerun.split("rerun: ", 1)[1].split("  (")[0].split()
+    check(words[0] == "pushgrasp-exec", f"rerun {rerun}")
+    alone = subprocess.run([os.path.join(BIN, words[0]), *words[1:], *fixture, "--json"], capture_output=True,
+                           text=True, timeout=300)
+    check(alone.returncode == 1, f"{rerun}: exit {alone.returncode} {alone.stderr[-1000:]}")
+    message = json.loads(alone.stdout)["message"]
+    check(failure.endswith(": " + message), f"the bench said {failure!r}, the task alone {message!r}")
+
 for args, words in ((["bench", "--mode", "push,fly"], "fly"), (["--world", "point,lcm", "bench"], "lcm"),
                     (["--world", "point,point", "bench"], "twice"), (["bench", "--rule", "best"], "best"),
                     (["bench", "--replanning", "maybe"], "maybe"),

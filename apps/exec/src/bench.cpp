@@ -7,6 +7,7 @@
 #include "pushgrasp/planning/params.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -203,6 +204,21 @@ std::vector<BenchRecord> runBenchShard(const std::vector<BenchTask>& tasks, cons
                    b.planner == "policy" ? "per-state" : b.replanning ? "replan" : "open-loop",
                    static_cast<long long>(t.task_id), t.start.x, t.start.y, t.start.ori, t.goal.x, t.goal.y,
                    t.goal.ori, r.message.c_str());
+    if (!r.reached && failures) {
+      // the same task alone, to trace it: its seed and exact poses (the line above rounds them)
+      const std::string how = b.planner == "policy" ? " --planner policy"
+                              : " --rule " + b.rule + (b.replanning ? "" : " --no-replan");
+      const auto pose = [](const core::ObjectPose& q) {  // shortest text that reads back the same doubles
+        char x[32], y[32];
+        *std::to_chars(x, x + sizeof x - 1, q.x).ptr = '\0';
+        *std::to_chars(y, y + sizeof y - 1, q.y).ptr = '\0';
+        return std::string(x) + "," + y + "," + std::to_string(q.ori);
+      };
+      std::fprintf(stderr, "  rerun: pushgrasp-exec --world %s --engine %s --seed %llu run --start %s --goal %s --mode %s%s "
+                           "--local  (with the bench's --config, --map, --model)\n",
+                   b.world.c_str(), physics::engineName(engine).c_str(), static_cast<unsigned long long>(t.seed),
+                   pose(t.start).c_str(), pose(t.goal).c_str(), b.mode.c_str(), how.c_str());
+    }
     records.push_back({static_cast<std::int64_t>(i), r.reached, r.actions, r.replans, r.planned_probability, r.arm_contact,
                        r.table_contact, r.tracking_error_sum_m, r.tracked_actions, r.sim_time_s, r.wall_time_s,
                        r.refused_actions, r.cpu_time_s});

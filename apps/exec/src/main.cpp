@@ -609,7 +609,7 @@ int main(int argc, char** argv) {
     b->add_option("--rule", ba.rules, "the RRT's action rules to compare, comma-separated: paper, ours")->capture_default_str();
     b->add_option("--replanning", ba.replanning, "the RRT with (yes) and/or without (no) replanning, comma-separated")
         ->capture_default_str();
-    b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason");
+    b->add_flag("--failures", ba.failures, "print every task that did not reach its goal, with the reason and the pushgrasp-exec run command that runs it alone (its seed, its exact poses)");
     b->add_option("--shard", ba.shard, "K/N: execute only tasks i with i mod N == K and write their records to "
                                        "--out with .shardKofN (join them with merge)")->capture_default_str();
     b->add_option("--out", ba.out, "also write the result JSON to this file (with --shard: the shard's records)");
