@@ -6,9 +6,15 @@
 # what it would run and what each waits for.
 add_test(NAME documented_commands
   COMMAND ${PUSHGRASP_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/documented_commands_test.py)
-# The demo's SSL model is the system tests' fixture's (tests/system): learned once.
+# The demo's SSL model is the system tests' fixture's (tests/system): learned once. About 5 min
+# of CPU; sanitized (--sanitize) the same commands take several times as long.
+if(PUSHGRASP_SANITIZE)
+  set(documented_timeout 3600)
+else()
+  set(documented_timeout 900)
+endif()
 set_tests_properties(documented_commands PROPERTIES
-  LABELS integration TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED system_data
+  LABELS integration TIMEOUT ${documented_timeout} RUN_SERIAL TRUE FIXTURES_REQUIRED system_data
   ENVIRONMENT "PUSHGRASP_SOURCE_DIR=${CMAKE_SOURCE_DIR};PUSHGRASP_BIN_DIR=${CMAKE_BINARY_DIR}/bin;PUSHGRASP_PYTHON_TYPES=${CMAKE_BINARY_DIR}/python;PUSHGRASP_TEST_DATA=${CMAKE_BINARY_DIR}/test-data/system")
 
 # The README's tools/fuzz commands (the fuzz table's protocol) at the small size the README shows:
