@@ -291,12 +291,15 @@ def case_task_flood(s):
 
     s.lc.subscribe("PUSHGRASP_EXEC_STATUS", on)
     before = rss_kb(exe.pid)
+    # in batches of 10, each answered (queued or refused) before the next: a loaded executor that
+    # reads slower than a burst arrives would lose the rest in the kernel's socket buffer, and the
+    # queue would never fill
     for k in range(400):
         t = task_msg(1000 + k, START, GOAL)
         t.object.name = "n" * 200
         s.lc.publish("PUSHGRASP_TASK", t.encode())
-        if k % 20 == 0:
-            drain(s, 0.02)
+        if k % 10 == 9:
+            wait_for(s, 5.0, lambda: len({x.task_id for x in got}) >= k + 1)
     drain(s, 3.0)
     busy = [x for x in got if x.state == "failed" and x.message.startswith("executor busy")]
     after = rss_kb(exe.pid)
