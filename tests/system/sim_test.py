@@ -40,14 +40,15 @@ def check(cond, msg):
 
 
 class Sim:
-    def __init__(self, name, engine="bullet"):
+    def __init__(self, name, engine="bullet", rate="max"):
         self.port = 7800 + (os.getpid() * 13 + random.randrange(1000)) % 1000
         self.url = f"udpm://239.255.76.67:{self.port}?ttl=0"
         self.dir = tempfile.mkdtemp(prefix=f"pushgrasp-sim-{name}-")
         self.log_path = os.path.join(self.dir, "sim.log")
         self.lc = lcm.LCM(self.url)
         log = open(self.log_path, "w")
-        self.proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--engine", engine, "--lcm-url", self.url, "--seed", "3"],
+        self.proc = subprocess.Popen([f"{BIN}/pushgrasp-sim", "serve", "--engine", engine, "--lcm-url", self.url, "--seed", "3",
+                                      "--rate", rate],
                                      stdout=log, stderr=subprocess.STDOUT)
         self.states = []
         self.frames = []
@@ -232,7 +233,10 @@ def main():
     case = sys.argv[1]
     ENGINE = sys.argv[2] if len(sys.argv) > 2 else "bullet"
     fn = {"track": case_track, "refuse": case_refuse, "reset": case_reset, "garbage": case_garbage}[case]
-    s = Sim(case, ENGINE)
+    # the tracking case in real time: its 100 Hz of states arrive at 100 a second, which a loaded
+    # reader keeps up with (at --rate max they come as fast as the CPU allows, and under load the
+    # kernel dropped a tenth of them before this process read them)
+    s = Sim(case, ENGINE, "1" if case == "track" else "max")
     try:
         fn(s)
     except BaseException:
