@@ -159,9 +159,7 @@ double Planner::outcomeOffTable(const core::ObjectPose& o, bool fall) const {
   return 1 - inside(o.x, problem_.table.size_x_m) * inside(o.y, problem_.table.size_y_m);
 }
 
-double Planner::edgeRisk(const core::ObjectPose& s, int part, bool fall) const {
-  if (!nearEdge(s)) return 0;
-  const Support& sup = support_[core::canonicalOf(s.ori) / 12 * parts_ + part];
+double Planner::edgeRisk(const core::ObjectPose& s, const Support& sup, bool fall) const {
   double off = 0;
   for (std::size_t k = 0; k < sup.p.size(); ++k) off += sup.p[k] * outcomeOffTable(outcomeState(s, sup.cell[k], sup.ori[k]), fall);
   return off;
@@ -204,7 +202,7 @@ void Planner::selectScored(const Search& s, const core::ObjectPose& cur, const c
   for (int p : cand) {
     if (s.w.allowed[p] < 0) continue;
     const Support& sup = support_[c * parts_ + p];
-    const double off = near_edge ? edgeRisk(cur, p, s.p.edge_fall_risk) : 0;
+    const double off = near_edge ? edgeRisk(cur, sup, s.p.edge_fall_risk) : 0;
     // even a rescue never takes a push whose observed outcomes leave the table more often
     // than rescue_max_edge_risk: the executed push would most likely end the task there
     if (rescue && off > s.p.rescue_max_edge_risk + 1e-12) {

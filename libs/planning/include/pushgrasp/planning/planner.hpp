@@ -240,8 +240,9 @@ class Planner {
                         bool unobserved) const;
   // within 1.5 L plus the footprint's radius of an edge (where an outcome may leave the table)
   bool nearEdge(const core::ObjectPose& s) const;
-  // the observed outcome mass of a push of `part` at `s` off the table (outcomeOffTable)
-  double edgeRisk(const core::ObjectPose& s, int part, bool fall) const;
+  // the observed outcome mass of a push from `s` with outcomes `sup` off the table (outcomeOffTable;
+  // 0 unless nearEdge(s), which the caller checks)
+  double edgeRisk(const core::ObjectPose& s, const Support& sup, bool fall) const;
   // the action selectors (algorithm 5) of a local planner step from `cur` towards `target`,
   // given the distance `best` still to beat: sampled pushes (the paper), every observed outcome
   // scored (ours; `unobserved`: then the unobserved ones when none gets closer), and a grasp,
