@@ -5,6 +5,8 @@
 
 #include "pushgrasp/core/config.hpp"
 #include "pushgrasp/messaging/convert.hpp"
+#include "pushgrasp/messaging/bus.hpp"
+#include "pushgrasp/messaging/channels.hpp"
 #include "pushgrasp/physics/settings.hpp"
 
 #include <catch2/catch.hpp>
@@ -259,4 +261,18 @@ TEST_CASE("a push model learned in the arm world: the arm's own pushes, as the e
   CHECK_THROWS_AS(execution::learnPushModelInWorld(*ws.world, s.object, s.cfg.table, settings, physics::Engine::Bullet, 1,
                                                    0.0, 0.01, 5),
                   std::invalid_argument);
+}
+
+TEST_CASE("the lcm world refuses a turned start before it sends anything: SIM_CONTROL has no yaw offset", "[execution]") {
+  Setup s;
+  const execution::ExecSettings settings = execution::execSettingsOf(s.cfg);
+  messaging::Bus bus("memq://");
+  int resets = 0;
+  bus.subscribeRaw(messaging::kChannelSimControl, [&](const void*, int) { ++resets; });
+  execution::WorldSetup ws = execution::makeWorld(execution::WorldKind::Lcm, s.cfg, s.learner, settings, &bus);
+  std::string why;
+  CHECK(ws.world->resetTurned(rowTask(s, 0, 0), 0.1, why) == execution::WorldStatus::Failed);
+  CHECK(why.find("SIM_CONTROL has no yaw offset") != std::string::npos);
+  bus.drain(50);
+  CHECK(resets == 0);
 }
